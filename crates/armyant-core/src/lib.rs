@@ -1,0 +1,62 @@
+//! # armyant-core
+//!
+//! The vocabulary every other armyant crate speaks, and nothing else: no I/O,
+//! no printing, no allocation-heavy machinery.
+//!
+//! - [`Real`], [`AgentId`], [`Tick`]: scalar and identifier types.
+//! - [`SeedStreams`]: one run seed derives an independent, named random stream
+//!   per component (`"lcs/agent-3"`, `"sim/sonar"`), so adding a component
+//!   never perturbs another component's stream and results do not depend on
+//!   thread count (DESIGN convention 6).
+//! - [`Environment`] and [`Controller`]: the agent ↔ world boundary. An
+//!   environment turns actions into observations and payoffs; a controller
+//!   turns observations into actions and learns from payoffs. The same
+//!   controller drives a simulated or a real robot.
+//! - [`Recorder`]: where everything observable goes (rows of named values),
+//!   so libraries never print.
+//! - [`Validate`]: "check once, at the boundary".
+//!
+//! ```
+//! use armyant_core::SeedStreams;
+//! use rand::Rng;
+//! let streams = SeedStreams::new(7);
+//! let mut a = streams.stream("lcs/agent-0");
+//! let mut b = streams.stream("lcs/agent-0");
+//! assert_eq!(a.random::<u64>(), b.random::<u64>());
+//! ```
+#![warn(missing_docs)]
+
+mod env;
+mod record;
+mod seed;
+
+pub use env::{Controller, Environment, Outcome};
+pub use record::{MemoryRecorder, Recorder, Value};
+pub use seed::{Rng, SeedStreams, derive_seed};
+
+/// The real-number type used throughout armyant.
+pub type Real = f64;
+
+/// A discrete time step counter.
+pub type Tick = u64;
+
+/// Identifies one agent (robot) in a multi-agent run.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+pub struct AgentId(pub u32);
+
+impl std::fmt::Display for AgentId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "agent-{}", self.0)
+    }
+}
+
+/// Types whose invariants can be checked once, at the boundary where they
+/// enter the system (after parsing a scenario, say).
+pub trait Validate {
+    /// The error describing the first violated rule.
+    type Error;
+    /// Checks every invariant; `Ok(())` means the value is safe to use.
+    fn validate(&self) -> Result<(), Self::Error>;
+}

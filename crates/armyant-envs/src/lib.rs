@@ -1,0 +1,2 @@
+//! armyant-envs (under construction).
+#![warn(missing_docs)]

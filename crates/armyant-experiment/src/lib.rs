@@ -1,0 +1,2 @@
+//! armyant-experiment (under construction).
+#![warn(missing_docs)]

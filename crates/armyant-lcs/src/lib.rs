@@ -1,0 +1,2 @@
+//! armyant-lcs (under construction).
+#![warn(missing_docs)]

@@ -1,0 +1,2 @@
+//! armyant-plot (under construction).
+#![warn(missing_docs)]

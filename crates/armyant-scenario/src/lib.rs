@@ -1,0 +1,2 @@
+//! armyant-scenario (under construction).
+#![warn(missing_docs)]

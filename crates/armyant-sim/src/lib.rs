@@ -1,0 +1,2 @@
+//! armyant-sim (under construction).
+#![warn(missing_docs)]
