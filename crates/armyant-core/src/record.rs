@@ -32,7 +32,9 @@ impl Recorder for MemoryRecorder {
     fn record(&mut self, table: &str, row: &[(&str, Value)]) {
         self.rows.push((
             table.to_string(),
-            row.iter().map(|(k, v)| (k.to_string(), v.clone())).collect(),
+            row.iter()
+                .map(|(k, v)| (k.to_string(), v.clone()))
+                .collect(),
         ));
     }
 }

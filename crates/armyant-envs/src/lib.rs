@@ -1,2 +1,27 @@
-//! armyant-envs (under construction).
+//! # armyant-envs
+//!
+//! The seeds' tasks as [`armyant_core::Environment`]s, one file each, plus the
+//! maps they run on.
+//!
+//! - [`animat`]: the SPIE animat (SPEC §5.1) — one treaded robot with four
+//!   binary detectors (left/right obstacle, left/right goal) learning to reach
+//!   a goal around obstacles. [`animat::Animat`] is the environment,
+//!   [`animat::AnimatParams`] its settings, [`animat::AnimatMap`] a world
+//!   (the built-in `spie` world and the `cluttered-lab`).
+//!
+//! Data flows one way: the experiment resets an environment, hands each
+//! observation to a controller, applies the controller's action with
+//! [`armyant_core::Environment::step`] and passes the payoff back.
+//!
+//! ```
+//! use armyant_core::{Environment, SeedStreams};
+//! use armyant_envs::animat::{Animat, AnimatMap, AnimatParams, Wheels};
+//! let mut env = Animat::new(AnimatParams::default(), AnimatMap::builtin("spie").unwrap()).unwrap();
+//! let mut rng = SeedStreams::new(1).stream("env");
+//! let _obs = env.reset(&mut rng);
+//! let out = env.step(&Wheels { left: true, right: true }, &mut rng);
+//! assert!(out.payoff.is_finite());
+//! ```
 #![warn(missing_docs)]
+
+pub mod animat;

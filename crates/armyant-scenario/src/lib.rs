@@ -1,2 +1,40 @@
-//! armyant-scenario (under construction).
+//! # armyant-scenario
+//!
+//! Scenario files: what to run, written in TOML, checked once at the boundary.
+//!
+//! Data flows one way: text → [`wire`] structs (plain serde shapes with
+//! `deny_unknown_fields` and `Option`s for everything that has a default) →
+//! [`load::apply_overrides`] for `--set key.path=value` → validation →
+//! a typed [`Scenario`] that the experiment runs, plus the resolved TOML
+//! (every default spelt out) that the run folder keeps.
+//!
+//! A bad file never gets past [`load`]: every problem is a [`ScenarioError`]
+//! naming the file, line, column, key and what was expected; every
+//! validation rule is one [`Violation`] variant.
+//!
+//! ```
+//! let text = r#"
+//! [scenario]
+//! name = "tiny"
+//! seeds = 2
+//! trials = 1
+//! [environment]
+//! type = "animat"
+//! map = "spie"
+//! [controllers.baseline]
+//! type = "rules"
+//! rules = "builtin:animat-boolean"
+//! "#;
+//! let loaded = armyant_scenario::load_str(text, "tiny.toml", std::path::Path::new("."), &[]).unwrap();
+//! assert_eq!(loaded.scenario.controllers[0].name, "baseline");
+//! ```
 #![warn(missing_docs)]
+
+mod config;
+mod error;
+pub mod load;
+pub mod wire;
+
+pub use config::{ControllerConfig, ControllerKind, EnvironmentConfig, Scenario};
+pub use error::{ScenarioError, Violation};
+pub use load::{LoadedScenario, Override, load_file, load_str};

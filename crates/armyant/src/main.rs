@@ -1,1 +1,47 @@
-fn main() {}
+//! `armyant`: the command-line program. Thin: parse the arguments, resolve
+//! the scenario, call the libraries, map errors to exit codes.
+//!
+//! Exit codes: 0 ok, 1 the run failed, 2 bad input (nothing was written).
+
+mod args;
+mod builtin;
+mod commands;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+/// A failure and its exit code.
+#[derive(Debug)]
+pub enum CliError {
+    /// Bad input: a scenario, override, or rules file that does not validate (exit 2).
+    BadInput(anyhow::Error),
+    /// The run itself failed (exit 1).
+    Failed(anyhow::Error),
+}
+
+impl CliError {
+    fn code(&self) -> u8 {
+        match self {
+            CliError::BadInput(_) => 2,
+            CliError::Failed(_) => 1,
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    let result = match cli.command {
+        args::Command::Run(a) => commands::run::run(a),
+        args::Command::Validate(a) => commands::validate::validate(a),
+        args::Command::List => commands::list::list(),
+        args::Command::Rules(args::RulesCommand::Show(a)) => commands::rules::show(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let (CliError::BadInput(err) | CliError::Failed(err)) = &e;
+            eprintln!("error: {err:#}");
+            ExitCode::from(e.code())
+        }
+    }
+}

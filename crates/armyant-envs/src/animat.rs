@@ -1,0 +1,760 @@
+//! The SPIE animat (SPEC §5.1; seed 000, "Learning Classifier Systems for
+//! Single and Multiple Mobile Robots in Unstructured Environments", §2).
+//!
+//! One treaded robot, one goal, obstacles. The controller sees four bits —
+//! `s3 s2 s1 s0` = left obstacle, right obstacle, left goal, right goal — and
+//! commands two on/off wheels. The payoff after each action is
+//!
+//! `v = W_goal·g(f_goal) + W_angle·g(f_angle) − W_crash·f_crash`,
+//! `g(1) = 1`, `g(0) = −0.5`,
+//!
+//! where `f_goal` is set when the robot moved closer to the goal, `f_angle`
+//! when it points more directly at it, and `f_crash` when the move hit an
+//! obstacle. Perceptual aliasing is intended: many world states give the same
+//! four bits.
+
+use armyant_core::{Environment, Outcome, Real, Rng};
+use armyant_sim::{Pose, SectorDetector, Shape, SimError, World, differential_step};
+use rand::Rng as _;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// What the animat's detectors report (SPEC §5.1, seed Figure 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct AnimatSensors {
+    /// `s3`: an obstacle in the left obstacle sector.
+    pub left_obstacle: bool,
+    /// `s2`: an obstacle in the right obstacle sector.
+    pub right_obstacle: bool,
+    /// `s1`: the goal in the left goal sector.
+    pub left_goal: bool,
+    /// `s0`: the goal in the right goal sector.
+    pub right_goal: bool,
+}
+
+impl AnimatSensors {
+    /// The bits in the seed's order `s3 s2 s1 s0`.
+    pub fn bits(&self) -> [bool; 4] {
+        [
+            self.left_obstacle,
+            self.right_obstacle,
+            self.left_goal,
+            self.right_goal,
+        ]
+    }
+}
+
+/// The animat's command: each tread on or off (seed Figure 3: `RW LW`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Wheels {
+    /// Left wheel on.
+    pub left: bool,
+    /// Right wheel on.
+    pub right: bool,
+}
+
+/// The payoff weights of the reward function.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnimatPayoff {
+    /// `W_goal`: reward for moving closer to the goal (penalty half of it otherwise).
+    pub w_goal: Real,
+    /// `W_angle`: reward for pointing more directly at the goal.
+    pub w_angle: Real,
+    /// `W_crash`: penalty for a move that hits an obstacle.
+    pub w_crash: Real,
+}
+
+impl Default for AnimatPayoff {
+    /// Equal goal and angle weights, crashing twice as costly: the seed gives
+    /// the form of the function but not its weights.
+    fn default() -> Self {
+        Self {
+            w_goal: 1.0,
+            w_angle: 1.0,
+            w_crash: 2.0,
+        }
+    }
+}
+
+/// The sector geometry of the four detectors (seed Figure 2). The left and
+/// right sectors of each kind overlap dead ahead by `overlap_deg`, "so that
+/// the robot is not doomed to a life of tacking back and forth".
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnimatSensorParams {
+    /// Range of the goal detectors (much longer than the obstacle range).
+    pub goal_range: Real,
+    /// Angular span of each goal sector, from the overlap edge outward, degrees.
+    pub goal_span_deg: Real,
+    /// Range of the obstacle detectors.
+    pub obstacle_range: Real,
+    /// Angular span of each obstacle sector, degrees.
+    pub obstacle_span_deg: Real,
+    /// How far each sector reaches past dead ahead into the other side, degrees.
+    pub overlap_deg: Real,
+    /// Rays cast across each obstacle sector.
+    pub obstacle_rays: usize,
+}
+
+impl Default for AnimatSensorParams {
+    /// Goal detectors see the whole world ahead (2,000 units, 90° a side);
+    /// obstacle detectors see 40 units (under three steps of 15) over 60° a
+    /// side; both overlap 10° dead ahead; 7 rays per obstacle sector.
+    fn default() -> Self {
+        Self {
+            goal_range: 2000.0,
+            goal_span_deg: 90.0,
+            obstacle_range: 40.0,
+            obstacle_span_deg: 60.0,
+            overlap_deg: 10.0,
+            obstacle_rays: 7,
+        }
+    }
+}
+
+/// Settings of the animat task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnimatParams {
+    /// Distance a tread travels in one step (the seed's dimensionless step size 15).
+    pub step_size: Real,
+    /// Robot body radius (the seed's r = 1).
+    pub radius: Real,
+    /// Half the distance between the treads. The seed's kinematics use the
+    /// robot radius here, which with a step of 15 would turn 7.5 rad in one
+    /// step; armyant defaults to 15 so one tread alone pivots 0.5 rad (29°).
+    pub half_track: Real,
+    /// The trial succeeds when the robot centre is this close to the goal.
+    pub goal_radius: Real,
+    /// Steps before a trial times out.
+    pub max_steps: u32,
+    /// Start positions are drawn uniformly within this distance of the map's start.
+    pub start_jitter: Real,
+    /// When true the start heading is uniform in [0, 2π); else the map's heading.
+    pub random_heading: bool,
+    /// Detector geometry.
+    pub sensors: AnimatSensorParams,
+    /// Payoff weights.
+    pub payoff: AnimatPayoff,
+}
+
+impl Default for AnimatParams {
+    fn default() -> Self {
+        Self {
+            step_size: 15.0,
+            radius: 1.0,
+            half_track: 15.0,
+            goal_radius: 25.0,
+            max_steps: 400,
+            start_jitter: 40.0,
+            random_heading: true,
+            sensors: AnimatSensorParams::default(),
+            payoff: AnimatPayoff::default(),
+        }
+    }
+}
+
+/// A world for the animat: arena bounds (walls), obstacles, start and goal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnimatMap {
+    /// Map name.
+    pub name: String,
+    /// `(min_x, min_y, max_x, max_y)`: the arena walls.
+    pub bounds: (Real, Real, Real, Real),
+    /// Nominal start pose.
+    pub start: Pose,
+    /// Goal position.
+    pub goal: (Real, Real),
+    /// Static obstacles.
+    pub obstacles: Vec<Shape>,
+}
+
+/// Names of the built-in maps.
+pub const BUILTIN_MAPS: [&str; 2] = ["spie", "cluttered-lab"];
+
+impl AnimatMap {
+    /// A built-in map by name (see [`BUILTIN_MAPS`]).
+    ///
+    /// - `spie`: the SPIE paper's Figure 4 world (its coordinates are not in
+    ///   the OCR; axes run ±500): the start in one corner, the goal in the
+    ///   other, a long wall across the diagonal and round obstacles beside it,
+    ///   so the direct path is blocked.
+    /// - `cluttered-lab`: the paper's Figure 6 "cluttered laboratory" with
+    ///   rectangular (benches, cabinets) and elliptic (tables) obstacles.
+    pub fn builtin(name: &str) -> Option<AnimatMap> {
+        match name {
+            "spie" => Some(AnimatMap {
+                name: "spie".into(),
+                bounds: (-500.0, -500.0, 500.0, 500.0),
+                start: Pose {
+                    x: -350.0,
+                    y: -350.0,
+                    theta: PI / 4.0,
+                },
+                goal: (350.0, 350.0),
+                obstacles: vec![
+                    Shape::Rect {
+                        x: 0.0,
+                        y: 0.0,
+                        half_width: 160.0,
+                        half_height: 25.0,
+                        angle: -PI / 4.0,
+                    },
+                    Shape::Circle {
+                        x: -170.0,
+                        y: 170.0,
+                        radius: 60.0,
+                    },
+                    Shape::Circle {
+                        x: 170.0,
+                        y: -170.0,
+                        radius: 60.0,
+                    },
+                    Shape::Ellipse {
+                        x: 220.0,
+                        y: 230.0,
+                        rx: 50.0,
+                        ry: 25.0,
+                        angle: PI / 6.0,
+                    },
+                ],
+            }),
+            "cluttered-lab" => Some(AnimatMap {
+                name: "cluttered-lab".into(),
+                bounds: (0.0, 0.0, 1000.0, 700.0),
+                start: Pose {
+                    x: 90.0,
+                    y: 90.0,
+                    theta: 0.0,
+                },
+                goal: (900.0, 610.0),
+                obstacles: vec![
+                    // benches along the walls and islands in the room
+                    Shape::Rect {
+                        x: 300.0,
+                        y: 60.0,
+                        half_width: 80.0,
+                        half_height: 30.0,
+                        angle: 0.0,
+                    },
+                    Shape::Rect {
+                        x: 250.0,
+                        y: 330.0,
+                        half_width: 30.0,
+                        half_height: 130.0,
+                        angle: 0.0,
+                    },
+                    Shape::Rect {
+                        x: 520.0,
+                        y: 520.0,
+                        half_width: 110.0,
+                        half_height: 30.0,
+                        angle: 0.0,
+                    },
+                    Shape::Rect {
+                        x: 640.0,
+                        y: 200.0,
+                        half_width: 40.0,
+                        half_height: 90.0,
+                        angle: 0.3,
+                    },
+                    Shape::Rect {
+                        x: 960.0,
+                        y: 300.0,
+                        half_width: 40.0,
+                        half_height: 100.0,
+                        angle: 0.0,
+                    },
+                    // round and oval tables
+                    Shape::Ellipse {
+                        x: 450.0,
+                        y: 250.0,
+                        rx: 70.0,
+                        ry: 40.0,
+                        angle: 0.5,
+                    },
+                    Shape::Ellipse {
+                        x: 780.0,
+                        y: 450.0,
+                        rx: 60.0,
+                        ry: 35.0,
+                        angle: -0.4,
+                    },
+                    Shape::Circle {
+                        x: 120.0,
+                        y: 560.0,
+                        radius: 50.0,
+                    },
+                    Shape::Circle {
+                        x: 820.0,
+                        y: 120.0,
+                        radius: 45.0,
+                    },
+                ],
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// Why an animat could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum AnimatError {
+    /// The map's geometry was rejected by the simulator.
+    #[error("invalid map geometry: {0}")]
+    Map(#[from] SimError),
+    /// The start or goal lies outside the arena or inside an obstacle.
+    #[error("the map's {what} at ({x}, {y}) is outside the arena or inside an obstacle")]
+    BadPlacement {
+        /// `"start"` or `"goal"`.
+        what: &'static str,
+        /// x coordinate.
+        x: Real,
+        /// y coordinate.
+        y: Real,
+    },
+}
+
+/// The animat environment.
+#[derive(Debug, Clone)]
+pub struct Animat {
+    params: AnimatParams,
+    map: AnimatMap,
+    world: World,
+    left_goal: SectorDetector,
+    right_goal: SectorDetector,
+    left_obstacle: SectorDetector,
+    right_obstacle: SectorDetector,
+    pose: Pose,
+    steps: u32,
+    crashes: u32,
+    reached: bool,
+}
+
+/// Two sectors (left, right) spanning `span` outward from `-overlap` past dead ahead.
+fn sector_pair(span_deg: Real, overlap_deg: Real, range: Real, rays: usize) -> [SectorDetector; 2] {
+    let span = span_deg.to_radians();
+    let overlap = overlap_deg.to_radians();
+    let half_width = (span + overlap) / 2.0;
+    let center = (span - overlap) / 2.0;
+    [
+        SectorDetector {
+            center,
+            half_width,
+            range,
+            rays,
+        },
+        SectorDetector {
+            center: -center,
+            half_width,
+            range,
+            rays,
+        },
+    ]
+}
+
+/// Smallest absolute angle between the heading and the direction to `(gx, gy)`.
+fn bearing_error(pose: Pose, gx: Real, gy: Real) -> Real {
+    let want = (gy - pose.y).atan2(gx - pose.x);
+    let mut d = (want - pose.theta) % (2.0 * PI);
+    if d > PI {
+        d -= 2.0 * PI;
+    } else if d < -PI {
+        d += 2.0 * PI;
+    }
+    d.abs()
+}
+
+impl Animat {
+    /// Builds the environment for a map.
+    pub fn new(params: AnimatParams, map: AnimatMap) -> Result<Animat, AnimatError> {
+        let (x0, y0, x1, y1) = map.bounds;
+        let world = World::new(map.obstacles.clone())?.with_bounds(x0, y0, x1, y1);
+        for (what, (x, y)) in [("start", (map.start.x, map.start.y)), ("goal", map.goal)] {
+            let inside = x > x0 && x < x1 && y > y0 && y < y1;
+            if !inside || world.disc_collides(x, y, params.radius) {
+                return Err(AnimatError::BadPlacement { what, x, y });
+            }
+        }
+        let s = &params.sensors;
+        let [left_goal, right_goal] = sector_pair(s.goal_span_deg, s.overlap_deg, s.goal_range, 1);
+        let [left_obstacle, right_obstacle] = sector_pair(
+            s.obstacle_span_deg,
+            s.overlap_deg,
+            s.obstacle_range,
+            s.obstacle_rays,
+        );
+        Ok(Animat {
+            pose: map.start,
+            params,
+            map,
+            world,
+            left_goal,
+            right_goal,
+            left_obstacle,
+            right_obstacle,
+            steps: 0,
+            crashes: 0,
+            reached: false,
+        })
+    }
+
+    /// The current pose.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// The map.
+    pub fn map(&self) -> &AnimatMap {
+        &self.map
+    }
+
+    /// The settings.
+    pub fn params(&self) -> &AnimatParams {
+        &self.params
+    }
+
+    /// Steps taken in this trial.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// Crashes in this trial.
+    pub fn crashes(&self) -> u32 {
+        self.crashes
+    }
+
+    /// True once the goal has been reached in this trial.
+    pub fn reached_goal(&self) -> bool {
+        self.reached
+    }
+
+    /// Distance from the robot centre to the goal.
+    pub fn goal_distance(&self) -> Real {
+        let (gx, gy) = self.map.goal;
+        (gx - self.pose.x).hypot(gy - self.pose.y)
+    }
+
+    /// What the detectors report at the current pose.
+    pub fn sense(&self) -> AnimatSensors {
+        let (gx, gy) = self.map.goal;
+        AnimatSensors {
+            left_obstacle: self.left_obstacle.sees_obstacle(&self.world, self.pose),
+            right_obstacle: self.right_obstacle.sees_obstacle(&self.world, self.pose),
+            left_goal: self.left_goal.sees_point(self.pose, gx, gy),
+            right_goal: self.right_goal.sees_point(self.pose, gx, gy),
+        }
+    }
+
+    fn draw_start(&self, rng: &mut Rng) -> Pose {
+        let base = self.map.start;
+        let theta = if self.params.random_heading {
+            rng.random_range(0.0..2.0 * PI)
+        } else {
+            base.theta
+        };
+        // Rejection-sample a collision-free start within the jitter disc.
+        for _ in 0..64 {
+            let r = self.params.start_jitter * rng.random::<Real>().sqrt();
+            let a = rng.random_range(0.0..2.0 * PI);
+            let (x, y) = (base.x + r * a.cos(), base.y + r * a.sin());
+            if !self.world.disc_collides(x, y, self.params.radius) {
+                return Pose { x, y, theta };
+            }
+        }
+        Pose { theta, ..base }
+    }
+}
+
+impl Environment for Animat {
+    type Observation = AnimatSensors;
+    type Action = Wheels;
+
+    fn reset(&mut self, rng: &mut Rng) -> AnimatSensors {
+        self.pose = self.draw_start(rng);
+        self.steps = 0;
+        self.crashes = 0;
+        self.reached = false;
+        self.sense()
+    }
+
+    fn step(&mut self, action: &Wheels, _rng: &mut Rng) -> Outcome<AnimatSensors> {
+        let (gx, gy) = self.map.goal;
+        let before_dist = self.goal_distance();
+        let before_angle = bearing_error(self.pose, gx, gy);
+        let speed = |on: bool| if on { self.params.step_size } else { 0.0 };
+        let next = differential_step(
+            self.pose,
+            speed(action.left),
+            speed(action.right),
+            self.params.half_track,
+            1.0,
+        );
+        let crashed = self.world.disc_collides(next.x, next.y, self.params.radius);
+        if crashed {
+            // The tread slips against the obstacle: the robot keeps its place
+            // but its heading turns, so a stuck robot can still turn away.
+            self.pose.theta = next.theta;
+            self.crashes += 1;
+        } else {
+            self.pose = next;
+        }
+        self.steps += 1;
+        let g = |flag: bool| if flag { 1.0 } else { -0.5 };
+        let p = &self.params.payoff;
+        let f_goal = self.goal_distance() < before_dist;
+        let f_angle = bearing_error(self.pose, gx, gy) < before_angle;
+        let payoff =
+            p.w_goal * g(f_goal) + p.w_angle * g(f_angle) - if crashed { p.w_crash } else { 0.0 };
+        self.reached = self.goal_distance() <= self.params.goal_radius;
+        let done = self.reached || self.steps >= self.params.max_steps;
+        Outcome {
+            observation: self.sense(),
+            payoff,
+            done,
+        }
+    }
+}
+
+/// The classifier-system interface of the animat (seed Figure 3).
+///
+/// Word format, `l = 6`: two reserved tag bits, then `s3 s2 s1 s0` in a
+/// sensor message; the two rightmost action bits are `RW LW`. armyant's tag
+/// values: sensor messages `01`, effector postings `11` (the seed reserves the
+/// two leftmost bits as tags but does not print their values).
+pub mod interface {
+    use super::{AnimatSensors, Wheels};
+    use armyant_lcs::{LcsParams, Message, TagLayout};
+
+    /// Message length of the animat's words.
+    pub const MESSAGE_LEN: usize = 6;
+
+    /// The seed's Boolean baseline as a deterministic rule table (SPEC §1:
+    /// "seven or fewer rules that turn toward a seen goal and away from a
+    /// seen obstacle, obstacle avoidance taking priority"). The seed's
+    /// equation (5) is unreadable in the OCR; this table is armyant's:
+    ///
+    /// | input `s3 s2 s1 s0` | meaning | action `RW LW` |
+    /// |---|---|---|
+    /// | `1###` | obstacle left | `01` pivot right |
+    /// | `01##` | obstacle right only | `10` pivot left |
+    /// | `0011` | goal dead ahead | `11` forward |
+    /// | `0010` | goal left | `10` turn left |
+    /// | `0001` | goal right | `01` turn right |
+    /// | `0000` | nothing seen | `10` search (turn left) |
+    pub const BOOLEAN_RULES: &str = "\
+# armyant rules v1
+# l=6 k=1 n=6
+# the animat's hand-coded Boolean baseline (armyant-envs, animat::interface)
+011### : 11##01  S=10 age=0 exp=0 fired=0
+0101## : 11##10  S=10 age=0 exp=0 fired=0
+010011 : 11##11  S=10 age=0 exp=0 fired=0
+010010 : 11##10  S=10 age=0 exp=0 fired=0
+010001 : 11##01  S=10 age=0 exp=0 fired=0
+010000 : 11##10  S=10 age=0 exp=0 fired=0
+";
+
+    /// The tag layout: bits 0 and 1 (leftmost); sensor `01`, internal `10`,
+    /// effector `11`.
+    pub fn tags() -> TagLayout {
+        TagLayout {
+            positions: vec![0, 1],
+            sensor: vec![false, true],
+            internal: vec![true, false],
+            effector: vec![true, true],
+        }
+    }
+
+    /// Classifier-system settings matching this interface, from `base`
+    /// (message length, `k = 1`, tags and output routing are fixed here).
+    pub fn fit_params(base: LcsParams) -> LcsParams {
+        LcsParams {
+            message_len: MESSAGE_LEN,
+            conditions_per_rule: 1,
+            tags: tags(),
+            all_postings_to_output: true,
+            ..base
+        }
+    }
+
+    /// Encodes the detectors as a sensor message `0 1 s3 s2 s1 s0`.
+    pub fn encode(sensors: &AnimatSensors, out: &mut Message) {
+        if out.len() != MESSAGE_LEN {
+            *out = Message::zeros(MESSAGE_LEN);
+        }
+        out.set(0, false);
+        out.set(1, true);
+        for (i, bit) in sensors.bits().into_iter().enumerate() {
+            out.set(2 + i, bit);
+        }
+    }
+
+    /// Reads a rule in the animat's word format, e.g.
+    /// `obstacle L:# R:0 goal L:1 R:# -> turn left`.
+    pub fn describe(condition: &armyant_lcs::Ternary, action: &armyant_lcs::Ternary) -> String {
+        use armyant_lcs::Symbol;
+        if condition.len() != MESSAGE_LEN || action.len() != MESSAGE_LEN {
+            return String::new();
+        }
+        let sym = |t: &armyant_lcs::Ternary, i: usize| match t.get(i) {
+            Symbol::Zero => '0',
+            Symbol::One => '1',
+            Symbol::Hash => '#',
+        };
+        let motion = match (sym(action, 4), sym(action, 5)) {
+            ('1', '1') => "forward",
+            ('1', '0') => "turn left",
+            ('0', '1') => "turn right",
+            ('0', '0') => "stop",
+            _ => "copy sensor bits",
+        };
+        format!(
+            "obstacle L:{} R:{}  goal L:{} R:{}  -> {motion}",
+            sym(condition, 2),
+            sym(condition, 3),
+            sym(condition, 4),
+            sym(condition, 5)
+        )
+    }
+
+    /// Decodes an effector posting: the two rightmost bits are `RW LW`.
+    pub fn decode(posting: &Message) -> Wheels {
+        let n = posting.len();
+        if n < 2 {
+            return Wheels::default();
+        }
+        Wheels {
+            right: posting.get(n - 2),
+            left: posting.get(n - 1),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armyant_core::SeedStreams;
+
+    fn env(map: &str) -> Animat {
+        Animat::new(AnimatParams::default(), AnimatMap::builtin(map).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn every_builtin_map_builds() {
+        for name in BUILTIN_MAPS {
+            env(name);
+        }
+    }
+
+    #[test]
+    fn a_goal_dead_ahead_is_seen_by_both_goal_sensors() {
+        let mut e = env("spie");
+        e.pose = Pose {
+            x: -350.0,
+            y: -350.0,
+            theta: PI / 4.0,
+        };
+        let s = e.sense();
+        assert!(s.left_goal && s.right_goal, "{s:?}");
+    }
+
+    #[test]
+    fn a_goal_behind_is_seen_by_neither_goal_sensor() {
+        let mut e = env("spie");
+        e.pose = Pose {
+            x: -350.0,
+            y: -350.0,
+            theta: PI / 4.0 + PI,
+        };
+        let s = e.sense();
+        assert!(!s.left_goal && !s.right_goal, "{s:?}");
+    }
+
+    #[test]
+    fn a_goal_to_the_left_is_seen_only_by_the_left_goal_sensor() {
+        let mut e = env("spie");
+        e.pose = Pose {
+            x: -350.0,
+            y: -350.0,
+            theta: 0.0,
+        };
+        let s = e.sense();
+        assert!(s.left_goal && !s.right_goal, "{s:?}");
+    }
+
+    #[test]
+    fn moving_toward_the_goal_pays_both_rewards() {
+        let mut e = env("spie");
+        let mut rng = SeedStreams::new(0).stream("env");
+        e.reset(&mut rng);
+        e.pose = Pose {
+            x: -350.0,
+            y: -350.0,
+            theta: PI / 4.0,
+        };
+        let out = e.step(
+            &Wheels {
+                left: true,
+                right: true,
+            },
+            &mut rng,
+        );
+        // closer (+W_goal), bearing error unchanged at ~0 (−0.5 W_angle)
+        assert!((out.payoff - 0.5).abs() < 1e-9, "{}", out.payoff);
+    }
+
+    #[test]
+    fn standing_still_is_penalised() {
+        let mut e = env("spie");
+        let mut rng = SeedStreams::new(0).stream("env");
+        e.reset(&mut rng);
+        let out = e.step(&Wheels::default(), &mut rng);
+        assert!((out.payoff + 1.0).abs() < 1e-9, "{}", out.payoff);
+    }
+
+    #[test]
+    fn driving_into_a_wall_counts_a_crash_and_keeps_the_robot_out() {
+        let mut e = env("spie");
+        let mut rng = SeedStreams::new(0).stream("env");
+        e.reset(&mut rng);
+        e.pose = Pose {
+            x: 490.0,
+            y: 0.0,
+            theta: 0.0,
+        };
+        let out = e.step(
+            &Wheels {
+                left: true,
+                right: true,
+            },
+            &mut rng,
+        );
+        assert_eq!(e.crashes(), 1);
+        assert!(out.payoff < -1.0);
+        assert!(!e.world.disc_collides(e.pose.x, e.pose.y, 1.0));
+    }
+
+    #[test]
+    fn a_trial_times_out_after_max_steps() {
+        let mut e = env("spie");
+        let mut rng = SeedStreams::new(0).stream("env");
+        e.reset(&mut rng);
+        let mut done = false;
+        for _ in 0..e.params.max_steps {
+            done = e.step(&Wheels::default(), &mut rng).done;
+        }
+        assert!(done && !e.reached_goal());
+    }
+
+    #[test]
+    fn a_start_inside_an_obstacle_is_rejected() {
+        let mut map = AnimatMap::builtin("spie").unwrap();
+        map.start = Pose::default();
+        assert!(matches!(
+            Animat::new(AnimatParams::default(), map),
+            Err(AnimatError::BadPlacement { what: "start", .. })
+        ));
+    }
+}

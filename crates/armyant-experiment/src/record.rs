@@ -1,0 +1,261 @@
+//! What a run produced, and the summary metrics computed from it.
+
+use armyant_core::Real;
+use armyant_lcs::RuleBase;
+use std::collections::BTreeMap;
+
+/// One trial of one controller in one repetition: a row of `metrics.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialRow {
+    /// Controller name.
+    pub controller: String,
+    /// Repetition index (0-based).
+    pub rep: usize,
+    /// Trial index within the repetition (0-based).
+    pub trial: usize,
+    /// Steps taken (the maximum when the trial timed out).
+    pub steps: u32,
+    /// True when the goal was reached.
+    pub reached_goal: bool,
+    /// Moves that hit an obstacle.
+    pub crashes: u32,
+    /// Sum of the payoffs of the trial.
+    pub payoff: Real,
+}
+
+/// A recorded path: a row group of `trajectories.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryRecord {
+    /// Controller name.
+    pub controller: String,
+    /// Repetition index.
+    pub rep: usize,
+    /// Trial index.
+    pub trial: usize,
+    /// Whether the trial reached the goal.
+    pub reached_goal: bool,
+    /// `(x, y)` after reset and after every step.
+    pub points: Vec<(Real, Real)>,
+}
+
+/// The final rule base of a classifier-system controller in one repetition.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinalRules {
+    /// Controller name.
+    pub controller: String,
+    /// Repetition index.
+    pub rep: usize,
+    /// The rule base.
+    pub rules: RuleBase,
+    /// Distinct rules in it.
+    pub distinct: usize,
+}
+
+/// Everything a run recorded, in a deterministic order (controller in
+/// scenario order, then repetition, then trial).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RunRecord {
+    /// Controller names in scenario order.
+    pub controllers: Vec<String>,
+    /// Trials per repetition.
+    pub trials: usize,
+    /// Every trial.
+    pub rows: Vec<TrialRow>,
+    /// Recorded paths.
+    pub trajectories: Vec<TrajectoryRecord>,
+    /// Final rule bases.
+    pub rules: Vec<FinalRules>,
+}
+
+/// What each summary metric means (`<controller>.<metric>`).
+pub const METRIC_DOCS: [(&str, &str); 9] = [
+    (
+        "success_rate",
+        "fraction of all trials (every repetition) that reached the goal",
+    ),
+    (
+        "mean_steps",
+        "mean steps per trial, a timed-out trial counting max_steps",
+    ),
+    (
+        "mean_steps_success",
+        "mean steps of the trials that reached the goal (absent when none did)",
+    ),
+    (
+        "final_success_rate",
+        "success rate over the last quarter of the trials of each repetition",
+    ),
+    (
+        "final_mean_steps",
+        "mean steps over the last quarter of the trials of each repetition",
+    ),
+    (
+        "first_success_rate",
+        "success rate over the first quarter of the trials of each repetition",
+    ),
+    ("mean_crashes", "mean crashes per trial"),
+    ("mean_payoff", "mean summed payoff per trial"),
+    (
+        "final_rules",
+        "mean number of distinct rules in the final population (classifier systems only)",
+    ),
+];
+
+/// Mean and sample standard deviation (0 for fewer than two values).
+pub fn mean_sd(values: &[Real]) -> (Real, Real) {
+    if values.is_empty() {
+        return (Real::NAN, Real::NAN);
+    }
+    let n = values.len() as Real;
+    let mean = values.iter().sum::<Real>() / n;
+    if values.len() < 2 {
+        return (mean, 0.0);
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<Real>() / (n - 1.0);
+    (mean, var.sqrt())
+}
+
+impl RunRecord {
+    /// The rows of one controller.
+    pub fn rows_of<'a>(&'a self, controller: &'a str) -> impl Iterator<Item = &'a TrialRow> + 'a {
+        self.rows.iter().filter(move |r| r.controller == controller)
+    }
+
+    /// Steps per trial index across repetitions: `(mean, sd)` for each trial.
+    pub fn steps_curve(&self, controller: &str) -> Vec<(Real, Real)> {
+        (0..self.trials)
+            .map(|t| {
+                let v: Vec<Real> = self
+                    .rows_of(controller)
+                    .filter(|r| r.trial == t)
+                    .map(|r| Real::from(r.steps))
+                    .collect();
+                mean_sd(&v)
+            })
+            .collect()
+    }
+
+    /// The summary metrics, `controller.metric → value`, sorted by name.
+    /// Only finite values appear.
+    pub fn summary(&self) -> BTreeMap<String, Real> {
+        let mut out = BTreeMap::new();
+        let quarter = self.trials.div_ceil(4).max(1);
+        for c in &self.controllers {
+            let rows: Vec<&TrialRow> = self.rows_of(c).collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let rate = |rs: &[&TrialRow]| {
+                rs.iter().filter(|r| r.reached_goal).count() as Real / rs.len().max(1) as Real
+            };
+            let steps = |rs: &[&TrialRow]| {
+                mean_sd(&rs.iter().map(|r| Real::from(r.steps)).collect::<Vec<_>>()).0
+            };
+            let last: Vec<&TrialRow> = rows
+                .iter()
+                .copied()
+                .filter(|r| r.trial + quarter >= self.trials)
+                .collect();
+            let first: Vec<&TrialRow> =
+                rows.iter().copied().filter(|r| r.trial < quarter).collect();
+            let wins: Vec<&TrialRow> = rows.iter().copied().filter(|r| r.reached_goal).collect();
+            let mut put = |k: &str, v: Real| {
+                if v.is_finite() {
+                    out.insert(format!("{c}.{k}"), v);
+                }
+            };
+            put("success_rate", rate(&rows));
+            put("mean_steps", steps(&rows));
+            if !wins.is_empty() {
+                put("mean_steps_success", steps(&wins));
+            }
+            put("final_success_rate", rate(&last));
+            put("final_mean_steps", steps(&last));
+            put("first_success_rate", rate(&first));
+            put(
+                "mean_crashes",
+                mean_sd(
+                    &rows
+                        .iter()
+                        .map(|r| Real::from(r.crashes))
+                        .collect::<Vec<_>>(),
+                )
+                .0,
+            );
+            put(
+                "mean_payoff",
+                mean_sd(&rows.iter().map(|r| r.payoff).collect::<Vec<_>>()).0,
+            );
+            let finals: Vec<Real> = self
+                .rules
+                .iter()
+                .filter(|f| &f.controller == c)
+                .map(|f| f.distinct as Real)
+                .collect();
+            if !finals.is_empty() {
+                put("final_rules", mean_sd(&finals).0);
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(c: &str, rep: usize, trial: usize, steps: u32, ok: bool) -> TrialRow {
+        TrialRow {
+            controller: c.into(),
+            rep,
+            trial,
+            steps,
+            reached_goal: ok,
+            crashes: 1,
+            payoff: 2.0,
+        }
+    }
+
+    #[test]
+    fn mean_sd_matches_hand_numbers() {
+        let (m, s) = mean_sd(&[2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0]);
+        assert_eq!(m, 5.0);
+        assert!((s - 2.138_089_935).abs() < 1e-6);
+    }
+
+    #[test]
+    fn summary_counts_successes_and_quarters() {
+        let rec = RunRecord {
+            controllers: vec!["a".into()],
+            trials: 4,
+            rows: vec![
+                row("a", 0, 0, 100, false),
+                row("a", 0, 1, 50, true),
+                row("a", 0, 2, 40, true),
+                row("a", 0, 3, 30, true),
+            ],
+            ..Default::default()
+        };
+        let s = rec.summary();
+        assert_eq!(s["a.success_rate"], 0.75);
+        assert_eq!(s["a.mean_steps"], 55.0);
+        assert_eq!(s["a.mean_steps_success"], 40.0);
+        assert_eq!(s["a.final_success_rate"], 1.0);
+        assert_eq!(s["a.first_success_rate"], 0.0);
+        assert_eq!(s["a.final_mean_steps"], 30.0);
+        assert!(!s.contains_key("a.final_rules"));
+    }
+
+    #[test]
+    fn steps_curve_averages_over_repetitions() {
+        let rec = RunRecord {
+            controllers: vec!["a".into()],
+            trials: 1,
+            rows: vec![row("a", 0, 0, 10, true), row("a", 1, 0, 20, true)],
+            ..Default::default()
+        };
+        let c = rec.steps_curve("a");
+        assert_eq!(c[0].0, 15.0);
+        assert!((c[0].1 - 50f64.sqrt()).abs() < 1e-12);
+    }
+}

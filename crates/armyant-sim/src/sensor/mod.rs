@@ -1,0 +1,15 @@
+//! Robot sensors. Each reads the [`World`](crate::World) from a body
+//! [`Pose`](crate::Pose); angles are radians relative to the heading
+//! (positive = to the left, counter-clockwise).
+//!
+//! - [`SectorDetector`]: binary "obstacle/goal in this sector" detectors (SPEC §5.1).
+//! - [`SonarRing`]: ring of range sensors with beam cones, range limits and noise (§5.4).
+//! - [`Bumper`]: tactile contact on an arc of the body (§5.4).
+
+pub mod bumper;
+pub mod detector;
+pub mod sonar;
+
+pub use bumper::Bumper;
+pub use detector::SectorDetector;
+pub use sonar::SonarRing;

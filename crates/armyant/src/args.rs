@@ -1,0 +1,77 @@
+//! Command-line arguments.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// armyant — intelligent many-agent robot systems: learning classifier
+/// systems, simulated robots, reproducible experiments.
+#[derive(Debug, Parser)]
+#[command(name = "armyant", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario and write its run folder.
+    Run(RunArgs),
+    /// Check a scenario (and overrides) without running it.
+    Validate(ValidateArgs),
+    /// List the shipped scenarios.
+    List,
+    /// Work with rule-base files.
+    #[command(subcommand)]
+    Rules(RulesCommand),
+}
+
+/// `armyant run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A scenario file, or the name of a shipped scenario (see `armyant list`).
+    pub scenario: String,
+    /// Replace the scenario's run seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Write the run folder here instead of runs/<scenario>/<run-id>/.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scenario field, e.g. --set scenario.seeds=10 (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Worker threads (default: every core). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Root folder of run folders.
+    #[arg(long, default_value = "runs")]
+    pub runs_dir: PathBuf,
+}
+
+/// `armyant validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// A scenario file, or the name of a shipped scenario.
+    pub scenario: String,
+    /// Override a scenario field (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Print the resolved scenario (every default spelt out).
+    #[arg(long)]
+    pub print: bool,
+}
+
+/// `armyant rules …`.
+#[derive(Debug, Subcommand)]
+pub enum RulesCommand {
+    /// Show a rule-base file, strongest rules first.
+    Show(RulesShowArgs),
+}
+
+/// `armyant rules show`.
+#[derive(Debug, Args)]
+pub struct RulesShowArgs {
+    /// A `.rules` file (e.g. runs/animat/<run-id>/rules/lcs/rep-000.rules).
+    pub file: PathBuf,
+}

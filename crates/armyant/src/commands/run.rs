@@ -1,0 +1,87 @@
+//! `armyant run`.
+
+use crate::CliError;
+use crate::args::RunArgs;
+use anyhow::anyhow;
+use armyant_experiment::{Meta, RunOptions, figures, output};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+
+/// Runs a scenario and writes its run folder.
+pub fn run(a: RunArgs) -> Result<(), CliError> {
+    let loaded = super::load(&a.scenario, &a.set)?;
+    let scenario = &loaded.scenario;
+    let opts = RunOptions {
+        seed: a.seed,
+        threads: a.threads,
+    };
+    let seed = armyant_experiment::run::run_seed(scenario, &opts);
+    let started_secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let started = output::rfc3339_utc(started_secs);
+    let dest = match &a.out {
+        Some(d) => d.clone(),
+        None => output::default_destination(&a.runs_dir, &scenario.name, &started, seed),
+    };
+    if dest.exists()
+        && std::fs::read_dir(&dest)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(true)
+    {
+        return Err(CliError::BadInput(anyhow!(
+            "output folder {} already exists and is not empty",
+            dest.display()
+        )));
+    }
+
+    let jobs = (scenario.controllers.len() * scenario.seeds) as u64;
+    let bar = ProgressBar::with_draw_target(
+        Some(jobs),
+        if std::io::stderr().is_terminal() {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        },
+    );
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, eta {eta})")
+            .map_err(|e| CliError::Failed(e.into()))?
+            .progress_chars("=> "),
+    );
+    bar.set_message(scenario.name.clone());
+    let record = armyant_experiment::run(scenario, &opts, &|done, _| bar.set_position(done as u64))
+        .map_err(|e| CliError::Failed(e.into()))?;
+    bar.finish_and_clear();
+
+    let commit = env!("ARMYANT_GIT_COMMIT");
+    let meta = Meta {
+        armyant_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: (!commit.is_empty()).then(|| commit.to_string()),
+        scenario: scenario.name.clone(),
+        scenario_file: loaded.file.clone(),
+        seed,
+        config_hash: output::config_hash(&loaded.resolved_toml, seed),
+        started,
+        threads: a.threads,
+    };
+    let staged = output::stage(&record, &meta, &loaded.resolved_toml, &dest)
+        .map_err(|e| CliError::Failed(e.into()))?;
+    if let Err(e) = figures::render(&record, scenario, &staged.path().join("plots")) {
+        staged.abandon();
+        return Err(CliError::Failed(anyhow!("cannot draw the plots: {e}")));
+    }
+    let done = staged
+        .commit()
+        .map_err(|e| CliError::Failed(anyhow!("cannot move the run folder into place: {e}")))?;
+
+    println!("run folder: {}", done.display());
+    println!(
+        "scenario `{}`: seed {seed}, {} seeds × {} trials",
+        scenario.name, scenario.seeds, scenario.trials
+    );
+    for (k, v) in record.summary() {
+        println!("  {k:<34} {v:.4}");
+    }
+    Ok(())
+}

@@ -1,0 +1,23 @@
+//! `armyant validate`.
+
+use crate::CliError;
+use crate::args::ValidateArgs;
+
+/// Loads and checks a scenario; prints a one-line verdict (or the resolved TOML).
+pub fn validate(a: ValidateArgs) -> Result<(), CliError> {
+    let loaded = super::load(&a.scenario, &a.set)?;
+    if a.print {
+        print!("{}", loaded.resolved_toml);
+    } else {
+        let s = &loaded.scenario;
+        println!(
+            "{}: ok — scenario `{}`, {} controllers, {} seeds × {} trials",
+            loaded.file,
+            s.name,
+            s.controllers.len(),
+            s.seeds,
+            s.trials
+        );
+    }
+    Ok(())
+}
