@@ -20,6 +20,28 @@
 //!   `metrics.csv`, `trajectories.csv`, `summary.json`, `rules/`).
 //!
 //! The library never prints: progress is reported through a callback.
+//!
+//! ```
+//! use armyant_experiment::{RunOptions, run};
+//! let text = r#"
+//! [scenario]
+//! name = "doc"
+//! seeds = 2
+//! trials = 2
+//! [environment]
+//! type = "animat"
+//! max_steps = 50
+//! [controllers.baseline]
+//! type = "rules"
+//! rules = "builtin:animat-boolean"
+//! "#;
+//! let s = armyant_scenario::load_str(text, "doc.toml", std::path::Path::new("."), &[])
+//!     .unwrap()
+//!     .scenario;
+//! let record = run(&s, &RunOptions::default(), &|_done, _total| {}).unwrap();
+//! assert_eq!(record.rows.len(), 4);
+//! assert!(record.summary().contains_key("baseline.success_rate"));
+//! ```
 #![warn(missing_docs)]
 
 pub mod controllers;
