@@ -339,19 +339,7 @@ impl ClassifierSystem {
                 self.suppliers.push(supplier);
             }
         }
-        {
-            let mut ctx = CreditContext {
-                population: &mut self.population,
-                eligible: &self.eligible,
-                bids: &self.bids,
-                actions: self.actions.as_slice(),
-                winners: &self.winners,
-                winner_positions: &self.winner_positions,
-                suppliers: &self.suppliers,
-                conditions_per_rule: self.params.conditions_per_rule,
-            };
-            self.credit.auction(&mut ctx);
-        }
+        self.with_credit(|credit, ctx| credit.auction(ctx));
         clamp(&mut self.population, self.params.strength_floor);
 
         // 5. Clear the board, post, route.
@@ -408,6 +396,21 @@ impl ClassifierSystem {
         Ok(self.cycle(sensor_messages, rng))
     }
 
+    /// Runs `f` on the credit scheme with a context over this cycle's sets.
+    fn with_credit(&mut self, f: impl FnOnce(&mut dyn CreditAssignment, &mut CreditContext<'_>)) {
+        let mut ctx = CreditContext {
+            population: &mut self.population,
+            eligible: &self.eligible,
+            bids: &self.bids,
+            actions: self.actions.as_slice(),
+            winners: &self.winners,
+            winner_positions: &self.winner_positions,
+            suppliers: &self.suppliers,
+            conditions_per_rule: self.params.conditions_per_rule,
+        };
+        f(self.credit.as_mut(), &mut ctx);
+    }
+
     /// Completes the cycle: hands the environmental `payoff` to the credit
     /// scheme (a non-finite payoff is ignored), clamps strengths to the
     /// floor, then lets rule discovery run (once per tick; the GA acts every
@@ -415,17 +418,7 @@ impl ClassifierSystem {
     /// replaced get the supplier [`Supplier::Retired`].
     pub fn reinforce(&mut self, payoff: Real, rng: &mut Rng) {
         if payoff.is_finite() {
-            let mut ctx = CreditContext {
-                population: &mut self.population,
-                eligible: &self.eligible,
-                bids: &self.bids,
-                actions: self.actions.as_slice(),
-                winners: &self.winners,
-                winner_positions: &self.winner_positions,
-                suppliers: &self.suppliers,
-                conditions_per_rule: self.params.conditions_per_rule,
-            };
-            self.credit.reinforce(payoff, &mut ctx);
+            self.with_credit(|credit, ctx| credit.reinforce(payoff, ctx));
             clamp(&mut self.population, self.params.strength_floor);
         }
         if self.last_discovery_tick != Some(self.tick) {
