@@ -15,12 +15,13 @@ fn animat_loop(c: &mut Criterion) {
     let scenario = load_str(text, "animat.toml", std::path::Path::new("."), &[])
         .expect("the shipped scenario loads")
         .scenario;
-    let EnvironmentConfig::Animat { map, params } = &scenario.environment;
+    let trials = scenario.trials_config().expect("a trial scenario");
+    let EnvironmentConfig::Animat { map, params } = &trials.environment;
     let mut group = c.benchmark_group("animat_cycles");
     group.sample_size(20);
     group.measurement_time(std::time::Duration::from_secs(3));
     group.throughput(Throughput::Elements(STEPS));
-    for cfg in &scenario.controllers {
+    for cfg in &trials.controllers {
         group.bench_function(cfg.name.as_str(), |b| {
             b.iter(|| {
                 let streams = SeedStreams::new(1);

@@ -3,7 +3,7 @@
 use crate::record::RunRecord;
 use armyant_envs::animat::AnimatMap;
 use armyant_plot::{LearningCurve, MapShape, Path as PlotPath, PlotError, Series, TrajectoryPlot};
-use armyant_scenario::{EnvironmentConfig, Scenario};
+use armyant_scenario::{EnvironmentConfig, Scenario, TrialsConfig};
 use armyant_sim::Shape;
 use std::path::{Path, PathBuf};
 
@@ -96,15 +96,16 @@ pub fn trajectories(record: &RunRecord, map: &AnimatMap, goal_radius: f64) -> Tr
     }
 }
 
-/// Renders every figure of the run into `dir`, returning the files written.
+/// Renders every figure of a trial run into `dir`, returning the files written.
 pub fn render(
     record: &RunRecord,
     scenario: &Scenario,
+    trials: &TrialsConfig,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
     let mut files =
         armyant_plot::learning_curve(&learning_curve(record, scenario), dir, "learning_curve")?;
-    let EnvironmentConfig::Animat { map, params } = &scenario.environment;
+    let EnvironmentConfig::Animat { map, params } = &trials.environment;
     if !record.trajectories.is_empty() {
         files.extend(armyant_plot::trajectories(
             &trajectories(record, map, params.goal_radius),

@@ -39,17 +39,21 @@
 //!     .unwrap()
 //!     .scenario;
 //! let record = run(&s, &RunOptions::default(), &|_done, _total| {}).unwrap();
-//! assert_eq!(record.rows.len(), 4);
+//! let trials = record.trials().unwrap();
+//! assert_eq!(trials.rows.len(), 4);
 //! assert!(record.summary().contains_key("baseline.success_rate"));
 //! ```
 #![warn(missing_docs)]
 
 pub mod controllers;
+pub mod family;
 pub mod figures;
 pub mod output;
 pub mod record;
+pub mod result;
 pub mod run;
 
 pub use output::{Meta, StagedRun, stage};
 pub use record::{RunRecord, TrajectoryRecord, TrialRow};
-pub use run::{ExperimentError, RunOptions, run};
+pub use result::{Recorded, RunResult};
+pub use run::{ExperimentError, RunOptions, jobs, run, run_trials};

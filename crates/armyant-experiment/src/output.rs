@@ -14,7 +14,8 @@
 //! the destination and renamed into place by [`StagedRun::commit`], so an
 //! interrupted run never leaves a folder that looks complete.
 
-use crate::record::{METRIC_DOCS, RunRecord};
+use crate::record::RunRecord;
+use crate::result::Recorded;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
@@ -172,9 +173,11 @@ pub fn trajectories_csv(record: &RunRecord) -> String {
     s
 }
 
-/// `summary.json`.
-pub fn summary_json(record: &RunRecord, meta: &Meta) -> String {
-    let docs: serde_json::Map<String, serde_json::Value> = METRIC_DOCS
+/// `summary.json`: `{"metrics": {...}, "metric_docs": {...}, ...}` plus the
+/// family's own fields.
+pub fn summary_json(record: &dyn Recorded, meta: &Meta) -> String {
+    let docs: serde_json::Map<String, serde_json::Value> = record
+        .metric_docs()
         .iter()
         .map(|(k, v)| {
             (
@@ -183,22 +186,24 @@ pub fn summary_json(record: &RunRecord, meta: &Meta) -> String {
             )
         })
         .collect();
-    let v = serde_json::json!({
+    let mut v = serde_json::json!({
         "scenario": meta.scenario,
         "seed": meta.seed,
         "config_hash": meta.config_hash,
-        "controllers": record.controllers,
-        "trials_per_rep": record.trials,
-        "reps": record.rows.iter().map(|r| r.rep + 1).max().unwrap_or(0),
         "metrics": record.summary(),
         "metric_docs": docs,
     });
+    if let (Some(obj), serde_json::Value::Object(extra)) = (v.as_object_mut(), record.info()) {
+        for (k, x) in extra {
+            obj.entry(k).or_insert(x);
+        }
+    }
     serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
 }
 
 /// Writes everything but the plots into a partial folder for `dest`.
 pub fn stage(
-    record: &RunRecord,
+    record: &dyn Recorded,
     meta: &Meta,
     resolved_toml: &str,
     dest: &Path,
@@ -228,13 +233,10 @@ pub fn stage(
         write(dir, "scenario.resolved.toml", resolved_toml.as_bytes())?;
         let meta_json = serde_json::to_string_pretty(meta).unwrap_or_default() + "\n";
         write(dir, "meta.json", meta_json.as_bytes())?;
-        write(dir, "metrics.csv", metrics_csv(record).as_bytes())?;
-        write(dir, "trajectories.csv", trajectories_csv(record).as_bytes())?;
-        write(dir, "summary.json", summary_json(record, meta).as_bytes())?;
-        for f in &record.rules {
-            let name = format!("rules/{}/rep-{:03}.rules", f.controller, f.rep);
-            write(dir, &name, f.rules.to_text().as_bytes())?;
+        for (name, contents) in record.files() {
+            write(dir, &name, &contents)?;
         }
+        write(dir, "summary.json", summary_json(record, meta).as_bytes())?;
         std::fs::create_dir_all(dir.join("plots")).map_err(io(dir))?;
         Ok(())
     })();

@@ -2,9 +2,10 @@
 
 use crate::controllers::{AnimatController, BuildError};
 use crate::record::{FinalRules, RunRecord, TrajectoryRecord, TrialRow};
+use crate::result::RunResult;
 use armyant_core::{Controller, Environment, SeedStreams};
 use armyant_envs::animat::{Animat, AnimatError};
-use armyant_scenario::{EnvironmentConfig, Scenario};
+use armyant_scenario::{EnvironmentConfig, Family, Scenario, TrialsConfig};
 use rayon::prelude::*;
 
 /// How to run (not what: that is the scenario).
@@ -47,35 +48,38 @@ pub fn run_seed(scenario: &Scenario, opts: &RunOptions) -> u64 {
     opts.seed.unwrap_or(scenario.seed)
 }
 
-/// Runs every controller for every repetition. `progress(done, total)` is
-/// called after each finished job, from worker threads.
-///
-/// Repetition `r` draws from `SeedStreams::new(seed).child("rep-r")`:
-/// stream `env` (start poses: the same for every controller, so they face
-/// the same trials), `init/<controller>` (random initial rules) and
-/// `controller/<controller>` (stochastic choices).
+/// Runs a scenario of any family.
 pub fn run(
     scenario: &Scenario,
     opts: &RunOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<RunRecord, ExperimentError> {
-    let seed = run_seed(scenario, opts);
-    let jobs: Vec<(usize, usize)> = (0..scenario.controllers.len())
-        .flat_map(|c| (0..scenario.seeds).map(move |r| (c, r)))
-        .collect();
-    let total = jobs.len();
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let work = || {
-        jobs.par_iter()
-            .map(|&(c, r)| {
-                let out = run_job(scenario, seed, c, r);
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(n, total);
-                out
-            })
-            .collect::<Result<Vec<JobOutput>, ExperimentError>>()
-    };
-    let outputs = match opts.threads {
+) -> Result<RunResult, ExperimentError> {
+    Ok(match &scenario.family {
+        Family::Trials(t) => RunResult::Trials(run_trials(scenario, t, opts, progress)?),
+        Family::Heartbeat(h) => {
+            RunResult::Heartbeat(crate::family::heartbeat::run(scenario, h, opts, progress)?)
+        }
+        Family::Tracking(t) => {
+            RunResult::Tracking(crate::family::tracking::run(scenario, t, opts, progress)?)
+        }
+    })
+}
+
+/// How many progress steps [`run`] reports for a scenario.
+pub fn jobs(scenario: &Scenario) -> usize {
+    match &scenario.family {
+        Family::Trials(t) => t.controllers.len() * scenario.seeds,
+        _ => scenario.seeds,
+    }
+}
+
+/// Runs `work` on a pool of `threads` workers when given, else on rayon's
+/// global pool.
+pub fn in_pool<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> Result<T, ExperimentError> + Send,
+) -> Result<T, ExperimentError> {
+    match threads {
         Some(threads) => rayon::ThreadPoolBuilder::new()
             .num_threads(threads.max(1))
             .build()
@@ -83,15 +87,43 @@ pub fn run(
                 threads,
                 reason: e.to_string(),
             })?
-            .install(work)?,
-        None => work()?,
+            .install(work),
+        None => work(),
+    }
+}
+
+/// Runs every controller for every repetition of a trial-based scenario. `progress(done, total)` is
+/// called after each finished job, from worker threads.
+///
+/// Repetition `r` draws from `SeedStreams::new(seed).child("rep-r")`:
+/// stream `env` (start poses: the same for every controller, so they face
+/// the same trials), `init/<controller>` (random initial rules) and
+/// `controller/<controller>` (stochastic choices).
+pub fn run_trials(
+    scenario: &Scenario,
+    trials: &TrialsConfig,
+    opts: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<RunRecord, ExperimentError> {
+    let seed = run_seed(scenario, opts);
+    let jobs: Vec<(usize, usize)> = (0..trials.controllers.len())
+        .flat_map(|c| (0..scenario.seeds).map(move |r| (c, r)))
+        .collect();
+    let total = jobs.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let work = || {
+        jobs.par_iter()
+            .map(|&(c, r)| {
+                let out = run_job(scenario, trials, seed, c, r);
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(n, total);
+                out
+            })
+            .collect::<Result<Vec<JobOutput>, ExperimentError>>()
     };
+    let outputs = in_pool(opts.threads, work)?;
     let mut record = RunRecord {
-        controllers: scenario
-            .controllers
-            .iter()
-            .map(|c| c.name.clone())
-            .collect(),
+        controllers: trials.controllers.iter().map(|c| c.name.clone()).collect(),
         trials: scenario.trials,
         ..Default::default()
     };
@@ -105,16 +137,17 @@ pub fn run(
 
 fn run_job(
     scenario: &Scenario,
+    trials: &TrialsConfig,
     seed: u64,
     c: usize,
     rep: usize,
 ) -> Result<JobOutput, ExperimentError> {
-    let cfg = &scenario.controllers[c];
+    let cfg = &trials.controllers[c];
     let streams = SeedStreams::new(seed).child(&format!("rep-{rep}"));
     let mut env_rng = streams.stream("env");
     let mut init_rng = streams.stream(&format!("init/{}", cfg.name));
     let mut rng = streams.stream(&format!("controller/{}", cfg.name));
-    let EnvironmentConfig::Animat { map, params } = &scenario.environment;
+    let EnvironmentConfig::Animat { map, params } = &trials.environment;
     let mut env = Animat::new(params.clone(), map.clone())?;
     let mut controller = AnimatController::build(&cfg.name, &cfg.kind, &mut init_rng)?;
     let record_paths = rep < scenario.trajectory_reps;

@@ -1,5 +1,6 @@
 //! The validated, typed scenario the experiment runs.
 
+use crate::family::{heartbeat::HeartbeatConfig, tracking::TrackingConfig};
 use armyant_envs::animat::{AnimatMap, AnimatParams};
 use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, RuleBase};
 
@@ -18,10 +19,52 @@ pub struct Scenario {
     pub trials: usize,
     /// Repetitions whose trajectories are recorded.
     pub trajectory_reps: usize,
+    /// What kind of experiment, with its settings.
+    pub family: Family,
+}
+
+/// The kinds of experiment a scenario file can hold; each has its own
+/// top-level table (`[environment]` + `[controllers.*]`, `[heartbeat]`,
+/// `[tracking]`), and a file holds exactly one.
+#[derive(Debug, Clone, PartialEq)]
+#[allow(clippy::large_enum_variant)] // built once per run; boxing would buy nothing
+pub enum Family {
+    /// Controllers compared over trials in an environment (`[environment]`).
+    Trials(TrialsConfig),
+    /// Coupled van der Pol oscillator networks (`[heartbeat]`, SPEC §6).
+    Heartbeat(HeartbeatConfig),
+    /// Vision tracking timing model and intercept (`[tracking]`, SPEC §9).
+    Tracking(TrackingConfig),
+}
+
+impl Family {
+    /// The family's name as used in docs and errors.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Family::Trials(_) => "trials",
+            Family::Heartbeat(_) => "heartbeat",
+            Family::Tracking(_) => "tracking",
+        }
+    }
+}
+
+/// A trial-based experiment: controllers in an environment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialsConfig {
     /// The task.
     pub environment: EnvironmentConfig,
     /// The controllers compared, in file order.
     pub controllers: Vec<ControllerConfig>,
+}
+
+impl Scenario {
+    /// The trial settings, when this is a trial-based scenario.
+    pub fn trials_config(&self) -> Option<&TrialsConfig> {
+        match &self.family {
+            Family::Trials(t) => Some(t),
+            _ => None,
+        }
+    }
 }
 
 /// The task of a scenario.

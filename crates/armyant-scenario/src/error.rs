@@ -54,6 +54,14 @@ pub enum Violation {
         /// The name found.
         got: String,
     },
+    /// A scenario file holds exactly one experiment family.
+    #[error(
+        "holds {found}; a scenario holds exactly one of [environment] (with [controllers.*]), [heartbeat], [tracking]"
+    )]
+    ExactlyOneFamily {
+        /// The family tables found (comma separated, or "none").
+        found: String,
+    },
     /// A scenario must run something.
     #[error("at least one controller is needed, e.g. [controllers.baseline] type = \"rules\"")]
     NeedsAController,

@@ -8,6 +8,11 @@
 //! a typed [`Scenario`] that the experiment runs, plus the resolved TOML
 //! (every default spelt out) that the run folder keeps.
 //!
+//! A scenario holds one experiment [`Family`]: controllers compared over
+//! trials in an environment, a heartbeat oscillator network, or a tracking
+//! timing model. Each family's wire shape and validation live in
+//! [`family`] (one file each) beside the trial family's in [`wire`]/[`load`].
+//!
 //! A bad file never gets past [`load`]: every problem is a [`ScenarioError`]
 //! naming the file, line, column, key and what was expected; every
 //! validation rule is one [`Violation`] variant.
@@ -26,15 +31,18 @@
 //! rules = "builtin:animat-boolean"
 //! "#;
 //! let loaded = armyant_scenario::load_str(text, "tiny.toml", std::path::Path::new("."), &[]).unwrap();
-//! assert_eq!(loaded.scenario.controllers[0].name, "baseline");
+//! assert_eq!(loaded.scenario.trials_config().unwrap().controllers[0].name, "baseline");
 //! ```
 #![warn(missing_docs)]
 
 mod config;
 mod error;
+pub mod family;
 pub mod load;
 pub mod wire;
 
-pub use config::{ControllerConfig, ControllerKind, EnvironmentConfig, Scenario};
+pub use config::{
+    ControllerConfig, ControllerKind, EnvironmentConfig, Family, Scenario, TrialsConfig,
+};
 pub use error::{ScenarioError, Violation};
 pub use load::{LoadedScenario, Override, load_file, load_str};

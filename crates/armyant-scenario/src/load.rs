@@ -1,7 +1,10 @@
 //! Loading: text → wire → overrides → validation → [`LoadedScenario`].
 
-use crate::config::{ControllerConfig, ControllerKind, EnvironmentConfig, Scenario};
+use crate::config::{
+    ControllerConfig, ControllerKind, EnvironmentConfig, Family, Scenario, TrialsConfig,
+};
 use crate::error::{ScenarioError, Violation};
+use crate::family;
 use crate::wire::{
     ControllerWire, EnvironmentWire, MetaWire, PayoffWire, ScenarioWire, SensorsWire,
 };
@@ -288,7 +291,9 @@ fn humanize(message: &str) -> String {
         .replace("expected usize", "expected a non-negative integer")
 }
 
-struct Ctx<'a> {
+/// What validation knows about where values came from; family validators
+/// use its checks so every error names file, line, column and key.
+pub(crate) struct Ctx<'a> {
     file: &'a str,
     text: &'a str,
     spans: &'a Spans,
@@ -299,7 +304,7 @@ struct Ctx<'a> {
 impl Ctx<'_> {
     /// The error for `violation` at `key`, blaming the last `--set` that
     /// touched the key, else the key's place in the file.
-    fn invalid(&self, key: &str, violation: Violation) -> ScenarioError {
+    pub(crate) fn invalid(&self, key: &str, violation: Violation) -> ScenarioError {
         if let Some(o) = self.overrides.iter().rev().find(|o| o.touches(key)) {
             return ScenarioError::Override {
                 assignment: o.assignment.clone(),
@@ -354,7 +359,12 @@ impl Ctx<'_> {
         }
     }
 
-    fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    pub(crate) fn positive(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
         let x = v.unwrap_or(default);
         if x.is_finite() && x > 0.0 {
             Ok(x)
@@ -363,7 +373,12 @@ impl Ctx<'_> {
         }
     }
 
-    fn finite(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    pub(crate) fn finite(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
         let x = v.unwrap_or(default);
         if x.is_finite() {
             Ok(x)
@@ -372,7 +387,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn probability(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
+    pub(crate) fn probability(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
         if (0.0..=1.0).contains(&x) {
             Ok(x)
         } else {
@@ -380,7 +395,12 @@ impl Ctx<'_> {
         }
     }
 
-    fn angle(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    pub(crate) fn angle(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
         let x = v.unwrap_or(default);
         if x.is_finite() && x > 0.0 && x <= 180.0 {
             Ok(x)
@@ -389,7 +409,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn name(&self, key: &str, s: &str) -> Result<String, ScenarioError> {
+    pub(crate) fn name(&self, key: &str, s: &str) -> Result<String, ScenarioError> {
         let mut chars = s.chars();
         let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic())
             && chars.all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
@@ -466,7 +486,59 @@ fn validate(wire: &ScenarioWire, ctx: &Ctx<'_>) -> Result<Scenario, ScenarioErro
         m.trajectory_reps,
         DEFAULT_TRAJECTORY_REPS,
     )?;
-    let environment = validate_environment(&wire.environment, ctx)?;
+    let mut found = Vec::new();
+    if wire.environment.is_some() {
+        found.push("environment");
+    }
+    if wire.heartbeat.is_some() {
+        found.push("heartbeat");
+    }
+    if wire.tracking.is_some() {
+        found.push("tracking");
+    }
+    if found.len() != 1 {
+        let key = found.get(1).copied().unwrap_or("scenario");
+        let found = if found.is_empty() {
+            "none".to_string()
+        } else {
+            found.join(", ")
+        };
+        return Err(ctx.invalid(key, Violation::ExactlyOneFamily { found }));
+    }
+    let family = match (&wire.environment, &wire.heartbeat, &wire.tracking) {
+        (Some(env), _, _) => Family::Trials(validate_trials(env, wire, ctx)?),
+        (_, Some(h), _) => Family::Heartbeat(family::heartbeat::validate(h, ctx)?),
+        (_, _, Some(t)) => Family::Tracking(family::tracking::validate(t, ctx)?),
+        _ => unreachable!("exactly one family was found above"),
+    };
+    if !matches!(family, Family::Trials(_))
+        && let Some(name) = wire.controllers.keys().next()
+    {
+        return Err(ctx.invalid(
+            &format!("controllers.{name}"),
+            Violation::KeyDoesNotApply {
+                family: "scenario",
+                kind: family.name().to_string(),
+            },
+        ));
+    }
+    Ok(Scenario {
+        name,
+        description: m.description.clone().unwrap_or_default(),
+        seed,
+        seeds,
+        trials,
+        trajectory_reps,
+        family,
+    })
+}
+
+fn validate_trials(
+    env: &EnvironmentWire,
+    wire: &ScenarioWire,
+    ctx: &Ctx<'_>,
+) -> Result<TrialsConfig, ScenarioError> {
+    let environment = validate_environment(env, ctx)?;
     if wire.controllers.is_empty() {
         return Err(ctx.invalid("controllers", Violation::NeedsAController));
     }
@@ -479,13 +551,7 @@ fn validate(wire: &ScenarioWire, ctx: &Ctx<'_>) -> Result<Scenario, ScenarioErro
             kind: validate_controller(c, &key, ctx)?,
         });
     }
-    Ok(Scenario {
-        name,
-        description: m.description.clone().unwrap_or_default(),
-        seed,
-        seeds,
-        trials,
-        trajectory_reps,
+    Ok(TrialsConfig {
         environment,
         controllers,
     })
@@ -782,7 +848,36 @@ fn lcs_params(c: &ControllerWire, key: &str, ctx: &Ctx<'_>) -> Result<LcsParams,
 // ---------------------------------------------------------------- resolved form
 
 fn resolve(s: &Scenario) -> ScenarioWire {
-    let EnvironmentConfig::Animat { map, params } = &s.environment;
+    let mut wire = ScenarioWire {
+        scenario: MetaWire {
+            name: s.name.clone(),
+            description: Some(s.description.clone()),
+            seed: Some(s.seed as i64),
+            seeds: Some(s.seeds as i64),
+            trials: Some(s.trials as i64),
+            trajectory_reps: Some(s.trajectory_reps as i64),
+        },
+        environment: None,
+        controllers: Default::default(),
+        heartbeat: None,
+        tracking: None,
+    };
+    match &s.family {
+        Family::Trials(t) => {
+            let (environment, controllers) = resolve_trials(t);
+            wire.environment = Some(environment);
+            wire.controllers = controllers;
+        }
+        Family::Heartbeat(h) => wire.heartbeat = Some(family::heartbeat::resolve(h)),
+        Family::Tracking(t) => wire.tracking = Some(family::tracking::resolve(t)),
+    }
+    wire
+}
+
+fn resolve_trials(
+    t: &TrialsConfig,
+) -> (EnvironmentWire, indexmap::IndexMap<String, ControllerWire>) {
+    let EnvironmentConfig::Animat { map, params } = &t.environment;
     let environment = EnvironmentWire {
         kind: "animat".into(),
         map: Some(map.name.clone()),
@@ -807,7 +902,7 @@ fn resolve(s: &Scenario) -> ScenarioWire {
             w_crash: Some(params.payoff.w_crash),
         }),
     };
-    let controllers = s
+    let controllers = t
         .controllers
         .iter()
         .map(|c| {
@@ -849,16 +944,5 @@ fn resolve(s: &Scenario) -> ScenarioWire {
             (c.name.clone(), w)
         })
         .collect();
-    ScenarioWire {
-        scenario: MetaWire {
-            name: s.name.clone(),
-            description: Some(s.description.clone()),
-            seed: Some(s.seed as i64),
-            seeds: Some(s.seeds as i64),
-            trials: Some(s.trials as i64),
-            trajectory_reps: Some(s.trajectory_reps as i64),
-        },
-        environment,
-        controllers,
-    }
+    (environment, controllers)
 }

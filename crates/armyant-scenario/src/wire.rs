@@ -12,6 +12,7 @@
 //! type = "lcs"
 //! ```
 
+use crate::family::{heartbeat::HeartbeatWire, tracking::TrackingWire};
 use armyant_lcs::{CreditParams, DiscoveryParams, Selection};
 use indexmap::IndexMap;
 use serde::{Deserialize, Serialize};
@@ -22,11 +23,18 @@ use serde::{Deserialize, Serialize};
 pub struct ScenarioWire {
     /// `[scenario]`: name, seeds, trials.
     pub scenario: MetaWire,
-    /// `[environment]`: the task.
-    pub environment: EnvironmentWire,
+    /// `[environment]`: the task of a trial-based scenario.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub environment: Option<EnvironmentWire>,
     /// `[controllers.NAME]`: what is compared, in file order.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
     pub controllers: IndexMap<String, ControllerWire>,
+    /// `[heartbeat]`: an oscillator-network scenario.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heartbeat: Option<HeartbeatWire>,
+    /// `[tracking]`: a tracking timing / intercept scenario.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tracking: Option<TrackingWire>,
 }
 
 /// `[scenario]`.

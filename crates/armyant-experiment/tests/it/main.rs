@@ -1,6 +1,6 @@
 //! The run loop end to end: determinism across thread counts, learning beats random.
 
-use armyant_experiment::{RunOptions, output, run};
+use armyant_experiment::{RunOptions, RunRecord, output};
 use armyant_scenario::{Override, load_str};
 use std::path::Path;
 
@@ -33,6 +33,14 @@ fn scenario(sets: &[&str]) -> armyant_scenario::LoadedScenario {
 }
 
 fn no_progress(_: usize, _: usize) {}
+
+fn run(
+    s: &armyant_scenario::Scenario,
+    opts: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<RunRecord, armyant_experiment::ExperimentError> {
+    armyant_experiment::run_trials(s, s.trials_config().unwrap(), opts, progress)
+}
 
 #[test]
 fn the_same_seed_gives_identical_metrics_and_rules_with_one_or_several_threads() {
@@ -142,6 +150,7 @@ fn a_staged_run_appears_only_when_committed() {
         threads: None,
     };
     let staged = output::stage(&r, &meta, &loaded.resolved_toml, &dest).unwrap();
+    assert!(std::fs::read_dir(staged.path()).unwrap().count() >= 5);
     assert!(!dest.exists());
     assert!(staged.path().join("metrics.csv").exists());
     let done = staged.commit().unwrap();

@@ -60,10 +60,11 @@ fn violation(text: &str) -> (Violation, String, usize) {
 
 #[test]
 fn a_good_scenario_loads_with_its_controllers_in_file_order() {
-    let s = load(GOOD).unwrap().scenario;
+    let loaded = load(GOOD).unwrap().scenario;
+    let s = loaded.trials_config().unwrap();
     let names: Vec<_> = s.controllers.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(names, ["baseline", "random", "lcs"]);
-    assert_eq!((s.seeds, s.trials), (2, 3));
+    assert_eq!((loaded.seeds, loaded.trials), (2, 3));
     assert!(matches!(
         s.controllers[0].kind,
         ControllerKind::Rules { .. }
@@ -311,7 +312,7 @@ fn an_override_changes_a_value() {
         .unwrap()
         .scenario;
     assert_eq!(s.seeds, 7);
-    match &s.controllers[2].kind {
+    match &s.trials_config().unwrap().controllers[2].kind {
         ControllerKind::Lcs { params, .. } => assert_eq!(params.population, 64),
         other => panic!("{other:?}"),
     }
@@ -351,4 +352,23 @@ fn an_override_without_equals_is_rejected() {
         Override::parse("scenario.seeds"),
         Err(ScenarioError::Override { .. })
     ));
+}
+
+#[test]
+fn a_scenario_holds_exactly_one_family() {
+    let none = "[scenario]\nname = \"x\"\n";
+    let (v, _, _) = violation(none);
+    assert_eq!(
+        v,
+        Violation::ExactlyOneFamily {
+            found: "none".into()
+        }
+    );
+    let two = good_with(
+        "[controllers.baseline]",
+        "[heartbeat]\n\n[controllers.baseline]",
+    );
+    let (v, key, _) = violation(&two);
+    assert!(matches!(v, Violation::ExactlyOneFamily { .. }), "{v:?}");
+    assert_eq!(key, "heartbeat");
 }

@@ -3,7 +3,7 @@
 use crate::CliError;
 use crate::args::RunArgs;
 use anyhow::anyhow;
-use armyant_experiment::{Meta, RunOptions, figures, output};
+use armyant_experiment::{Meta, RunOptions, output};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 
@@ -35,7 +35,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         )));
     }
 
-    let jobs = (scenario.controllers.len() * scenario.seeds) as u64;
+    let jobs = armyant_experiment::jobs(scenario) as u64;
     let bar = ProgressBar::with_draw_target(
         Some(jobs),
         if std::io::stderr().is_terminal() {
@@ -65,9 +65,12 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         started,
         threads: a.threads,
     };
-    let staged = output::stage(&record, &meta, &loaded.resolved_toml, &dest)
+    let staged = output::stage(record.recorded(), &meta, &loaded.resolved_toml, &dest)
         .map_err(|e| CliError::Failed(e.into()))?;
-    if let Err(e) = figures::render(&record, scenario, &staged.path().join("plots")) {
+    if let Err(e) = record
+        .recorded()
+        .render(scenario, &staged.path().join("plots"))
+    {
         staged.abandon();
         return Err(CliError::Failed(anyhow!("cannot draw the plots: {e}")));
     }
@@ -77,8 +80,10 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
 
     println!("run folder: {}", done.display());
     println!(
-        "scenario `{}`: seed {seed}, {} seeds × {} trials",
-        scenario.name, scenario.seeds, scenario.trials
+        "scenario `{}` ({}): seed {seed}, {} seeds",
+        scenario.name,
+        scenario.family.name(),
+        scenario.seeds
     );
     for (k, v) in record.summary() {
         println!("  {k:<34} {v:.4}");

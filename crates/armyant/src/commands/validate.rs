@@ -10,13 +10,20 @@ pub fn validate(a: ValidateArgs) -> Result<(), CliError> {
         print!("{}", loaded.resolved_toml);
     } else {
         let s = &loaded.scenario;
+        let what = match s.trials_config() {
+            Some(t) => format!(
+                "{} controllers, {} seeds × {} trials",
+                t.controllers.len(),
+                s.seeds,
+                s.trials
+            ),
+            None => format!("{} seeds", s.seeds),
+        };
         println!(
-            "{}: ok — scenario `{}`, {} controllers, {} seeds × {} trials",
+            "{}: ok — scenario `{}` ({}), {what}",
             loaded.file,
             s.name,
-            s.controllers.len(),
-            s.seeds,
-            s.trials
+            s.family.name()
         );
     }
     Ok(())

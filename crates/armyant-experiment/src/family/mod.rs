@@ -1,0 +1,5 @@
+//! The runs of experiment families beyond trials, one file each: a `run`
+//! function and a record type implementing [`crate::result::Recorded`].
+
+pub mod heartbeat;
+pub mod tracking;
