@@ -1,0 +1,2 @@
+//! armyant-heartbeat (under construction).
+#![warn(missing_docs)]

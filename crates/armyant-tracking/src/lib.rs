@@ -1,0 +1,2 @@
+//! armyant-tracking (under construction).
+#![warn(missing_docs)]
