@@ -603,12 +603,24 @@ pub mod interface {
             Symbol::One => '1',
             Symbol::Hash => '#',
         };
+        // A `#` in an action passes the sensor bit at that position through:
+        // bit 4 is s1 (left goal), bit 5 is s0 (right goal).
         let motion = match (sym(action, 4), sym(action, 5)) {
-            ('1', '1') => "forward",
-            ('1', '0') => "turn left",
-            ('0', '1') => "turn right",
-            ('0', '0') => "stop",
-            _ => "copy sensor bits",
+            ('1', '1') => "forward".to_string(),
+            ('1', '0') => "turn left".to_string(),
+            ('0', '1') => "turn right".to_string(),
+            ('0', '0') => "stop".to_string(),
+            ('#', '#') => "RW=s1 LW=s0 (steer toward the goal)".to_string(),
+            (rw, lw) => {
+                let show = |c: char, s: &str| {
+                    if c == '#' {
+                        s.to_string()
+                    } else {
+                        c.to_string()
+                    }
+                };
+                format!("RW={} LW={}", show(rw, "s1"), show(lw, "s0"))
+            }
         };
         format!(
             "obstacle L:{} R:{}  goal L:{} R:{}  -> {motion}",

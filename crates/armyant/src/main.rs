@@ -19,6 +19,13 @@ pub enum CliError {
     Failed(anyhow::Error),
 }
 
+impl From<std::io::Error> for CliError {
+    /// Writing to stdout failed (or its reader left).
+    fn from(e: std::io::Error) -> Self {
+        CliError::Failed(e.into())
+    }
+}
+
 impl CliError {
     fn code(&self) -> u8 {
         match self {
@@ -38,6 +45,13 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // `armyant … | head`: the reader left; that is not a failure.
+        Err(CliError::Failed(e))
+            if e.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) =>
+        {
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             let (CliError::BadInput(err) | CliError::Failed(err)) = &e;
             eprintln!("error: {err:#}");

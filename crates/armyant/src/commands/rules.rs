@@ -4,10 +4,12 @@ use crate::CliError;
 use crate::args::RulesShowArgs;
 use anyhow::anyhow;
 use armyant_lcs::RuleBase;
+use std::io::Write as _;
 
 /// Prints a rule base, strongest first, with each rule's reading for the
 /// animat word format when it fits.
 pub fn show(a: RulesShowArgs) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
     let text = std::fs::read_to_string(&a.file)
         .map_err(|e| CliError::BadInput(anyhow!("{}: cannot read: {e}", a.file.display())))?;
     let base = RuleBase::parse(&text)
@@ -18,17 +20,19 @@ pub fn show(a: RulesShowArgs) -> Result<(), CliError> {
     let mut distinct: Vec<String> = base.rules.iter().map(rule_text).collect();
     distinct.sort();
     distinct.dedup();
-    println!(
+    writeln!(
+        out,
         "{}: l={} k={} n={} distinct={} total strength={total:.3}",
         a.file.display(),
         base.message_len,
         base.conditions_per_rule,
         base.rules.len(),
         distinct.len()
-    );
+    )?;
     let animat = base.message_len == armyant_envs::animat::interface::MESSAGE_LEN
         && base.conditions_per_rule == 1;
-    println!(
+    writeln!(
+        out,
         "{:>4}  {:<20} {:>10} {:>6} {:>7}  {}",
         "rank",
         "rule",
@@ -36,7 +40,7 @@ pub fn show(a: RulesShowArgs) -> Result<(), CliError> {
         "fired",
         "spec",
         if animat { "animat reading" } else { "" }
-    );
+    )?;
     for (rank, &i) in order.iter().enumerate() {
         let r = &base.rules[i];
         let spec = r.conditions.iter().map(|c| c.specificity()).sum::<f64>()
@@ -46,7 +50,8 @@ pub fn show(a: RulesShowArgs) -> Result<(), CliError> {
         } else {
             String::new()
         };
-        println!(
+        writeln!(
+            out,
             "{:>4}  {:<20} {:>10.3} {:>6} {:>7.2}  {}",
             rank + 1,
             rule_text(r),
@@ -54,7 +59,7 @@ pub fn show(a: RulesShowArgs) -> Result<(), CliError> {
             r.fired,
             spec,
             reading
-        );
+        )?;
     }
     Ok(())
 }

@@ -6,9 +6,11 @@ use anyhow::anyhow;
 use armyant_experiment::{Meta, RunOptions, output};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use std::io::Write as _;
 
 /// Runs a scenario and writes its run folder.
 pub fn run(a: RunArgs) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
     let loaded = super::load(&a.scenario, &a.set)?;
     let scenario = &loaded.scenario;
     let opts = RunOptions {
@@ -78,15 +80,16 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .commit()
         .map_err(|e| CliError::Failed(anyhow!("cannot move the run folder into place: {e}")))?;
 
-    println!("run folder: {}", done.display());
-    println!(
+    writeln!(out, "run folder: {}", done.display())?;
+    writeln!(
+        out,
         "scenario `{}` ({}): seed {seed}, {} seeds",
         scenario.name,
         scenario.family.name(),
         scenario.seeds
-    );
+    )?;
     for (k, v) in record.summary() {
-        println!("  {k:<34} {v:.4}");
+        writeln!(out, "  {k:<34} {v:.4}")?;
     }
     Ok(())
 }

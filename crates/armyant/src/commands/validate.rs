@@ -2,12 +2,14 @@
 
 use crate::CliError;
 use crate::args::ValidateArgs;
+use std::io::Write as _;
 
 /// Loads and checks a scenario; prints a one-line verdict (or the resolved TOML).
 pub fn validate(a: ValidateArgs) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
     let loaded = super::load(&a.scenario, &a.set)?;
     if a.print {
-        print!("{}", loaded.resolved_toml);
+        write!(out, "{}", loaded.resolved_toml)?;
     } else {
         let s = &loaded.scenario;
         let what = match s.trials_config() {
@@ -19,12 +21,13 @@ pub fn validate(a: ValidateArgs) -> Result<(), CliError> {
             ),
             None => format!("{} seeds", s.seeds),
         };
-        println!(
+        writeln!(
+            out,
             "{}: ok — scenario `{}` ({}), {what}",
             loaded.file,
             s.name,
             s.family.name()
-        );
+        )?;
     }
     Ok(())
 }
