@@ -61,11 +61,13 @@
 
 mod common;
 mod curve;
+mod timeline;
 mod trajectory;
 
 use std::path::PathBuf;
 
 pub use common::PALETTE;
+pub use timeline::{Bar, Lane, TIMELINE_SIZE, TimelinePlot, timeline};
 
 /// Size in pixels (width, height) of a learning-curve PNG; the SVG has the same
 /// nominal size.

@@ -153,6 +153,30 @@ pub enum Violation {
         /// The engine's message.
         reason: String,
     },
+    /// The intercept needs the object to move less than one sub-motion's
+    /// reach per command (SPEC §9, the seed's equation 5: `v·c < d`).
+    #[error(
+        "the intercept needs v·c < d: an object at {speed} mm/s moves {per_command} mm per {c} ms sub-motion, but a sub-motion covers at most d = {d} mm"
+    )]
+    InterceptNeedsVcBelowD {
+        /// The fastest conveyor speed (mm/s).
+        speed: f64,
+        /// `v·c` (mm).
+        per_command: f64,
+        /// `c` (ms).
+        c: f64,
+        /// `d` (mm).
+        d: f64,
+    },
+    /// A heartbeat setting that must agree with the others: one value per
+    /// oscillator, an oscillator number that exists, a window inside the run.
+    #[error("must be {expected}, got {got}")]
+    HeartbeatMustFit {
+        /// What was expected, e.g. "3 values, one per oscillator".
+        expected: String,
+        /// What was found.
+        got: String,
+    },
 }
 
 /// Why a scenario could not be loaded. Nothing has been run or written.

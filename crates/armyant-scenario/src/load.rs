@@ -333,7 +333,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn at_least_one(
+    pub(crate) fn at_least_one(
         &self,
         key: &str,
         v: Option<i64>,
@@ -346,7 +346,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn non_negative(
+    pub(crate) fn non_negative(
         &self,
         key: &str,
         v: Option<i64>,

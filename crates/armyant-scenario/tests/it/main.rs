@@ -3,6 +3,9 @@
 use armyant_scenario::{ControllerKind, Override, ScenarioError, Violation, load_str};
 use std::path::Path;
 
+mod heartbeat;
+mod tracking;
+
 const GOOD: &str = r#"# a small, valid scenario
 [scenario]
 name = "tiny"

@@ -1,0 +1,67 @@
+//! The `[tracking]` family: defaults, round trip and its rules.
+
+use super::{load, violation};
+use armyant_scenario::Family;
+use armyant_scenario::Violation;
+use armyant_scenario::family::tracking::Experiment;
+
+const CATCH: &str = r#"[scenario]
+name = "c"
+seeds = 2
+
+[tracking]
+experiment = "catch"
+speeds_mm_s = [50.0, 100.0]
+"#;
+
+#[test]
+fn a_tracking_scenario_takes_the_seed_workcell_by_default() {
+    let s = load(CATCH).unwrap().scenario;
+    let Family::Tracking(t) = &s.family else {
+        panic!("{:?}", s.family)
+    };
+    assert_eq!(t.experiment, Experiment::Catch);
+    assert_eq!(
+        (t.timing.s, t.timing.transfer, t.timing.u),
+        (33.0, 19.0, 30.0)
+    );
+    assert_eq!(t.q_ms, vec![40.0, 80.0]);
+    assert_eq!(t.controller.c, 4.0);
+}
+
+#[test]
+fn the_resolved_tracking_scenario_loads_back_to_the_same_scenario() {
+    let first = load(CATCH).unwrap();
+    let again = load(&first.resolved_toml).unwrap();
+    assert_eq!(first.scenario, again.scenario);
+    assert_eq!(first.resolved_toml, again.resolved_toml);
+}
+
+#[test]
+fn an_object_faster_than_d_per_sub_motion_is_rejected_as_uncatchable() {
+    let (v, key, line) = violation(&CATCH.replace("100.0]", "1300.0]"));
+    assert!(
+        matches!(v, Violation::InterceptNeedsVcBelowD { speed, .. } if speed == 1300.0),
+        "{v:?}"
+    );
+    assert_eq!(key, "tracking.speeds_mm_s");
+    assert_eq!(line, 7);
+    assert!(v.to_string().contains("v·c < d"), "{v}");
+}
+
+#[test]
+fn tracking_times_must_be_positive() {
+    let (v, key, _) = violation(&CATCH.replace("[tracking]", "[tracking]\nq_ms = [40.0, -1.0]"));
+    assert_eq!(v, Violation::MustBePositive { got: -1.0 });
+    assert_eq!(key, "tracking.q_ms[1]");
+}
+
+#[test]
+fn an_unknown_buffering_is_rejected_with_the_known_ones() {
+    let (v, key, _) = violation(&CATCH.replace("[tracking]", "[tracking]\nbuffering = \"triple\""));
+    match v {
+        Violation::UnknownType { expected, .. } => assert_eq!(expected, "double, single"),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(key, "tracking.buffering");
+}
