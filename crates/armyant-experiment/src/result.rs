@@ -1,6 +1,9 @@
 //! What any run produced, whatever its family, behind one trait.
 
-use crate::family::{heartbeat::HeartbeatRecord, tracking::TrackingRecord};
+use crate::family::{
+    dcs::DcsRecord, heartbeat::HeartbeatRecord, navigation::NavigationRecord,
+    tracking::TrackingRecord,
+};
 use crate::output;
 use crate::record::{METRIC_DOCS, RunRecord};
 use armyant_core::Real;
@@ -81,6 +84,10 @@ pub enum RunResult {
     Trials(RunRecord),
     /// An oscillator network.
     Heartbeat(HeartbeatRecord),
+    /// A DCS actor-critic experiment.
+    Dcs(DcsRecord),
+    /// A behaviour-based navigation experiment.
+    Navigation(NavigationRecord),
     /// A tracking timing model / intercept experiment.
     Tracking(TrackingRecord),
 }
@@ -91,6 +98,8 @@ impl RunResult {
         match self {
             RunResult::Trials(r) => r,
             RunResult::Heartbeat(r) => r,
+            RunResult::Dcs(r) => r,
+            RunResult::Navigation(r) => r,
             RunResult::Tracking(r) => r,
         }
     }

@@ -62,6 +62,10 @@ pub fn run(
         Family::Tracking(t) => {
             RunResult::Tracking(crate::family::tracking::run(scenario, t, opts, progress)?)
         }
+        Family::Dcs(d) => RunResult::Dcs(crate::family::dcs::run(scenario, d, opts, progress)?),
+        Family::Navigation(n) => {
+            RunResult::Navigation(crate::family::navigation::run(scenario, n, opts, progress)?)
+        }
     })
 }
 

@@ -1,6 +1,9 @@
 //! The validated, typed scenario the experiment runs.
 
-use crate::family::{heartbeat::HeartbeatConfig, tracking::TrackingConfig};
+use crate::family::{
+    dcs::DcsConfig, heartbeat::HeartbeatConfig, navigation::NavigationConfig,
+    tracking::TrackingConfig,
+};
 use armyant_envs::animat::{AnimatMap, AnimatParams};
 use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, RuleBase};
 
@@ -25,7 +28,7 @@ pub struct Scenario {
 
 /// The kinds of experiment a scenario file can hold; each has its own
 /// top-level table (`[environment]` + `[controllers.*]`, `[heartbeat]`,
-/// `[tracking]`), and a file holds exactly one.
+/// `[tracking]`, `[dcs]`, `[navigation]`), and a file holds exactly one.
 #[derive(Debug, Clone, PartialEq)]
 #[allow(clippy::large_enum_variant)] // built once per run; boxing would buy nothing
 pub enum Family {
@@ -33,6 +36,10 @@ pub enum Family {
     Trials(TrialsConfig),
     /// Coupled van der Pol oscillator networks (`[heartbeat]`, SPEC §6).
     Heartbeat(HeartbeatConfig),
+    /// Dynamic cell structures with REINFORCE / adaptive critic (`[dcs]`, SPEC §8).
+    Dcs(DcsConfig),
+    /// Behaviour-based navigation: subsumption and fuzzy control (`[navigation]`, SPEC §7).
+    Navigation(NavigationConfig),
     /// Vision tracking timing model and intercept (`[tracking]`, SPEC §9).
     Tracking(TrackingConfig),
 }
@@ -43,6 +50,8 @@ impl Family {
         match self {
             Family::Trials(_) => "trials",
             Family::Heartbeat(_) => "heartbeat",
+            Family::Dcs(_) => "dcs",
+            Family::Navigation(_) => "navigation",
             Family::Tracking(_) => "tracking",
         }
     }

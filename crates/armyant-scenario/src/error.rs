@@ -56,7 +56,7 @@ pub enum Violation {
     },
     /// A scenario file holds exactly one experiment family.
     #[error(
-        "holds {found}; a scenario holds exactly one of [environment] (with [controllers.*]), [heartbeat], [tracking]"
+        "holds {found}; a scenario holds exactly one of [environment] (with [controllers.*]), [heartbeat], [tracking], [dcs], [navigation]"
     )]
     ExactlyOneFamily {
         /// The family tables found (comma separated, or "none").

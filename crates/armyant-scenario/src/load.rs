@@ -487,14 +487,16 @@ fn validate(wire: &ScenarioWire, ctx: &Ctx<'_>) -> Result<Scenario, ScenarioErro
         DEFAULT_TRAJECTORY_REPS,
     )?;
     let mut found = Vec::new();
-    if wire.environment.is_some() {
-        found.push("environment");
-    }
-    if wire.heartbeat.is_some() {
-        found.push("heartbeat");
-    }
-    if wire.tracking.is_some() {
-        found.push("tracking");
+    for (present, table) in [
+        (wire.environment.is_some(), "environment"),
+        (wire.heartbeat.is_some(), "heartbeat"),
+        (wire.tracking.is_some(), "tracking"),
+        (wire.dcs.is_some(), "dcs"),
+        (wire.navigation.is_some(), "navigation"),
+    ] {
+        if present {
+            found.push(table);
+        }
     }
     if found.len() != 1 {
         let key = found.get(1).copied().unwrap_or("scenario");
@@ -505,11 +507,18 @@ fn validate(wire: &ScenarioWire, ctx: &Ctx<'_>) -> Result<Scenario, ScenarioErro
         };
         return Err(ctx.invalid(key, Violation::ExactlyOneFamily { found }));
     }
-    let family = match (&wire.environment, &wire.heartbeat, &wire.tracking) {
-        (Some(env), _, _) => Family::Trials(validate_trials(env, wire, ctx)?),
-        (_, Some(h), _) => Family::Heartbeat(family::heartbeat::validate(h, ctx)?),
-        (_, _, Some(t)) => Family::Tracking(family::tracking::validate(t, ctx)?),
-        _ => unreachable!("exactly one family was found above"),
+    let family = if let Some(env) = &wire.environment {
+        Family::Trials(validate_trials(env, wire, ctx)?)
+    } else if let Some(h) = &wire.heartbeat {
+        Family::Heartbeat(family::heartbeat::validate(h, ctx)?)
+    } else if let Some(t) = &wire.tracking {
+        Family::Tracking(family::tracking::validate(t, ctx)?)
+    } else if let Some(d) = &wire.dcs {
+        Family::Dcs(family::dcs::validate(d, ctx)?)
+    } else if let Some(n) = &wire.navigation {
+        Family::Navigation(family::navigation::validate(n, ctx)?)
+    } else {
+        unreachable!("exactly one family was found above")
     };
     if !matches!(family, Family::Trials(_))
         && let Some(name) = wire.controllers.keys().next()
@@ -861,6 +870,8 @@ fn resolve(s: &Scenario) -> ScenarioWire {
         controllers: Default::default(),
         heartbeat: None,
         tracking: None,
+        dcs: None,
+        navigation: None,
     };
     match &s.family {
         Family::Trials(t) => {
@@ -870,6 +881,8 @@ fn resolve(s: &Scenario) -> ScenarioWire {
         }
         Family::Heartbeat(h) => wire.heartbeat = Some(family::heartbeat::resolve(h)),
         Family::Tracking(t) => wire.tracking = Some(family::tracking::resolve(t)),
+        Family::Dcs(d) => wire.dcs = Some(family::dcs::resolve(d)),
+        Family::Navigation(n) => wire.navigation = Some(family::navigation::resolve(n)),
     }
     wire
 }

@@ -12,7 +12,9 @@
 //! type = "lcs"
 //! ```
 
-use crate::family::{heartbeat::HeartbeatWire, tracking::TrackingWire};
+use crate::family::{
+    dcs::DcsWire, heartbeat::HeartbeatWire, navigation::NavigationWire, tracking::TrackingWire,
+};
 use armyant_lcs::{CreditParams, DiscoveryParams, Selection};
 use indexmap::IndexMap;
 use serde::{Deserialize, Serialize};
@@ -29,6 +31,12 @@ pub struct ScenarioWire {
     /// `[controllers.NAME]`: what is compared, in file order.
     #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
     pub controllers: IndexMap<String, ControllerWire>,
+    /// `[dcs]`: a dynamic-cell-structure actor-critic scenario.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dcs: Option<DcsWire>,
+    /// `[navigation]`: a behaviour-based navigation scenario.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<NavigationWire>,
     /// `[heartbeat]`: an oscillator-network scenario.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heartbeat: Option<HeartbeatWire>,

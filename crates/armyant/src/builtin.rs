@@ -59,6 +59,8 @@ pub const SCENARIOS: [(&str, &str); 15] = [
         "catch-sweep",
         include_str!("../../../scenarios/catch-sweep.toml"),
     ),
+    // dcs (SPEC §8)
+    // navigation (SPEC §7)
 ];
 
 /// The embedded text of a shipped scenario.

@@ -1,5 +1,7 @@
 //! The runs of experiment families beyond trials, one file each: a `run`
 //! function and a record type implementing [`crate::result::Recorded`].
 
+pub mod dcs;
 pub mod heartbeat;
+pub mod navigation;
 pub mod tracking;

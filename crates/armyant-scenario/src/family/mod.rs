@@ -3,5 +3,7 @@
 //! config, with file/line/key errors through the loader's checks) and
 //! `resolve` (config → wire with every default spelt out).
 
+pub mod dcs;
 pub mod heartbeat;
+pub mod navigation;
 pub mod tracking;

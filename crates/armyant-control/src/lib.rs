@@ -1,0 +1,2 @@
+//! armyant-control (under construction).
+#![warn(missing_docs)]

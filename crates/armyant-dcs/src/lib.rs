@@ -1,0 +1,2 @@
+//! armyant-dcs (under construction).
+#![warn(missing_docs)]
