@@ -25,3 +25,5 @@
 #![warn(missing_docs)]
 
 pub mod animat;
+pub mod course;
+pub mod labmate;

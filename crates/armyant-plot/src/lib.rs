@@ -61,12 +61,14 @@
 
 mod common;
 mod curve;
+mod layered;
 mod timeline;
 mod trajectory;
 
 use std::path::PathBuf;
 
 pub use common::PALETTE;
+pub use layered::{LAYERED_SIZE, LayeredPath, LayeredPlot, layered_trajectory};
 pub use timeline::{Bar, Lane, TIMELINE_SIZE, TimelinePlot, timeline};
 
 /// Size in pixels (width, height) of a learning-curve PNG; the SVG has the same

@@ -177,6 +177,23 @@ pub enum Violation {
         /// What was found.
         got: String,
     },
+    /// The DCS actor-critic's σ clamp must be an interval: `0 < sigma_min ≤
+    /// sigma_max`.
+    #[error("sigma_min = {min} must not exceed sigma_max = {max}")]
+    SigmaClampReversed {
+        /// `sigma_min`.
+        min: f64,
+        /// `sigma_max`.
+        max: f64,
+    },
+    /// A vehicle's cruise speed above the course's speed limit (SPEC §5.5).
+    #[error("must not exceed the speed limit: cruise {cruise} km/h > limit {limit} km/h")]
+    CruiseMustNotExceedSpeedLimit {
+        /// The cruise speed (km/h).
+        cruise: f64,
+        /// The limit (km/h).
+        limit: f64,
+    },
 }
 
 /// Why a scenario could not be loaded. Nothing has been run or written.

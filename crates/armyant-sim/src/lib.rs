@@ -53,6 +53,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod ackermann;
 mod broadphase;
 mod error;
 pub mod kinematics;
@@ -63,6 +64,7 @@ mod shape;
 mod swarm;
 mod world;
 
+pub use ackermann::{AckermannCart, CartState};
 pub use error::SimError;
 pub use kinematics::{Drive, differential_step, synchro_step};
 pub use pose::{Pose, wrap_angle};

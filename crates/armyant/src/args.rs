@@ -25,6 +25,9 @@ pub enum Command {
     /// Work with rule-base files.
     #[command(subcommand)]
     Rules(RulesCommand),
+    /// Work with dynamic-cell-structure results (SPEC §8).
+    #[command(subcommand)]
+    Dcs(DcsCommand),
 }
 
 /// `armyant run`.
@@ -73,5 +76,19 @@ pub enum RulesCommand {
 #[derive(Debug, Args)]
 pub struct RulesShowArgs {
     /// A `.rules` file (e.g. runs/animat/<run-id>/rules/lcs/rep-000.rules).
+    pub file: PathBuf,
+}
+
+/// `armyant dcs …`.
+#[derive(Debug, Subcommand)]
+pub enum DcsCommand {
+    /// Print a learned DCS as Sugeno fuzzy rules with their certainties.
+    Rules(DcsRulesArgs),
+}
+
+/// `armyant dcs rules`.
+#[derive(Debug, Args)]
+pub struct DcsRulesArgs {
+    /// A rule-set file (e.g. runs/labmate-realistic/<run-id>/rules/rep-000.json).
     pub file: PathBuf,
 }

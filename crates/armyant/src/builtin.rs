@@ -2,7 +2,7 @@
 //! work from any folder.
 
 /// `(name, TOML text)` of every shipped scenario.
-pub const SCENARIOS: [(&str, &str); 15] = [
+pub const SCENARIOS: &[(&str, &str)] = &[
     ("animat", include_str!("../../../scenarios/animat.toml")),
     (
         "animat-lab",
@@ -60,7 +60,35 @@ pub const SCENARIOS: [(&str, &str); 15] = [
         include_str!("../../../scenarios/catch-sweep.toml"),
     ),
     // dcs (SPEC §8)
+    (
+        "labmate-ideal",
+        include_str!("../../../scenarios/labmate-ideal.toml"),
+    ),
+    (
+        "labmate-realistic",
+        include_str!("../../../scenarios/labmate-realistic.toml"),
+    ),
+    (
+        "labmate-smoke",
+        include_str!("../../../scenarios/labmate-smoke.toml"),
+    ),
     // navigation (SPEC §7)
+    (
+        "course-bob",
+        include_str!("../../../scenarios/course-bob.toml"),
+    ),
+    (
+        "course-calvin",
+        include_str!("../../../scenarios/course-calvin.toml"),
+    ),
+    (
+        "navigation-compare",
+        include_str!("../../../scenarios/navigation-compare.toml"),
+    ),
+    (
+        "ssx-fuzzy",
+        include_str!("../../../scenarios/ssx-fuzzy.toml"),
+    ),
 ];
 
 /// The embedded text of a shipped scenario.

@@ -42,6 +42,7 @@ fn main() -> ExitCode {
         args::Command::Validate(a) => commands::validate::validate(a),
         args::Command::List => commands::list::list(),
         args::Command::Rules(args::RulesCommand::Show(a)) => commands::rules::show(a),
+        args::Command::Dcs(args::DcsCommand::Rules(a)) => commands::dcs::rules(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

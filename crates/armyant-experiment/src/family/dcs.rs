@@ -1,42 +1,583 @@
-//! The `[dcs]` family's run (placeholder: arrives with its issue).
+//! The `[dcs]` family's run (SPEC §8, seed 001): per seed, a DCS
+//! actor-critic starting from the seed's single fuzzy rule learns reactive
+//! collision avoidance with the Labmate on the `training` map for
+//! `scenario.trials` trials, then drives `test_trials` trials on the `test`
+//! map with learning off, taking its prototype action `μ(s)` (the learned
+//! rules without exploration).
+//!
+//! Randomness: `SeedStreams::new(seed).child("rep-<r>")`, streams
+//! `labmate/train`, `labmate/test` (placement, sonar noise, random turns)
+//! and `dcs/actor` (exploration). Seeds run in parallel; the record does not
+//! depend on the thread count.
 
 use crate::result::Recorded;
-use crate::run::{ExperimentError, RunOptions};
-use armyant_core::Real;
-use armyant_plot::PlotError;
+use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
+use armyant_core::{Environment, Real, SeedStreams};
+use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule, Modulation, RuleSet};
+use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, SonarModel, TrialEnd};
+use armyant_plot::{LearningCurve, MapShape, Path as PlotPath, PlotError, Series, TrajectoryPlot};
 use armyant_scenario::Scenario;
-use armyant_scenario::family::dcs::DcsConfig;
+use armyant_scenario::family::dcs::{DcsConfig, Sonar};
+use armyant_sim::Shape;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The seed's prior rule premise: "all sensor readings about 5 m" (eq. 16).
+pub const PRIOR_READING_M: Real = 5.0;
+
+/// Test-map trials whose path is drawn (the seed's Figure 5 right shows one
+/// stretch of collision-free driving).
+const DRAWN_TEST_TRIALS: usize = 3;
+
+/// One training trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrialRow {
+    /// Repetition.
+    pub rep: usize,
+    /// Trial (0-based).
+    pub trial: usize,
+    /// Whether the trial ended in an approach closer than 20 cm.
+    pub collision: bool,
+    /// Steps driven.
+    pub steps: u32,
+    /// Mean squared TD error over the trial.
+    pub mean_sq_td: Real,
+    /// Mean reinforcement per step.
+    pub mean_reward: Real,
+    /// Units after the trial.
+    pub units: usize,
+}
+
+/// One repetition's outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RepRecord {
+    /// Training trials.
+    pub trials: Vec<TrialRow>,
+    /// Test trials that ended in a collision, of `test_trials`.
+    pub test_collisions: usize,
+    /// Test trials run.
+    pub test_trials: usize,
+    /// Mean distance driven per test step (m): a robot that stands still
+    /// is collision-free too, so the rate alone does not show avoidance.
+    pub test_step_m: Real,
+    /// The first trial (1-based) at which the trailing window's
+    /// collision-free share reached the criterion.
+    pub trials_to_criterion: Option<usize>,
+    /// Final rules.
+    pub rules: RuleSet,
+    /// The first test trials' paths.
+    pub test_paths: Vec<(Vec<(Real, Real)>, bool)>,
+}
 
 /// What a `[dcs]` run recorded.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct DcsRecord {}
+pub struct DcsRecord {
+    /// Per repetition, in order.
+    pub reps: Vec<RepRecord>,
+    /// The averaging window.
+    pub window: usize,
+    /// Sonar model name.
+    pub sonar: String,
+}
+
+fn labmate(config: &DcsConfig, map: &str) -> Labmate {
+    let sonar = match config.sonar {
+        Sonar::Ideal => SonarModel::ideal(),
+        Sonar::Realistic => SonarModel::realistic(),
+    };
+    let params = LabmateParams {
+        sonar,
+        speed_bonus: config.speed_bonus.max(0.0),
+        ..LabmateParams::default()
+    };
+    // Default Labmate settings and the built-in maps are valid by
+    // construction; the sonar model is one of the two fixed ones.
+    Labmate::new(params, LabmateMap::builtin(map).expect("built-in map"))
+        .expect("the default Labmate settings are valid")
+}
+
+fn controller(config: &DcsConfig) -> ActorCritic {
+    let mut net = DcsParams::new(8, 0);
+    net.eps_bmu = config.eps_bmu;
+    net.eps_neighbour = config.eps_neighbour;
+    net.max_units = config.units_max;
+    net.insert_distance = config.insert_distance;
+    net.insert_every = config.insert_every as u64;
+    net.width = config.width;
+    // The seed's error-modulated Kohonen rule (§3.2, via [5]).
+    net.modulation = Modulation::LocalError { floor: 0.1 };
+    let ac = ActorCriticParams {
+        actions: 2,
+        gamma: config.gamma,
+        critic_rate: config.critic_rate,
+        actor_rate_mu: config.actor_rate_mu,
+        actor_rate_sigma: config.actor_rate_sigma,
+        sigma_min: config.sigma_min,
+        sigma_max: config.sigma_max,
+        lambda: config.lambda,
+        variance_scaled: true,
+    };
+    let prior = FuzzyRule {
+        centre: vec![PRIOR_READING_M; 8],
+        value: 0.0,
+        action: vec![config.prior_speed, 0.0],
+        sigma: vec![config.prior_sigma; 2],
+    };
+    // Every setting was range-checked by armyant-scenario.
+    ActorCritic::new(net, ac, &[prior]).expect("validated DCS settings")
+}
+
+fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecord {
+    let mut env = labmate(config, "training");
+    let mut ac = controller(config);
+    let mut env_rng = streams.stream("labmate/train");
+    let mut rng = streams.stream("dcs/actor");
+    let mut rows = Vec::with_capacity(trials);
+    let mut trials_to_criterion = None;
+    let mut free_in_window = 0usize;
+    for trial in 0..trials {
+        let mut s = env.reset(&mut env_rng);
+        let mut reward = 0.0;
+        let (mut sq, mut sum_r, mut steps) = (0.0, 0.0, 0u32);
+        loop {
+            let (u, td) = ac
+                .step(&s, reward, true, &mut rng)
+                .expect("8 sonar readings into an 8-input net");
+            if let Some(td) = td {
+                sq += td * td;
+            }
+            let out = env.step(&[u[0], u[1]], &mut env_rng);
+            steps += 1;
+            sum_r += out.payoff;
+            if out.done {
+                let next = (env.trial_end() == TrialEnd::Timeout).then_some(&out.observation[..]);
+                if let Some(td) = ac.end_trial(out.payoff, next, true).expect("8 inputs") {
+                    sq += td * td;
+                }
+                break;
+            }
+            s = out.observation;
+            reward = out.payoff;
+        }
+        let collision = env.trial_end() == TrialEnd::Approach;
+        rows.push(TrialRow {
+            rep: 0,
+            trial,
+            collision,
+            steps,
+            mean_sq_td: sq / steps as Real,
+            mean_reward: sum_r / steps as Real,
+            units: ac.net().len(),
+        });
+        free_in_window += usize::from(!collision);
+        if trial >= config.window {
+            free_in_window -= usize::from(!rows[trial - config.window].collision);
+        }
+        if trials_to_criterion.is_none()
+            && trial + 1 >= config.window
+            && free_in_window as Real >= config.criterion * config.window as Real
+        {
+            trials_to_criterion = Some(trial + 1);
+            if config.stop_at_criterion {
+                break;
+            }
+        }
+    }
+    // Test on the unseen map, learning off, prototype actions.
+    let mut test = labmate(config, "test");
+    let mut test_rng = streams.stream("labmate/test");
+    let mut test_collisions = 0;
+    let mut test_paths = Vec::new();
+    let (mut driven, mut test_steps) = (0.0, 0usize);
+    for k in 0..config.test_trials {
+        let mut s = test.reset(&mut test_rng);
+        let mut path = Vec::new();
+        loop {
+            if let Some(p) = test.pose() {
+                path.push((p.x, p.y));
+            }
+            let (_, mu, _) = ac.evaluate(&s).expect("8 inputs");
+            let before = test.pose().unwrap_or_default();
+            let out = test.step(&[mu[0], mu[1]], &mut test_rng);
+            driven += test.pose().unwrap_or_default().distance_to(&before);
+            test_steps += 1;
+            if out.done {
+                break;
+            }
+            s = out.observation;
+        }
+        let collision = test.trial_end() == TrialEnd::Approach;
+        test_collisions += usize::from(collision);
+        if k < DRAWN_TEST_TRIALS {
+            test_paths.push((path, !collision));
+        }
+    }
+    let mut rules = ac.rules();
+    rules.inputs = (1..=8).map(|i| format!("sonar{i}")).collect();
+    rules.actions = vec!["v".into(), "omega".into()];
+    RepRecord {
+        trials: rows,
+        test_collisions,
+        test_trials: config.test_trials,
+        test_step_m: driven / test_steps.max(1) as Real,
+        trials_to_criterion,
+        rules,
+        test_paths,
+    }
+}
 
 /// Runs a `[dcs]` scenario.
 pub fn run(
-    _scenario: &Scenario,
-    _config: &DcsConfig,
-    _opts: &RunOptions,
-    _progress: &(dyn Fn(usize, usize) + Sync),
+    scenario: &Scenario,
+    config: &DcsConfig,
+    opts: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<DcsRecord, ExperimentError> {
-    Ok(DcsRecord {})
+    let streams = SeedStreams::new(run_seed(scenario, opts));
+    let done = AtomicUsize::new(0);
+    let reps = in_pool(opts.threads, || {
+        Ok((0..scenario.seeds)
+            .into_par_iter()
+            .map(|r| {
+                let mut rec = run_rep(config, scenario.trials, &streams.child(&format!("rep-{r}")));
+                rec.trials.iter_mut().for_each(|t| t.rep = r);
+                progress(done.fetch_add(1, Ordering::SeqCst) + 1, scenario.seeds);
+                rec
+            })
+            .collect::<Vec<_>>())
+    })?;
+    Ok(DcsRecord {
+        reps,
+        window: config.window,
+        sonar: config.sonar.name().to_string(),
+    })
+}
+
+fn mean(xs: impl Iterator<Item = Real>) -> Real {
+    let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    if n == 0 { Real::NAN } else { s / n as Real }
+}
+
+fn median(mut xs: Vec<Real>) -> Real {
+    if xs.is_empty() {
+        return Real::NAN;
+    }
+    xs.sort_by(|a, b| a.total_cmp(b));
+    let n = xs.len();
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        0.5 * (xs[n / 2 - 1] + xs[n / 2])
+    }
+}
+
+impl RepRecord {
+    fn free_rate_last(&self, window: usize) -> Real {
+        let tail = &self.trials[self.trials.len().saturating_sub(window)..];
+        mean(tail.iter().map(|t| Real::from(u8::from(!t.collision))))
+    }
+
+    fn test_free_rate(&self) -> Real {
+        1.0 - self.test_collisions as Real / self.test_trials.max(1) as Real
+    }
+}
+
+impl DcsRecord {
+    /// Window means of a per-trial quantity, averaged over reps (± sd).
+    fn windowed(&self, f: impl Fn(&TrialRow) -> Real) -> Series {
+        // Seeds that stopped at the criterion end early: the curve runs to
+        // the longest seed, each point averaging the seeds still training.
+        let n = self.reps.iter().map(|r| r.trials.len()).max().unwrap_or(0);
+        let w = self.window.max(1);
+        let (mut x, mut m, mut sd) = (Vec::new(), Vec::new(), Vec::new());
+        let mut start = 0;
+        while start < n {
+            let end = (start + w).min(n);
+            let per: Vec<Real> = self
+                .reps
+                .iter()
+                .filter(|r| r.trials.len() >= end)
+                .map(|r| mean(r.trials[start..end].iter().map(&f)))
+                .collect();
+            let mu = mean(per.iter().copied());
+            x.push(end as Real);
+            m.push(mu);
+            sd.push(mean(per.iter().map(|v| (v - mu).powi(2))).sqrt());
+            start = end;
+        }
+        Series {
+            name: format!(
+                "mean ± sd over the seeds still training (of {})",
+                self.reps.len()
+            ),
+            x,
+            mean: m,
+            sd: Some(sd),
+        }
+    }
+
+    fn curve(&self, title: &str, y: &str, f: impl Fn(&TrialRow) -> Real) -> LearningCurve {
+        LearningCurve {
+            title: format!(
+                "{title} ({} sonar, averaged over {} trials)",
+                self.sonar, self.window
+            ),
+            x_label: "trial".into(),
+            y_label: y.into(),
+            series: vec![self.windowed(f)],
+        }
+    }
+}
+
+fn map_shape(s: &Shape) -> MapShape {
+    match *s {
+        Shape::Rect {
+            x,
+            y,
+            half_width,
+            half_height,
+            angle,
+        } => MapShape::Rect {
+            x,
+            y,
+            half_width,
+            half_height,
+            angle,
+        },
+        Shape::Circle { x, y, radius } => MapShape::Circle { x, y, radius },
+        Shape::Ellipse {
+            x,
+            y,
+            rx,
+            ry,
+            angle,
+        } => MapShape::Ellipse {
+            x,
+            y,
+            rx,
+            ry,
+            angle,
+        },
+        Shape::Wall { x1, y1, x2, y2 } => MapShape::Wall { x1, y1, x2, y2 },
+    }
 }
 
 impl Recorded for DcsRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
-        BTreeMap::new()
+        let mut m = BTreeMap::new();
+        let w = self.window;
+        m.insert(
+            "dcs.collision_free_rate_train_last100".into(),
+            mean(self.reps.iter().map(|r| r.free_rate_last(w))),
+        );
+        m.insert(
+            "dcs.collision_free_rate_test".into(),
+            mean(self.reps.iter().map(|r| r.test_free_rate())),
+        );
+        m.insert(
+            "dcs.collision_free_rate_test_min".into(),
+            self.reps
+                .iter()
+                .map(|r| r.test_free_rate())
+                .fold(Real::INFINITY, Real::min),
+        );
+        m.insert(
+            "dcs.test_speed_m_s".into(),
+            mean(self.reps.iter().map(|r| r.test_step_m)) / LabmateParams::default().dt,
+        );
+        m.insert(
+            "dcs.units".into(),
+            mean(self.reps.iter().map(|r| r.rules.rules.len() as Real)),
+        );
+        m.insert(
+            "dcs.units_max".into(),
+            self.reps
+                .iter()
+                .map(|r| r.rules.rules.len() as Real)
+                .fold(0.0, Real::max),
+        );
+        let reached: Vec<Real> = self
+            .reps
+            .iter()
+            .filter_map(|r| r.trials_to_criterion.map(|t| t as Real))
+            .collect();
+        m.insert("dcs.seeds_reaching_criterion".into(), reached.len() as Real);
+        m.insert("dcs.trials_to_criterion".into(), median(reached));
+        m.retain(|_, v| v.is_finite());
+        m
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        Vec::new()
+        vec![
+            (
+                "dcs.collision_free_rate_train_last100",
+                "share of the last `window` training trials without an approach closer than 20 cm, mean over seeds",
+            ),
+            (
+                "dcs.collision_free_rate_test",
+                "share of test-map trials (learning off, prototype actions) without an approach, mean over seeds",
+            ),
+            (
+                "dcs.collision_free_rate_test_min",
+                "the worst seed's test-map collision-free share",
+            ),
+            (
+                "dcs.test_speed_m_s",
+                "mean speed on the test map (m/s; top speed 0.4): a robot that stands still is collision-free too",
+            ),
+            ("dcs.units", "units (rules) after training, mean over seeds"),
+            ("dcs.units_max", "units after training, largest over seeds"),
+            (
+                "dcs.seeds_reaching_criterion",
+                "seeds whose trailing-window collision-free share reached `criterion` during training",
+            ),
+            (
+                "dcs.trials_to_criterion",
+                "median (over the seeds that reached it) of the first trial at which the trailing window's collision-free share reached `criterion`; absent when no seed did",
+            ),
+        ]
+    }
+
+    fn info(&self) -> serde_json::Value {
+        serde_json::json!({
+            "sonar": self.sonar,
+            "window": self.window,
+            "trials_to_criterion_per_seed": self.reps.iter().map(|r| r.trials_to_criterion).collect::<Vec<_>>(),
+        })
     }
 
     fn files(&self) -> Vec<(String, Vec<u8>)> {
-        Vec::new()
+        let mut csv = String::from("rep,trial,collision,steps,mean_sq_td,mean_reward,units\n");
+        for r in &self.reps {
+            for t in &r.trials {
+                let _ = writeln!(
+                    csv,
+                    "{},{},{},{},{:.6e},{:.6e},{}",
+                    t.rep,
+                    t.trial,
+                    u8::from(t.collision),
+                    t.steps,
+                    t.mean_sq_td,
+                    t.mean_reward,
+                    t.units
+                );
+            }
+        }
+        let mut files = vec![("metrics.csv".to_string(), csv.into_bytes())];
+        for (i, r) in self.reps.iter().enumerate() {
+            files.push((
+                format!("rules/rep-{i:03}.json"),
+                serde_json::to_vec_pretty(&r.rules).unwrap_or_default(),
+            ));
+            files.push((
+                format!("rules/rep-{i:03}.txt"),
+                r.rules.to_text().into_bytes(),
+            ));
+        }
+        files
     }
 
-    fn render(&self, _scenario: &Scenario, _dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
-        Ok(Vec::new())
+    fn render(&self, _scenario: &Scenario, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
+        let mut out = armyant_plot::learning_curve(
+            &self.curve("Averaged squared TD error", "mean δ² per step", |t| {
+                t.mean_sq_td
+            }),
+            dir,
+            "td_error",
+        )?;
+        out.extend(armyant_plot::learning_curve(
+            &self.curve("Averaged reinforcement", "mean r per step", |t| {
+                t.mean_reward
+            }),
+            dir,
+            "reinforcement",
+        )?);
+        out.extend(armyant_plot::learning_curve(
+            &self.curve("Collision-free trials", "share of trials", |t| {
+                Real::from(u8::from(!t.collision))
+            }),
+            dir,
+            "collision_free",
+        )?);
+        out.extend(armyant_plot::learning_curve(
+            &self.curve("Units (rules)", "units", |t| t.units as Real),
+            dir,
+            "units",
+        )?);
+        if let Some(r) = self.reps.first() {
+            let map = LabmateMap::builtin("test").expect("built-in map");
+            let fig = TrajectoryPlot {
+                title: format!("Test map after training (seed 0, {} sonar)", self.sonar),
+                bounds: (0.0, 0.0, map.size.0, map.size.1),
+                obstacles: map.obstacles.iter().map(map_shape).collect(),
+                goal: None,
+                starts: r
+                    .test_paths
+                    .iter()
+                    .filter_map(|p| p.0.first().copied())
+                    .collect(),
+                paths: r
+                    .test_paths
+                    .iter()
+                    .enumerate()
+                    .map(|(k, (pts, free))| PlotPath {
+                        label: format!(
+                            "test trial {}{}",
+                            k + 1,
+                            if *free {
+                                " (collision-free)"
+                            } else {
+                                " (approach)"
+                            }
+                        ),
+                        points: pts.clone(),
+                        reached_goal: true,
+                    })
+                    .collect(),
+            };
+            out.extend(armyant_plot::trajectories(&fig, dir, "test_trajectory")?);
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armyant_scenario::{Family, load_str};
+
+    const SMOKE: &str = "[scenario]\nname = \"s\"\nseeds = 2\ntrials = 6\n\n[dcs]\nsonar = \"realistic\"\ntest_trials = 2\nwindow = 3\n";
+
+    fn record(threads: usize) -> DcsRecord {
+        let s = load_str(SMOKE, "s.toml", Path::new("."), &[])
+            .unwrap()
+            .scenario;
+        let Family::Dcs(c) = &s.family else { panic!() };
+        let opts = RunOptions {
+            seed: None,
+            threads: Some(threads),
+        };
+        run(&s, c, &opts, &|_, _| {}).unwrap()
+    }
+
+    #[test]
+    fn a_smoke_run_trains_tests_and_grows_units_from_the_prior_rule() {
+        let r = record(1);
+        assert_eq!(r.reps.len(), 2);
+        assert_eq!(r.reps[0].trials.len(), 6);
+        // Readings never reach the prior's 5 m, so distance-driven
+        // insertion adds units at once.
+        assert!(r.reps[0].rules.rules.len() > 1);
+        let s = r.summary();
+        assert!(s.contains_key("dcs.collision_free_rate_test"));
+        assert!(r.files().iter().any(|f| f.0 == "rules/rep-001.json"));
+    }
+
+    #[test]
+    fn the_record_does_not_depend_on_the_thread_count() {
+        assert_eq!(record(1).files(), record(2).files());
     }
 }

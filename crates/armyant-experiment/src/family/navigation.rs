@@ -1,42 +1,608 @@
-//! The `[navigation]` family's run (placeholder: arrives with its issue).
+//! The `[navigation]` family's run (SPEC §7, §5.5): subsumption vehicles on
+//! the obstacle course, scored like the competition.
+//!
+//! Randomness: `SeedStreams::new(seed)` → child `course/<k>` for seed `k`
+//! (its streams `course` place the bales, `camera` draws glare, `sonar` the
+//! ultrasonic noise). Every vehicle and condition of seed `k` sees the same
+//! bales, so vehicles are compared on the same courses. Runs go to the pool
+//! and are collected in order, so results do not depend on the thread count.
 
 use crate::result::Recorded;
-use crate::run::{ExperimentError, RunOptions};
-use armyant_core::Real;
-use armyant_plot::PlotError;
+use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
+use armyant_control::subsumption::vehicles::{LAYER_NAMES, VehicleParams};
+use armyant_core::{Real, SeedStreams};
+use armyant_envs::course::{
+    CaveDriver, CaveOutcome, CaveParams, CourseOutcome, CourseParams, Driver, Lane,
+    cave_subsumption, run_cave, run_course, run_ssx,
+};
+use armyant_plot::{LayeredPath, LayeredPlot, PlotError, layered_trajectory};
 use armyant_scenario::Scenario;
-use armyant_scenario::family::navigation::NavigationConfig;
+use armyant_scenario::family::navigation::{NavigationConfig, Task, Vehicle};
+use armyant_sim::Shape;
+use armyant_sim::sensor::Glare;
+use rayon::prelude::*;
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+/// One vehicle under one lighting condition, over every seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    /// Metric prefix: the vehicle name with `_` for `-`, plus `_glare`.
+    pub label: String,
+    /// One outcome per seed, in seed order (tracks kept for seed 0 only).
+    pub runs: Vec<CourseOutcome>,
+}
 
 /// What a `[navigation]` run recorded.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct NavigationRecord {}
+pub struct NavigationRecord {
+    /// Conditions in file order (each vehicle clear, then with glare).
+    pub conditions: Vec<Condition>,
+    /// The course length and lane width, for plots.
+    pub lane: (Real, Real),
+    /// SSX runs: `(label, one outcome per map)` (paths kept for map 0 only).
+    pub caves: Vec<(String, Vec<CaveOutcome>)>,
+}
+
+fn driver(v: Vehicle) -> Driver {
+    match v {
+        Vehicle::Calvin => Driver::Calvin {
+            emergency_path: true,
+            switching: true,
+        },
+        Vehicle::CalvinNoSwitch => Driver::Calvin {
+            emergency_path: true,
+            switching: false,
+        },
+        Vehicle::CalvinNoEmergency => Driver::Calvin {
+            emergency_path: false,
+            switching: true,
+        },
+        Vehicle::CalvinBare => Driver::Calvin {
+            emergency_path: false,
+            switching: false,
+        },
+        Vehicle::Bob => Driver::Bob {
+            emergency_path: false,
+        },
+        Vehicle::BobEmergency => Driver::Bob {
+            emergency_path: true,
+        },
+    }
+}
+
+fn params(c: &NavigationConfig, glare: bool) -> CourseParams {
+    CourseParams {
+        length: c.course_length_m,
+        lane_width: c.lane_width_m,
+        bales: c.bales,
+        speed_limit_kmh: c.speed_limit_kmh,
+        glare: if glare {
+            Glare {
+                glare_probability: c.glare_probability,
+                shadow_probability: c.shadow_probability,
+                blobs: c.glare_blobs,
+                radius: c.glare_radius,
+            }
+        } else {
+            Glare::NONE
+        },
+        sonar_noise: c.sonar_noise,
+        vehicle: VehicleParams {
+            cruise_speed: c.cruise_speed_kmh / 3.6,
+            ..VehicleParams::default()
+        },
+        ..CourseParams::default()
+    }
+}
 
 /// Runs a `[navigation]` scenario.
 pub fn run(
-    _scenario: &Scenario,
-    _config: &NavigationConfig,
-    _opts: &RunOptions,
-    _progress: &(dyn Fn(usize, usize) + Sync),
+    scenario: &Scenario,
+    config: &NavigationConfig,
+    opts: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<NavigationRecord, ExperimentError> {
-    Ok(NavigationRecord {})
+    let streams = SeedStreams::new(run_seed(scenario, opts));
+    if config.task != Task::Course {
+        return run_caves(scenario, config, opts, progress, &streams);
+    }
+    let mut conds: Vec<(String, Vehicle, bool)> = Vec::new();
+    for &v in &config.vehicles {
+        let base = v.name().replace('-', "_");
+        conds.push((base.clone(), v, false));
+        if config.has_glare() {
+            conds.push((format!("{base}_glare"), v, true));
+        }
+    }
+    let seeds = scenario.seeds;
+    let tasks: Vec<(usize, usize)> = (0..conds.len())
+        .flat_map(|c| (0..seeds).map(move |k| (c, k)))
+        .collect();
+    let total = tasks.len().max(1);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let work = || {
+        Ok(tasks
+            .par_iter()
+            .map(|&(c, k)| {
+                let (_, v, glare) = &conds[c];
+                let mut out = run_course(
+                    &params(config, *glare),
+                    driver(*v),
+                    &streams.child(&format!("course/{k}")),
+                );
+                if k > 0 {
+                    out.track = Vec::new();
+                }
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(n, total);
+                out
+            })
+            .collect::<Vec<CourseOutcome>>())
+    };
+    let outs = in_pool(opts.threads, work)?;
+    let mut it = outs.into_iter();
+    let conditions = conds
+        .iter()
+        .map(|(label, _, _)| Condition {
+            label: label.clone(),
+            runs: it.by_ref().take(seeds).collect(),
+        })
+        .collect();
+    Ok(NavigationRecord {
+        conditions,
+        lane: (config.course_length_m, config.lane_width_m),
+        caves: Vec::new(),
+    })
+}
+
+fn run_caves(
+    scenario: &Scenario,
+    config: &NavigationConfig,
+    opts: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    streams: &SeedStreams,
+) -> Result<NavigationRecord, ExperimentError> {
+    let base = CaveParams {
+        rocks: config.rocks,
+        range_noise: config.range_noise,
+        range_bias: config.range_bias,
+        bearing_noise_deg: config.bearing_noise_deg,
+        ..CaveParams::default()
+    };
+    // (label, self-tuning, subsumption instead of fuzzy)
+    let mut conds = vec![("fuzzy".to_string(), true, false)];
+    if config.task == Task::Compare {
+        conds.push(("subsumption".to_string(), false, true));
+    } else if config.compare_untuned {
+        conds.push(("fuzzy_untuned".to_string(), false, false));
+    }
+    let maps = scenario.seeds;
+    let tasks: Vec<(usize, usize)> = (0..conds.len())
+        .flat_map(|c| (0..maps).map(move |k| (c, k)))
+        .collect();
+    let total = tasks.len().max(1);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let work = || {
+        Ok(tasks
+            .par_iter()
+            .map(|&(c, k)| {
+                let p = CaveParams {
+                    self_tuning: conds[c].1,
+                    ..base
+                };
+                let cave = streams.child(&format!("cave/{k}"));
+                let mut out = if conds[c].2 {
+                    run_cave(&p, CaveDriver::Subsumption(cave_subsumption()), &cave)
+                } else {
+                    // The SSX defaults are valid by construction; a failure here is a bug.
+                    run_ssx(&p, armyant_control::fuzzy::SsxParams::default(), &cave)
+                        .expect("the default SSX rule base is valid")
+                };
+                if k > 0 {
+                    out.path = Vec::new();
+                }
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(n, total);
+                out
+            })
+            .collect::<Vec<CaveOutcome>>())
+    };
+    let outs = in_pool(opts.threads, work)?;
+    let mut it = outs.into_iter();
+    let caves = conds
+        .iter()
+        .map(|(l, _, _)| (l.clone(), it.by_ref().take(maps).collect()))
+        .collect();
+    Ok(NavigationRecord {
+        conditions: Vec::new(),
+        lane: (0.0, 0.0),
+        caves,
+    })
+}
+
+fn polygon(s: &Shape) -> Vec<(f64, f64)> {
+    let ring = |cx: f64, cy: f64, rx: f64, ry: f64, a: f64| {
+        let (sn, cs) = a.sin_cos();
+        (0..48)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / 48.0;
+                let (u, v) = (rx * t.cos(), ry * t.sin());
+                (cx + u * cs - v * sn, cy + u * sn + v * cs)
+            })
+            .collect()
+    };
+    match *s {
+        Shape::Circle { x, y, radius } => ring(x, y, radius, radius, 0.0),
+        Shape::Ellipse {
+            x,
+            y,
+            rx,
+            ry,
+            angle,
+        } => ring(x, y, rx, ry, angle),
+        Shape::Rect {
+            x,
+            y,
+            half_width,
+            half_height,
+            angle,
+        } => {
+            let (sn, cs) = angle.sin_cos();
+            [
+                (-half_width, -half_height),
+                (half_width, -half_height),
+                (half_width, half_height),
+                (-half_width, half_height),
+            ]
+            .iter()
+            .map(|&(u, v)| (x + u * cs - v * sn, y + u * sn + v * cs))
+            .collect()
+        }
+        Shape::Wall { x1, y1, x2, y2 } => vec![(x1, y1), (x2, y2)],
+    }
+}
+
+fn mean(xs: impl Iterator<Item = Real>) -> Real {
+    let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    if n == 0 { 0.0 } else { s / n as Real }
 }
 
 impl Recorded for NavigationRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
-        BTreeMap::new()
+        let mut m = BTreeMap::new();
+        for c in &self.conditions {
+            let r = &c.runs;
+            let rate = |f: fn(&CourseOutcome) -> bool| {
+                mean(r.iter().map(|o| if f(o) { 1.0 } else { 0.0 }))
+            };
+            m.insert(
+                format!("{}.completion_rate", c.label),
+                rate(|o| o.completed),
+            );
+            m.insert(
+                format!("{}.out_of_bounds_rate", c.label),
+                rate(|o| o.out_of_bounds),
+            );
+            m.insert(
+                format!("{}.distance_mean", c.label),
+                mean(r.iter().map(|o| o.distance)),
+            );
+            m.insert(
+                format!("{}.time_mean", c.label),
+                mean(r.iter().filter(|o| o.completed).map(|o| o.time)),
+            );
+            m.insert(
+                format!("{}.collisions_mean", c.label),
+                mean(r.iter().map(|o| o.collisions as Real)),
+            );
+            m.insert(
+                format!("{}.obstacles_moved_mean", c.label),
+                mean(r.iter().map(|o| o.obstacles_moved as Real)),
+            );
+            m.insert(
+                format!("{}.switches_mean", c.label),
+                mean(r.iter().map(|o| o.switches as Real)),
+            );
+        }
+        for (label, r) in &self.caves {
+            let rate = mean(r.iter().map(|o| if o.reached { 1.0 } else { 0.0 }));
+            m.insert(format!("{label}.success_rate"), rate);
+            m.insert(format!("{label}.completion_rate"), rate);
+            m.insert(
+                format!("{label}.collisions_mean"),
+                mean(r.iter().map(|o| o.collisions as Real)),
+            );
+            m.insert(
+                format!("{label}.time_mean"),
+                mean(r.iter().filter(|o| o.reached).map(|o| o.time)),
+            );
+        }
+        m
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        Vec::new()
+        vec![
+            (
+                "<vehicle>[_glare].completion_rate",
+                "fraction of seeds on which the vehicle reached the end of the lane in bounds within the time limit",
+            ),
+            (
+                "<vehicle>[_glare].out_of_bounds_rate",
+                "fraction of seeds that ended by leaving the lane (the competition ends the run)",
+            ),
+            (
+                "<vehicle>[_glare].distance_mean",
+                "mean distance covered along the lane (m)",
+            ),
+            (
+                "<vehicle>[_glare].time_mean",
+                "mean time of the completed runs (s; 0 when none completed)",
+            ),
+            (
+                "<vehicle>[_glare].collisions_mean",
+                "mean bumper contacts per run",
+            ),
+            (
+                "<vehicle>[_glare].obstacles_moved_mean",
+                "mean distinct bales touched per run",
+            ),
+            (
+                "<vehicle>[_glare].switches_mean",
+                "mean camera switches per run (CALVIN)",
+            ),
+            (
+                "fuzzy[_untuned].success_rate",
+                "fraction of random caves in which the SSX navigator reached the goal in time",
+            ),
+            (
+                "<controller>.completion_rate",
+                "caves: the same as success_rate (the comparison's name; controllers fuzzy, subsumption)",
+            ),
+            (
+                "fuzzy[_untuned].collisions_mean",
+                "mean contacts with rock or wall per cave",
+            ),
+            (
+                "fuzzy[_untuned].time_mean",
+                "mean time of the successful runs (s)",
+            ),
+        ]
+    }
+
+    fn info(&self) -> serde_json::Value {
+        serde_json::json!({
+            "conditions": self.conditions.iter().map(|c| c.label.clone()).collect::<Vec<_>>(),
+            "layers": LAYER_NAMES,
+        })
     }
 
     fn files(&self) -> Vec<(String, Vec<u8>)> {
-        Vec::new()
+        let mut runs = String::from(
+            "condition,seed,completed,out_of_bounds,distance_m,time_s,collisions,obstacles_moved,switches,steps_path,steps_avoid,steps_emergency_path,steps_bump\n",
+        );
+        let mut track = String::from("condition,step,x,y,layer\n");
+        for c in &self.conditions {
+            for (k, o) in c.runs.iter().enumerate() {
+                let s = o.control_steps;
+                let _ = writeln!(
+                    runs,
+                    "{},{k},{},{},{:.3},{:.3},{},{},{},{},{},{},{}",
+                    c.label,
+                    o.completed,
+                    o.out_of_bounds,
+                    o.distance,
+                    o.time,
+                    o.collisions,
+                    o.obstacles_moved,
+                    o.switches,
+                    s[0],
+                    s[1],
+                    s[2],
+                    s[3]
+                );
+                for (i, p) in o.track.iter().enumerate() {
+                    let layer = p.control.map(|l| LAYER_NAMES[l]).unwrap_or("none");
+                    let _ = writeln!(track, "{},{i},{:.3},{:.3},{layer}", c.label, p.x, p.y);
+                }
+            }
+        }
+        let mut caves = String::from("condition,map,reached,time_s,collisions\n");
+        for (label, r) in &self.caves {
+            for (k, o) in r.iter().enumerate() {
+                let _ = writeln!(
+                    caves,
+                    "{label},{k},{},{:.3},{}",
+                    o.reached, o.time, o.collisions
+                );
+            }
+        }
+        if self.caves.is_empty() {
+            vec![
+                ("runs.csv".into(), runs.into_bytes()),
+                ("track.csv".into(), track.into_bytes()),
+            ]
+        } else {
+            vec![("caves.csv".into(), caves.into_bytes())]
+        }
     }
 
-    fn render(&self, _scenario: &Scenario, _dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
-        Ok(Vec::new())
+    fn render(&self, scenario: &Scenario, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
+        let mut files = Vec::new();
+        for (label, r) in &self.caves {
+            let Some(first) = r.first() else { continue };
+            let rate = mean(r.iter().map(|o| if o.reached { 1.0 } else { 0.0 }));
+            let ((sx, sy), (gx, gy)) = first.start_goal;
+            let size = (gx + 1.5).max(sy + 1.5);
+            let fig = LayeredPlot {
+                title: format!(
+                    "{} — {label}: map 0 {}, {:.0}% of {} maps reached",
+                    scenario.name,
+                    if first.reached {
+                        "reached"
+                    } else {
+                        "not reached"
+                    },
+                    100.0 * rate,
+                    r.len()
+                ),
+                layer_names: vec![
+                    "goal seeking dominant".into(),
+                    "obstacle avoidance dominant".into(),
+                ],
+                lines: vec![
+                    vec![
+                        (0.0, 0.0),
+                        (size, 0.0),
+                        (size, size),
+                        (0.0, size),
+                        (0.0, 0.0),
+                    ],
+                    vec![(sx, sy), (gx, gy)],
+                ],
+                obstacles: first.rocks.iter().map(polygon).collect(),
+                paths: vec![LayeredPath {
+                    points: first.path.iter().map(|p| (p.0, p.1)).collect(),
+                    layers: first
+                        .path
+                        .iter()
+                        .map(|p| Some(usize::from(p.2 > 0.5)))
+                        .collect(),
+                }],
+            };
+            files.extend(layered_trajectory(&fig, dir, &format!("cave-{label}"))?);
+        }
+        if !self.caves.is_empty() {
+            return Ok(files);
+        }
+        let (length, width) = self.lane;
+        let lane = Lane::standard(length, width);
+        let mut lines = Vec::new();
+        for side in [1.0, -1.0] {
+            let mut run: Vec<(f64, f64)> = Vec::new();
+            for i in 0..lane.centre.len() {
+                let p = lane.at(i as Real * 0.25, side * lane.half_width);
+                if lane.paint(p.x, p.y, i) {
+                    run.push((p.x, p.y));
+                } else if !run.is_empty() {
+                    lines.push(std::mem::take(&mut run));
+                }
+            }
+            if !run.is_empty() {
+                lines.push(run);
+            }
+        }
+        for c in &self.conditions {
+            let Some(first) = c.runs.first() else {
+                continue;
+            };
+            let obstacles = first
+                .bales
+                .iter()
+                .filter_map(|s| match *s {
+                    Shape::Rect {
+                        x,
+                        y,
+                        half_width,
+                        half_height,
+                        angle,
+                    } => {
+                        let (sn, cs) = angle.sin_cos();
+                        Some(
+                            [
+                                (-half_width, -half_height),
+                                (half_width, -half_height),
+                                (half_width, half_height),
+                                (-half_width, half_height),
+                            ]
+                            .iter()
+                            .map(|&(u, v)| (x + u * cs - v * sn, y + u * sn + v * cs))
+                            .collect(),
+                        )
+                    }
+                    _ => None,
+                })
+                .collect();
+            let rate = mean(c.runs.iter().map(|o| if o.completed { 1.0 } else { 0.0 }));
+            let outcome = if first.completed {
+                "completed"
+            } else if first.out_of_bounds {
+                "out of bounds"
+            } else {
+                "timed out"
+            };
+            let fig = LayeredPlot {
+                title: format!(
+                    "{} — {}: seed 0 {outcome}, {:.0}% of {} seeds completed",
+                    scenario.name,
+                    c.label,
+                    100.0 * rate,
+                    c.runs.len()
+                ),
+                layer_names: LAYER_NAMES.iter().map(|s| s.to_string()).collect(),
+                lines: lines.clone(),
+                obstacles,
+                paths: vec![LayeredPath {
+                    points: first.track.iter().map(|p| (p.x, p.y)).collect(),
+                    layers: first.track.iter().map(|p| p.control).collect(),
+                }],
+            };
+            files.extend(layered_trajectory(
+                &fig,
+                dir,
+                &format!("track-{}", c.label),
+            )?);
+        }
+        Ok(files)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armyant_scenario::{Family, load_str};
+
+    fn scenario(text: &str) -> Scenario {
+        load_str(text, "t.toml", Path::new("."), &[])
+            .unwrap()
+            .scenario
+    }
+
+    fn files_with(s: &Scenario, threads: usize) -> Vec<(String, Vec<u8>)> {
+        let Family::Navigation(c) = &s.family else {
+            panic!("{:?}", s.family)
+        };
+        run(
+            s,
+            c,
+            &RunOptions {
+                seed: Some(5),
+                threads: Some(threads),
+            },
+            &|_, _| {},
+        )
+        .unwrap()
+        .files()
+    }
+
+    #[test]
+    fn course_runs_are_byte_identical_with_one_or_several_threads() {
+        let s = scenario(
+            "[scenario]\nname = \"c\"\nseeds = 2\n\n[navigation]\nvehicles = [\"calvin\", \"bob-emergency\"]\ncourse_length_m = 30.0\nbales = 1\nglare_probability = 0.3\n",
+        );
+        let one = files_with(&s, 1);
+        assert_eq!(one, files_with(&s, 3));
+        assert!(one.iter().any(|(n, b)| n == "runs.csv" && b.len() > 100));
+    }
+
+    #[test]
+    fn cave_runs_are_byte_identical_with_one_or_several_threads() {
+        let s = scenario(
+            "[scenario]\nname = \"c\"\nseeds = 4\n\n[navigation]\ntask = \"ssx\"\nrocks = 6\n",
+        );
+        let one = files_with(&s, 1);
+        assert_eq!(one, files_with(&s, 3));
+        assert!(one.iter().any(|(n, b)| n == "caves.csv" && b.len() > 50));
     }
 }

@@ -3,7 +3,9 @@
 use armyant_scenario::{ControllerKind, Override, ScenarioError, Violation, load_str};
 use std::path::Path;
 
+mod dcs;
 mod heartbeat;
+mod navigation;
 mod tracking;
 
 const GOOD: &str = r#"# a small, valid scenario

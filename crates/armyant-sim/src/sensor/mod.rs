@@ -7,9 +7,13 @@
 //! - [`Bumper`]: tactile contact on an arc of the body (§5.4).
 
 pub mod bumper;
+pub mod camera;
 pub mod detector;
+pub mod line;
 pub mod sonar;
 
 pub use bumper::Bumper;
+pub use camera::{BinaryImage, Glare, GroundCamera};
 pub use detector::SectorDetector;
+pub use line::LineDetector;
 pub use sonar::SonarRing;

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod dcs;
 pub mod list;
 pub mod rules;
 pub mod run;

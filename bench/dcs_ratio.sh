@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Side-by-side: one learning step of the DCS actor-critic (armyant-dcs) vs a
+# numpy DCS actor-critic step written the same way (bmu + second by a
+# vectorised distance, CHL with bmu-row decay, Kohonen step on the
+# neighbourhood, normalised RBF output, TD error, REINFORCE updates), both
+# with 100 units and 8-D input, single-threaded. Issue 8 goal: ≤ 5 µs per
+# step in Rust.
+#
+# Usage: bench/dcs_ratio.sh [STEPS]
+set -euo pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+steps="${1:-200000}"
+cd "$repo"
+cargo build --release -q -p armyant-dcs --example dcs_steps
+if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
+if ! .venv/bin/python -c 'import numpy' 2>/dev/null; then .venv/bin/pip install -q numpy; fi
+
+rs_out="$(target/release/examples/dcs_steps "$steps")"
+py_steps=$((steps / 10))
+py_out="$(OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 .venv/bin/python - "$py_steps" <<'PY'
+import sys, time
+import numpy as np
+steps = int(sys.argv[1])
+rng = np.random.default_rng(1)
+n, d, k = 100, 8, 2
+C = rng.random((n, d)) * 2.0          # centres
+V = np.zeros(n); MU = np.tile([0.3, 0.0], (n, 1)); SG = np.full((n, k), 0.2)
+tau = np.zeros(n)
+links = [dict() for _ in range(n)]    # bmu-row connection strengths
+X = rng.random((1024, d)) * 2.0
+gamma, beta, a_mu, a_sg, smin, smax = 0.95, 0.5, 0.5, 0.05, 0.05, 1.0
+prev = None
+t = time.perf_counter()
+for s in range(steps):
+    x = X[s % 1024]
+    dist = ((C - x) ** 2).sum(axis=1)
+    b, sec = np.argpartition(dist, 1)[:2]
+    if dist[sec] < dist[b]: b, sec = sec, b
+    nb = [b] + list(links[b].keys())
+    h = np.exp(-(dist[nb] - dist[b]) / (2 * 0.3 ** 2)); a = h / h.sum()
+    v = a @ V[nb]; mu = a @ MU[nb]; sg = a @ SG[nb]
+    if prev is not None:
+        px, pnb, pa, pu, pmu, psg, pv, pb, ps = prev
+        td = 0.01 + gamma * v - pv
+        V[pnb] += beta * td * pa
+        MU[pnb] += a_mu * td * np.outer(pa, pu - pmu)
+        SG[pnb] = np.clip(SG[pnb] + a_sg * td * np.outer(pa, ((pu - pmu) ** 2 - psg ** 2) / psg), smin, smax)
+        row = links[pb]
+        for j in list(row):
+            if j != ps:
+                row[j] *= 0.9
+                if row[j] < 0.01: del row[j]
+        row[ps] = 1.0; links[ps][pb] = 1.0
+        C[pb] += 0.05 * (px - C[pb])
+        for j in row: C[j] += 0.005 * (px - C[j])
+        tau *= 0.995; tau[pb] += td * td
+    u = mu + sg * rng.standard_normal(k)
+    prev = (x, nb, a, u, mu, sg, v, b, sec)
+el = time.perf_counter() - t
+print(f"us per step {1e6 * el / steps:.3f}")
+PY
+)"
+rs_us="$(grep -oE 'us per step [0-9.]+' <<<"$rs_out" | grep -oE '[0-9.]+$')"
+py_us="$(grep -oE 'us per step [0-9.]+' <<<"$py_out" | grep -oE '[0-9.]+$')"
+echo "$rs_out"
+echo "armyant-dcs : $rs_us us per learning step (100 units, 8-D)"
+echo "numpy DCS   : $py_us us per learning step ($py_steps steps)"
+awk -v a="$rs_us" -v b="$py_us" 'BEGIN { printf "ratio numpy/armyant = %.1fx faster in Rust; goal <= 5 us: %s\n", b / a, (a <= 5 ? "met" : "NOT met") }'

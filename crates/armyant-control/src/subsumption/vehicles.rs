@@ -1,0 +1,591 @@
+//! The two Virginia Tech vehicles' networks (SPEC §7; seed 000, "Navigation
+//! of an autonomous ground vehicle using the subsumption architecture" §4
+//! and the CALVIN design paper): path following from vision at the bottom,
+//! ultrasonic obstacle avoidance above it, the proposed emergency path
+//! following (a downward line detector) above that, and the bumper
+//! emergency at the top.
+
+use super::network::{Behaviour, Command, Layer, Network, Output};
+use armyant_core::Real;
+use armyant_sim::sensor::{BinaryImage, GroundCamera};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
+
+/// Everything the vehicles sense on one step.
+#[derive(Debug, Clone, Default)]
+pub struct VehicleSenses {
+    /// BOB's forward camera image (empty when the vehicle has none).
+    pub forward: BinaryImage,
+    /// CALVIN's left and right side images; only the active one is
+    /// processed (the video switch).
+    pub side: [BinaryImage; 2],
+    /// The five ultrasonic ranges (m), leftmost beam first.
+    pub ranges: [Real; 5],
+    /// The three bumper banks: left, centre, right.
+    pub bumpers: [bool; 3],
+    /// The downward line detectors: left, right front corner.
+    pub line: [bool; 2],
+}
+
+/// Settings shared by both networks.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleParams {
+    /// Cruise speed (m/s). 0.894 m/s = 3.22 km/h, the speed the CALVIN
+    /// paper says the team ran at "to maintain stable operation", well
+    /// under the 8 km/h limit.
+    pub cruise_speed: Real,
+    /// Speed while avoiding (m/s): half the cruise speed.
+    pub avoid_speed: Real,
+    /// Back-up speed after a bumper hit (m/s, positive number).
+    pub backup_speed: Real,
+    /// Steps the back-up lasts after the bumper releases: 5 steps at 6 Hz,
+    /// under a second, about half a metre of reversing.
+    pub backup_hold: u32,
+    /// Largest steering command (rad).
+    pub max_steer: Real,
+    /// Wheelbase (m), for pure-pursuit steering.
+    pub wheelbase: Real,
+    /// Lane width the vision expects (m).
+    pub lane_width: Real,
+    /// Ultrasonic range (m) under which obstacle avoidance speaks.
+    pub avoid_range: Real,
+    /// Steps obstacle avoidance keeps its last output after the obstacle
+    /// leaves the fan: 6 steps (1 s, about a vehicle length at cruise), so
+    /// the cart clears a bale it can no longer see before path following
+    /// pulls it back.
+    pub avoid_hold: u32,
+    /// Scale of BOB's absolute avoidance angle relative to the rules' angle
+    /// (0.5, tuned on the course: full-lock turns with nothing pulling the
+    /// cart back into the lane left it on every seed).
+    pub absolute_avoid_gain: Real,
+    /// Consecutive bad images before CALVIN switches cameras (3, the
+    /// CALVIN paper: "a series of three consecutive poor images"); 0 never
+    /// switches.
+    pub switch_after: u32,
+    /// Steps path following repeats its last command after a bad image.
+    /// 60 steps (10 s at 6 Hz): the microcontroller keeps the last steering
+    /// angle the PC sent until a new one arrives, which is why "one or two
+    /// bad images can result in the vehicle traveling out of bounds" (the
+    /// CALVIN paper); after that long without a line the vehicle stops.
+    pub path_hold: u32,
+    /// Lit fraction above which an image is judged washed out by glare.
+    pub max_lit_fraction: Real,
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self {
+            cruise_speed: 0.894,
+            avoid_speed: 0.45,
+            backup_speed: 0.5,
+            backup_hold: 5,
+            max_steer: 0.5,
+            wheelbase: 1.5,
+            lane_width: 3.0,
+            avoid_range: 3.5,
+            avoid_hold: 6,
+            absolute_avoid_gain: 0.5,
+            switch_after: 3,
+            path_hold: 60,
+            max_lit_fraction: 0.3,
+        }
+    }
+}
+
+/// BOB's path following: weighted column sums of the forward image, the two
+/// modes are the two boundary lines, steer (pure pursuit) toward their
+/// midpoint.
+pub struct BobPath {
+    cam: GroundCamera,
+    p: VehicleParams,
+    sums: Vec<Real>,
+}
+
+impl BobPath {
+    /// The behaviour for a forward camera `cam`.
+    pub fn new(cam: GroundCamera, p: VehicleParams) -> Self {
+        Self {
+            cam,
+            p,
+            sums: Vec::new(),
+        }
+    }
+
+    fn lateral(&self, col: usize) -> Real {
+        self.cam.breadth * (0.5 - (col as Real + 0.5) / self.cam.width as Real)
+    }
+}
+
+fn pure_pursuit(wheelbase: Real, x: Real, y: Real, max: Real) -> Real {
+    let l2 = x * x + y * y;
+    (2.0 * wheelbase * y / l2).atan().clamp(-max, max)
+}
+
+impl Behaviour<VehicleSenses> for BobPath {
+    fn name(&self) -> &str {
+        "path following"
+    }
+
+    fn act(&mut self, s: &VehicleSenses) -> Option<Output> {
+        let img = &s.forward;
+        if img.width == 0 || img.lit_fraction() > self.p.max_lit_fraction {
+            return None;
+        }
+        self.sums.clear();
+        self.sums.resize(img.width, 0.0);
+        let mut total_w = 0.0;
+        for row in 0..img.height {
+            // Nearer rows (larger index) weigh more: they are surer.
+            let w = (row + 1) as Real / img.height as Real;
+            total_w += w;
+            for col in 0..img.width {
+                if img.get(row, col) {
+                    self.sums[col] += w;
+                }
+            }
+        }
+        // Smooth over three columns so a slanted line still forms a mode.
+        let w = img.width;
+        let smooth: Vec<Real> = (0..w)
+            .map(|c| self.sums[c.saturating_sub(1)..(c + 2).min(w)].iter().sum())
+            .collect();
+        // A mode must cover a sixth of the weighted rows to count as a line.
+        let min = total_w / 6.0;
+        let peak = |skip: &dyn Fn(usize) -> bool| {
+            (0..w)
+                .filter(|&c| !skip(c))
+                .map(|c| (c, smooth[c]))
+                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a })
+        };
+        let (c1, s1) = peak(&|_| false);
+        if s1 < min {
+            return None;
+        }
+        // The second mode: at least 60% of a lane width from the first.
+        let sep = 0.6 * self.p.lane_width;
+        let l1 = self.lateral(c1);
+        let (c2, s2) = peak(&|c| (self.lateral(c) - l1).abs() < sep);
+        let mid = if s2 >= min {
+            0.5 * (l1 + self.lateral(c2))
+        } else if l1 > 0.0 {
+            // One line, to the left: it is the left boundary.
+            l1 - 0.5 * self.p.lane_width
+        } else {
+            l1 + 0.5 * self.p.lane_width
+        };
+        let ahead = self.cam.mount_x + 0.5 * (self.cam.near + self.cam.far);
+        let steer = pure_pursuit(self.p.wheelbase, ahead, mid, self.p.max_steer);
+        Some(Output::Absolute(Command {
+            steer,
+            speed: self.p.cruise_speed,
+        }))
+    }
+}
+
+/// Which side camera CALVIN is using, shared with the environment (the
+/// video switch) and readable after a run.
+#[derive(Debug, Clone, Default)]
+pub struct CameraSwitch {
+    active: Arc<AtomicUsize>,
+    switches: Arc<AtomicU32>,
+}
+
+impl CameraSwitch {
+    /// 0 = left camera, 1 = right camera.
+    pub fn active(&self) -> usize {
+        self.active.load(Ordering::Relaxed)
+    }
+
+    /// How many times the cameras were switched.
+    pub fn switches(&self) -> u32 {
+        self.switches.load(Ordering::Relaxed)
+    }
+
+    fn flip(&self) {
+        self.active.store(1 - self.active(), Ordering::Relaxed);
+        self.switches.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+/// CALVIN's path following: the boundary line in the active side image, its
+/// distance and angle from two regions of interest (front and rear), give a
+/// steering angle; after `switch_after` consecutive bad images, switch
+/// cameras.
+pub struct CalvinPath {
+    cams: [GroundCamera; 2],
+    p: VehicleParams,
+    switch: CameraSwitch,
+    bad: u32,
+}
+
+impl CalvinPath {
+    /// The behaviour for the left and right cameras.
+    pub fn new(cams: [GroundCamera; 2], p: VehicleParams, switch: CameraSwitch) -> Self {
+        Self {
+            cams,
+            p,
+            switch,
+            bad: 0,
+        }
+    }
+
+    /// The line's (distance, angle) from the vehicle, or `None` for a bad image.
+    fn measure(&self, side: usize, img: &BinaryImage) -> Option<(Real, Option<Real>)> {
+        if img.width == 0 || img.lit_fraction() > self.p.max_lit_fraction {
+            return None;
+        }
+        let cam = &self.cams[side];
+        let origin = armyant_sim::Pose::default();
+        // [front, rear] ROI: (Σx, Σ|y|, n)
+        let mut acc = [(0.0, 0.0, 0usize); 2];
+        for row in 0..img.height {
+            for col in 0..img.width {
+                if img.get(row, col) {
+                    let (x, y) = cam.ground_point(origin, row, col);
+                    let roi = usize::from(x < cam.mount_x);
+                    acc[roi].0 += x;
+                    acc[roi].1 += y.abs();
+                    acc[roi].2 += 1;
+                }
+            }
+        }
+        // A blob must be at least a quarter of a line's width across the ROI.
+        let min = (img.width / 8).max(2);
+        let blob =
+            |a: (Real, Real, usize)| (a.2 >= min).then(|| (a.0 / a.2 as Real, a.1 / a.2 as Real));
+        match (blob(acc[0]), blob(acc[1])) {
+            (Some((xf, df)), Some((xr, dr))) => {
+                let angle = (df - dr).atan2(xf - xr);
+                // Two blobs that disagree by more than 45° are not one line.
+                if angle.abs() > std::f64::consts::FRAC_PI_4 {
+                    return None;
+                }
+                Some((0.5 * (df + dr), Some(angle)))
+            }
+            (Some((_, d)), None) | (None, Some((_, d))) => Some((d, None)),
+            (None, None) => None,
+        }
+    }
+}
+
+impl Behaviour<VehicleSenses> for CalvinPath {
+    fn name(&self) -> &str {
+        "path following"
+    }
+
+    fn act(&mut self, s: &VehicleSenses) -> Option<Output> {
+        let side = self.switch.active();
+        match self.measure(side, &s.side[side]) {
+            Some((d, angle)) => {
+                self.bad = 0;
+                let err = d - 0.5 * self.p.lane_width;
+                // Gains: a 0.5 m offset or a 0.25 rad misalignment each ask
+                // for about 0.25 rad of steering.
+                let mut steer = 0.5 * err + angle.unwrap_or(0.0);
+                if side == 1 {
+                    steer = -steer;
+                }
+                let steer = steer.clamp(-self.p.max_steer, self.p.max_steer);
+                Some(Output::Absolute(Command {
+                    steer,
+                    speed: self.p.cruise_speed,
+                }))
+            }
+            None => {
+                self.bad += 1;
+                if self.p.switch_after > 0 && self.bad >= self.p.switch_after {
+                    self.switch.flip();
+                    self.bad = 0;
+                }
+                None
+            }
+        }
+    }
+}
+
+/// Ultrasonic obstacle avoidance: IF-THEN rules on the five ranges. Gives
+/// an absolute steering angle (BOB) or a steering delta (CALVIN).
+pub struct Avoid {
+    p: VehicleParams,
+    delta: bool,
+}
+
+impl Avoid {
+    /// `delta = false`: BOB's absolute angle; `true`: CALVIN's delta.
+    pub fn new(p: VehicleParams, delta: bool) -> Self {
+        Self { p, delta }
+    }
+
+    /// The rules: the steering angle (rad, + = left) to avoid what the
+    /// five ranges show, or `None` when nothing is within range.
+    pub fn rules(&self, r: &[Real; 5]) -> Option<Real> {
+        let range = self.p.avoid_range;
+        let left = r[0].min(r[1]);
+        let right = r[3].min(r[4]);
+        let centre = r[2];
+        let nearest = left.min(right).min(centre);
+        if nearest >= range {
+            return None;
+        }
+        let urgency = (1.0 - nearest / range).clamp(0.0, 1.0);
+        let max = self.p.max_steer;
+        let steer = if centre < range || (left < range && right < range) {
+            // IF blocked ahead THEN turn hard toward the side with more room.
+            let dir = if left >= right { 1.0 } else { -1.0 };
+            dir * max * (0.5 + 0.5 * urgency)
+        } else if left < range {
+            // IF only the left is near THEN veer right, harder when closer
+            // (at least half of full lock: enough to beat path following's
+            // pull back to the lane centre when added as a delta).
+            -max * (0.5 + 0.5 * urgency)
+        } else {
+            // IF only the right is near THEN veer left.
+            max * (0.5 + 0.5 * urgency)
+        };
+        Some(steer)
+    }
+}
+
+impl Behaviour<VehicleSenses> for Avoid {
+    fn name(&self) -> &str {
+        "obstacle avoidance"
+    }
+
+    fn act(&mut self, s: &VehicleSenses) -> Option<Output> {
+        let steer = self.rules(&s.ranges)?;
+        Some(if self.delta {
+            Output::Delta {
+                steer,
+                max_speed: Some(self.p.avoid_speed),
+            }
+        } else {
+            // An absolute angle replaces the heading, with no pull back to
+            // the lane: BOB's rules steer more gently than CALVIN's delta.
+            Output::Absolute(Command {
+                steer: self.p.absolute_avoid_gain * steer,
+                speed: self.p.avoid_speed,
+            })
+        })
+    }
+}
+
+/// Emergency path following: a downward detector over a line means the
+/// vehicle is about to leave the course; steer hard away, slowly.
+pub struct EmergencyPath {
+    p: VehicleParams,
+}
+
+impl Behaviour<VehicleSenses> for EmergencyPath {
+    fn name(&self) -> &str {
+        "emergency path following"
+    }
+
+    fn act(&mut self, s: &VehicleSenses) -> Option<Output> {
+        let steer = match s.line {
+            [true, false] => -self.p.max_steer,
+            [false, true] => self.p.max_steer,
+            _ => return None,
+        };
+        Some(Output::Absolute(Command {
+            steer,
+            speed: self.p.avoid_speed,
+        }))
+    }
+}
+
+/// Emergency obstacle avoidance: a bumper bank hit stops and backs up,
+/// steering so the front swings away from the bank that was hit.
+pub struct Bump {
+    p: VehicleParams,
+}
+
+impl Behaviour<VehicleSenses> for Bump {
+    fn name(&self) -> &str {
+        "emergency obstacle avoidance"
+    }
+
+    fn act(&mut self, s: &VehicleSenses) -> Option<Output> {
+        // Reversing with positive steering turns the nose right (away from
+        // a left hit); the centre bank backs out to the right's mirror.
+        let steer = match s.bumpers {
+            [true, _, _] => self.p.max_steer,
+            [_, _, true] => -self.p.max_steer,
+            [false, true, false] => self.p.max_steer,
+            _ => return None,
+        };
+        Some(Output::Absolute(Command {
+            steer,
+            speed: -self.p.backup_speed,
+        }))
+    }
+}
+
+/// Index of each layer in the networks built here, lowest first.
+pub const LAYER_NAMES: [&str; 4] = [
+    "path following",
+    "obstacle avoidance",
+    "emergency path following",
+    "emergency obstacle avoidance",
+];
+
+fn layers(
+    path: Box<dyn Behaviour<VehicleSenses>>,
+    p: VehicleParams,
+    delta: bool,
+    emergency_path: bool,
+) -> Network<VehicleSenses> {
+    let mut l = vec![
+        Layer::new(path, p.path_hold),
+        Layer::new(Box::new(Avoid::new(p, delta)), p.avoid_hold),
+    ];
+    // The emergency path layer keeps its slot (a silent layer) when absent,
+    // so layer indices match LAYER_NAMES for both variants.
+    l.push(Layer::new(
+        if emergency_path {
+            Box::new(EmergencyPath { p })
+        } else {
+            Box::new(Silent)
+        },
+        2,
+    ));
+    l.push(Layer::new(Box::new(Bump { p }), p.backup_hold));
+    Network::new(l)
+}
+
+struct Silent;
+impl Behaviour<VehicleSenses> for Silent {
+    fn name(&self) -> &str {
+        "emergency path following (absent)"
+    }
+    fn act(&mut self, _: &VehicleSenses) -> Option<Output> {
+        None
+    }
+}
+
+/// BOB's network: forward camera, absolute obstacle avoidance.
+pub fn bob(cam: GroundCamera, p: VehicleParams, emergency_path: bool) -> Network<VehicleSenses> {
+    layers(Box::new(BobPath::new(cam, p)), p, false, emergency_path)
+}
+
+/// CALVIN's network: two side cameras with a switch, steering-delta
+/// obstacle avoidance. The returned switch tells the environment which
+/// camera is live.
+pub fn calvin(
+    cams: [GroundCamera; 2],
+    p: VehicleParams,
+    emergency_path: bool,
+) -> (Network<VehicleSenses>, CameraSwitch) {
+    let switch = CameraSwitch::default();
+    let path = CalvinPath::new(cams, p, switch.clone());
+    (layers(Box::new(path), p, true, emergency_path), switch)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn far() -> [Real; 5] {
+        [10.0; 5]
+    }
+
+    #[test]
+    fn nothing_in_range_means_obstacle_avoidance_stays_silent() {
+        assert_eq!(
+            Avoid::new(VehicleParams::default(), true).rules(&far()),
+            None
+        );
+    }
+
+    #[test]
+    fn an_obstacle_on_the_left_makes_the_vehicle_veer_right_and_harder_when_closer() {
+        let a = Avoid::new(VehicleParams::default(), false);
+        let mut r = far();
+        r[0] = 3.0;
+        let mild = a.rules(&r).unwrap();
+        r[0] = 1.0;
+        let hard = a.rules(&r).unwrap();
+        assert!(mild < 0.0 && hard < mild);
+    }
+
+    #[test]
+    fn a_left_bumper_hit_backs_up_and_takes_control_over_everything() {
+        let p = VehicleParams::default();
+        let cam = GroundCamera {
+            mount_x: 0.5,
+            mount_y: 0.0,
+            yaw: 0.0,
+            near: 1.0,
+            far: 5.0,
+            breadth: 5.0,
+            width: 32,
+            height: 16,
+        };
+        let mut n = bob(cam, p, true);
+        let s = VehicleSenses {
+            ranges: [0.5; 5],
+            bumpers: [true, false, false],
+            ..Default::default()
+        };
+        let (c, who) = n.step(&s);
+        assert!(c.speed < 0.0 && c.steer > 0.0);
+        assert_eq!(who, Some(3));
+    }
+
+    #[test]
+    fn calvin_switches_cameras_after_three_bad_images() {
+        let p = VehicleParams::default();
+        let cam = GroundCamera {
+            mount_x: 1.0,
+            mount_y: 0.5,
+            yaw: std::f64::consts::FRAC_PI_2,
+            near: 0.5,
+            far: 2.5,
+            breadth: 2.0,
+            width: 16,
+            height: 16,
+        };
+        let (mut n, sw) = calvin([cam, cam], p, false);
+        let s = VehicleSenses {
+            ranges: far(),
+            ..Default::default()
+        };
+        n.step(&s);
+        n.step(&s);
+        assert_eq!(sw.active(), 0);
+        n.step(&s);
+        assert_eq!((sw.active(), sw.switches()), (1, 1));
+    }
+
+    #[test]
+    fn calvin_obstacle_avoidance_adds_a_delta_to_the_path_heading() {
+        let p = VehicleParams::default();
+        let mut n = Network::new(vec![
+            Layer::new(Box::new(Fixed(0.1)), 0),
+            Layer::new(Box::new(Avoid::new(p, true)), 0),
+        ]);
+        let mut r = far();
+        r[4] = 1.0;
+        let s = VehicleSenses {
+            ranges: r,
+            ..Default::default()
+        };
+        let (c, who) = n.step(&s);
+        let delta = Avoid::new(p, true).rules(&r).unwrap();
+        assert!((c.steer - (0.1 + delta)).abs() < 1e-12 && who == Some(1));
+    }
+
+    struct Fixed(Real);
+    impl Behaviour<VehicleSenses> for Fixed {
+        fn name(&self) -> &str {
+            "fixed"
+        }
+        fn act(&mut self, _: &VehicleSenses) -> Option<Output> {
+            Some(Output::Absolute(Command {
+                steer: self.0,
+                speed: 1.0,
+            }))
+        }
+    }
+}

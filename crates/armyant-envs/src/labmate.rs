@@ -1,0 +1,671 @@
+//! The TRC Labmate of seed 001 (SPEC §5.4): reactive collision avoidance
+//! learned from delayed reinforcement.
+//!
+//! - [`Labmate`] is the environment: a round differential-drive body in jog
+//!   mode (commands: forward and angular velocity), eight sonars
+//!   ([`SONAR_ANGLES`]), two bumpers, the orientation reflex after an
+//!   approach closer than 20 cm and a random turn after a 200-step trial.
+//! - [`LabmateParams`] holds its settings; [`SonarModel::ideal`] and
+//!   [`SonarModel::realistic`] are the seed's two sonar models.
+//! - [`LabmateMap`] holds a world: the built-in `training` and `test` maps
+//!   (rooms and corridors after the seed's Figure 5).
+//!
+//! Observations are the eight sonar ranges in metres measured from the
+//! body's rim, clipped to `[min_range, max_range]`; the action is `[u_v,
+//! u_ω]`: `u_v` clipped to `[0, 1]` spans `[min_speed, max_speed]`, `u_ω`
+//! clipped to `[−1, 1]` spans `±max_turn`. Trials continue where the last one ended: the robot is placed
+//! once, then driven by the controller, the reflex and the random turns, as
+//! the seed did so that the method "could be applied to the real Labmate as
+//! well" (§4.1).
+
+use armyant_core::{Environment, Outcome, Real, Rng};
+use armyant_sim::{Bumper, Pose, Shape, SimError, SonarRing, World, differential_step, wrap_angle};
+use rand::Rng as _;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Sonar axes relative to the heading (rad), numbered 1–8 anticlockwise from
+/// the front-right. The seed's Figure 4 (sonar configuration and numbering)
+/// is an image missing from its text; this layout follows what the text says
+/// of it: four front sonars used for the evaluation `W` (§4.2.2), the rest
+/// covering sides and rear. Front: ±15°, ±45°; sides: ±90°; rear: ±150°.
+pub const SONAR_ANGLES: [Real; 8] = [
+    -15.0 * PI / 180.0,
+    15.0 * PI / 180.0,
+    45.0 * PI / 180.0,
+    FRAC_PI_2,
+    150.0 * PI / 180.0,
+    -150.0 * PI / 180.0,
+    -FRAC_PI_2,
+    -45.0 * PI / 180.0,
+];
+
+/// Indices into [`SONAR_ANGLES`] of the four front sonars (±15°, ±45°).
+pub const FRONT: [usize; 4] = [7, 0, 1, 2];
+
+/// The reflex creeps out until the rim clearance is this many times the
+/// approach distance (1.5 × 20 cm = 30 cm: a margin over the trigger).
+const REFLEX_CLEARANCE: Real = 1.5;
+/// Length of one creep of the reflex (m).
+const REFLEX_CREEP_M: Real = 0.05;
+/// At most this many creeps (2 m) per reflex.
+const REFLEX_CREEP_STEPS: usize = 40;
+
+/// Errors of the Labmate.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LabmateError {
+    /// A setting is out of range.
+    #[error("invalid Labmate settings: {0}")]
+    Invalid(&'static str),
+    /// The world could not be built.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// No free start pose was found.
+    #[error("no free start pose in map `{0}`")]
+    NoStart(String),
+    /// An unknown built-in map name.
+    #[error("unknown Labmate map `{0}` (known: training, test)")]
+    UnknownMap(String),
+}
+
+/// A sonar model: beam cone and noise.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SonarModel {
+    /// Full beam width (degrees); 0 is a single ray.
+    pub beam_deg: Real,
+    /// Relative noise standard deviation (0.05 = 5 %).
+    pub noise: Real,
+}
+
+impl SonarModel {
+    /// The seed's idealised sonar: 0° beam, no noise (§4).
+    pub fn ideal() -> SonarModel {
+        SonarModel {
+            beam_deg: 0.0,
+            noise: 0.0,
+        }
+    }
+    /// The seed's "more realistic" sonar: 20° beam, 5 % noise (§4.4).
+    pub fn realistic() -> SonarModel {
+        SonarModel {
+            beam_deg: 20.0,
+            noise: 0.05,
+        }
+    }
+}
+
+/// Settings of the Labmate task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LabmateParams {
+    /// Body radius (m). The TRC Labmate base is about 0.76 m square; a disc
+    /// of 0.38 m radius covers its footprint.
+    pub radius: Real,
+    /// Half the wheel track (m); the drive wheels sit on the central axis.
+    pub half_track: Real,
+    /// Control period (s). The seed gives none; 0.5 s makes a 200-step
+    /// trial 100 s of driving.
+    pub dt: Real,
+    /// Top forward speed (m/s) in jog mode. Not in the seed; 0.4 m/s is a
+    /// walking-pace indoor speed for the Labmate.
+    pub max_speed: Real,
+    /// Lowest forward speed (m/s): `u_v ∈ [0, 1]` maps onto
+    /// `[min_speed, max_speed]`. Not in the seed. With the seed's
+    /// reinforcement alone (`ΔW` and −1 on an approach) standing still is a
+    /// collision-free policy, and the learner finds it (measured: 0.002 m/s
+    /// on the test map after 1,000 trials with `min_speed = 0`); a floor of a
+    /// quarter of top speed keeps the task one of avoidance while the speed
+    /// is still learned.
+    pub min_speed: Real,
+    /// Top turn rate (rad/s).
+    pub max_turn: Real,
+    /// Sonar model.
+    pub sonar: SonarModel,
+    /// Rays cast across a cone (more rays, smoother cone).
+    pub rays_per_beam: usize,
+    /// Sonar minimum range (m) from the rim: the Polaroid sensor's blind
+    /// zone, and `x_min` of the seed's φ (eq. 18).
+    pub min_range: Real,
+    /// Sonar cut-off (m) from the rim: the seed's adjustable 2 m, `x_max`.
+    pub max_range: Real,
+    /// An approach closer than this (m, rim to obstacle) ends the trial with
+    /// reinforcement −1 (seed §4.1: 20 cm).
+    pub approach: Real,
+    /// Trial length in steps (seed §4.1: 200).
+    pub trial_steps: u32,
+    /// The orientation reflex turns until all front sonars read more than
+    /// this (m): "until the front sensors indicate free space".
+    pub free_space: Real,
+    /// Exponent of φ: `φ(x) = clip((x − x_min)/(x_max − x_min))^p`. SPEC
+    /// §8 writes the linear φ (p = 1); the seed's remark that `W` is
+    /// largest when the front readings are equal holds only for a concave
+    /// φ (p < 1), which the garbled eq. 18 may have had.
+    pub phi_exponent: Real,
+    /// Reinforcement per step for forward speed, `k · v/max_speed` (0 = the
+    /// seed's reinforcement). Not in the seed: with `ΔW` alone, circling on
+    /// the spot at the lowest speed is collision-free and never changes `W`,
+    /// and the learner settles there.
+    pub speed_bonus: Real,
+}
+
+impl Default for LabmateParams {
+    fn default() -> Self {
+        LabmateParams {
+            radius: 0.38,
+            half_track: 0.2,
+            dt: 0.5,
+            max_speed: 0.4,
+            min_speed: 0.1,
+            max_turn: 1.0,
+            sonar: SonarModel::realistic(),
+            rays_per_beam: 5,
+            min_range: 0.15,
+            max_range: 2.0,
+            approach: 0.2,
+            trial_steps: 200,
+            free_space: 0.6,
+            phi_exponent: 1.0,
+            speed_bonus: 0.0,
+        }
+    }
+}
+
+impl LabmateParams {
+    /// Checks ranges.
+    pub fn validate(&self) -> Result<(), LabmateError> {
+        let pos = [
+            self.radius,
+            self.half_track,
+            self.dt,
+            self.max_speed,
+            self.max_turn,
+            self.max_range,
+            self.phi_exponent,
+        ];
+        if pos.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+            return Err(LabmateError::Invalid(
+                "sizes, speeds and ranges must be positive",
+            ));
+        }
+        if !(0.0..=self.max_speed).contains(&self.min_speed) {
+            return Err(LabmateError::Invalid("need 0 ≤ min_speed ≤ max_speed"));
+        }
+        if !(0.0..self.max_range).contains(&self.min_range) {
+            return Err(LabmateError::Invalid("need 0 ≤ min_range < max_range"));
+        }
+        if !(0.0..180.0).contains(&self.sonar.beam_deg) || !(0.0..1.0).contains(&self.sonar.noise) {
+            return Err(LabmateError::Invalid("beam in [0°, 180°), noise in [0, 1)"));
+        }
+        if self.rays_per_beam == 0 || self.trial_steps == 0 {
+            return Err(LabmateError::Invalid("rays_per_beam and trial_steps ≥ 1"));
+        }
+        if !(self.speed_bonus.is_finite() && self.speed_bonus >= 0.0) {
+            return Err(LabmateError::Invalid("speed_bonus must be finite and ≥ 0"));
+        }
+        if !(self.approach >= 0.0 && self.free_space > self.approach) {
+            return Err(LabmateError::Invalid("need 0 ≤ approach < free_space"));
+        }
+        Ok(())
+    }
+}
+
+/// A Labmate world.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LabmateMap {
+    /// Name.
+    pub name: String,
+    /// Arena `(width, height)` in metres, origin at the lower left.
+    pub size: (Real, Real),
+    /// Inner walls and furniture.
+    pub obstacles: Vec<Shape>,
+}
+
+fn wall(x1: Real, y1: Real, x2: Real, y2: Real) -> Shape {
+    Shape::Wall { x1, y1, x2, y2 }
+}
+
+impl LabmateMap {
+    /// The built-in maps. `training`: a 12 × 9 m floor split into three
+    /// rooms by walls with doorways, a corridor along the top, and furniture
+    /// (the seed's Figure 5 left: rooms and corridors). `test`: a different
+    /// layout of the same kinds of parts: an L-shaped corridor, two rooms, a
+    /// pillar and narrower doors (Figure 5 right).
+    pub fn builtin(name: &str) -> Result<LabmateMap, LabmateError> {
+        let obstacles = match name {
+            "training" => vec![
+                // corridor wall along y = 6.5 with two doorways (1.6 m)
+                wall(0.0, 6.5, 2.0, 6.5),
+                wall(3.6, 6.5, 7.5, 6.5),
+                wall(9.1, 6.5, 12.0, 6.5),
+                // room dividers with doorways
+                wall(4.0, 0.0, 4.0, 2.5),
+                wall(4.0, 4.1, 4.0, 6.5),
+                wall(8.0, 0.0, 8.0, 3.0),
+                wall(8.0, 4.6, 8.0, 6.5),
+                // furniture
+                Shape::rect_from_corners(1.0, 1.0, 2.2, 1.8),
+                Shape::Circle {
+                    x: 6.0,
+                    y: 3.2,
+                    radius: 0.4,
+                },
+                Shape::rect_from_corners(9.5, 1.2, 10.7, 2.0),
+                Shape::rect_from_corners(5.5, 7.6, 6.5, 9.0),
+            ],
+            "test" => vec![
+                // an L-shaped corridor around a block of two rooms
+                wall(0.0, 5.5, 5.0, 5.5),
+                wall(6.4, 5.5, 8.0, 5.5),
+                wall(8.0, 5.5, 8.0, 2.2),
+                wall(8.0, 0.8, 8.0, 0.0),
+                wall(3.0, 0.0, 3.0, 2.0),
+                wall(3.0, 3.4, 3.0, 5.5),
+                Shape::Circle {
+                    x: 10.0,
+                    y: 6.0,
+                    radius: 0.5,
+                },
+                Shape::rect_from_corners(1.0, 3.8, 1.8, 4.6),
+                Shape::rect_from_corners(5.0, 1.5, 6.0, 2.3),
+                Shape::Ellipse {
+                    x: 3.0,
+                    y: 7.5,
+                    rx: 0.8,
+                    ry: 0.4,
+                    angle: 0.0,
+                },
+            ],
+            other => return Err(LabmateError::UnknownMap(other.to_string())),
+        };
+        Ok(LabmateMap {
+            name: name.to_string(),
+            size: (12.0, 9.0),
+            obstacles,
+        })
+    }
+
+    /// The world (obstacles inside an arena of `size`).
+    pub fn world(&self) -> Result<World, LabmateError> {
+        Ok(World::new(self.obstacles.clone())?.try_with_bounds(
+            0.0,
+            0.0,
+            self.size.0,
+            self.size.1,
+        )?)
+    }
+}
+
+/// How the last trial ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TrialEnd {
+    /// Still running.
+    Running,
+    /// An approach closer than `approach` (or a bumper contact).
+    Approach,
+    /// `trial_steps` steps without an approach.
+    Timeout,
+}
+
+/// The Labmate environment.
+#[derive(Debug, Clone)]
+pub struct Labmate {
+    params: LabmateParams,
+    map: LabmateMap,
+    world: World,
+    ring: SonarRing,
+    bumpers: [Bumper; 2],
+    pose: Option<Pose>,
+    step: u32,
+    last: Vec<Real>,
+    end: TrialEnd,
+}
+
+impl Labmate {
+    /// A Labmate in `map`; it is placed at its first [`Environment::reset`].
+    pub fn new(params: LabmateParams, map: LabmateMap) -> Result<Labmate, LabmateError> {
+        params.validate()?;
+        let world = map.world()?;
+        let half = 0.5 * params.sonar.beam_deg.to_radians();
+        let ring = SonarRing {
+            angles: SONAR_ANGLES.to_vec(),
+            // Rays start at the centre; ranges are taken from the rim.
+            max_range: params.max_range + params.radius,
+            min_range: params.min_range + params.radius,
+            beam_half_angle: half,
+            rays_per_beam: if half > 0.0 { params.rays_per_beam } else { 1 },
+            noise: params.sonar.noise,
+        };
+        ring.validate()?;
+        // Front and rear bumpers, each covering a quarter of the rim.
+        let bumpers = [
+            Bumper {
+                center: 0.0,
+                half_width: PI / 4.0,
+            },
+            Bumper {
+                center: PI,
+                half_width: PI / 4.0,
+            },
+        ];
+        Ok(Labmate {
+            params,
+            map,
+            world,
+            ring,
+            bumpers,
+            pose: None,
+            step: 0,
+            last: vec![0.0; 8],
+            end: TrialEnd::Running,
+        })
+    }
+
+    /// The settings.
+    pub fn params(&self) -> &LabmateParams {
+        &self.params
+    }
+
+    /// The map.
+    pub fn map(&self) -> &LabmateMap {
+        &self.map
+    }
+
+    /// The current pose (`None` before the first reset).
+    pub fn pose(&self) -> Option<Pose> {
+        self.pose
+    }
+
+    /// How the current or last trial ended.
+    pub fn trial_end(&self) -> TrialEnd {
+        self.end
+    }
+
+    /// Rim clearance to the nearest obstacle (m).
+    pub fn clearance(&self, pose: Pose) -> Real {
+        self.world.nearest_distance(pose.x, pose.y) - self.params.radius
+    }
+
+    /// The seed's evaluation `W(s) = Σ_front ¼ φ(s_i)` (eq. 17/18).
+    pub fn evaluation(&self, s: &[Real]) -> Real {
+        let p = &self.params;
+        FRONT
+            .iter()
+            .map(|&i| {
+                let x = ((s[i] - p.min_range) / (p.max_range - p.min_range)).clamp(0.0, 1.0);
+                0.25 * x.powf(p.phi_exponent)
+            })
+            .sum()
+    }
+
+    /// Sonar readings from `pose` (m from the rim).
+    pub fn sense(&self, pose: Pose, rng: &mut Rng) -> Vec<Real> {
+        let mut out = vec![0.0; 8];
+        self.ring.read(&self.world, pose, rng, &mut out);
+        for x in &mut out {
+            *x -= self.params.radius;
+        }
+        out
+    }
+
+    fn place(&self, rng: &mut Rng) -> Option<Pose> {
+        let (w, h) = self.map.size;
+        (0..10_000).find_map(|_| {
+            let p = Pose {
+                x: rng.random::<Real>() * w,
+                y: rng.random::<Real>() * h,
+                theta: wrap_angle(rng.random::<Real>() * 2.0 * PI),
+            };
+            (self.clearance(p) > 2.0 * self.params.free_space).then_some(p)
+        })
+    }
+
+    /// The emergency and orientation behaviour after an approach (seed
+    /// §4.1: the Labmate "stops and triggers an emergency and orientation
+    /// behaviour"): first it backs away from the nearest obstacle (down the
+    /// clearance gradient, in 5 cm creeps) until the rim is clear of the
+    /// approach zone, then it turns on the spot, towards the side with more
+    /// room, until every front sonar reads free space; with no such heading
+    /// it takes the one whose nearest front reading is largest. Without the
+    /// back-off a robot beside a wall would be "approaching" at every step
+    /// whatever it did.
+    fn reflex(&self, mut pose: Pose, rng: &mut Rng) -> Pose {
+        let clear = REFLEX_CLEARANCE * self.params.approach;
+        let h = 0.01;
+        for _ in 0..REFLEX_CREEP_STEPS {
+            if self.clearance(pose) >= clear {
+                break;
+            }
+            let gx = self.world.nearest_distance(pose.x + h, pose.y)
+                - self.world.nearest_distance(pose.x - h, pose.y);
+            let gy = self.world.nearest_distance(pose.x, pose.y + h)
+                - self.world.nearest_distance(pose.x, pose.y - h);
+            let g = gx.hypot(gy);
+            if g < 1e-12 {
+                break;
+            }
+            let next = Pose {
+                x: pose.x + REFLEX_CREEP_M * gx / g,
+                y: pose.y + REFLEX_CREEP_M * gy / g,
+                ..pose
+            };
+            if self.world.disc_collides(next.x, next.y, self.params.radius) {
+                break;
+            }
+            pose = next;
+        }
+        let s = self.sense(pose, rng);
+        let dir = if s[2] + s[3] >= s[7] + s[6] {
+            1.0
+        } else {
+            -1.0
+        };
+        let step = 10.0_f64.to_radians();
+        let mut best = (Real::NEG_INFINITY, pose.theta);
+        for k in 0..36 {
+            let p = Pose {
+                theta: wrap_angle(pose.theta + dir * step * k as Real),
+                ..pose
+            };
+            let s = self.sense(p, rng);
+            let nearest = FRONT.iter().map(|&i| s[i]).fold(Real::INFINITY, Real::min);
+            if nearest > self.params.free_space {
+                return p;
+            }
+            if nearest > best.0 {
+                best = (nearest, p.theta);
+            }
+        }
+        Pose {
+            theta: best.1,
+            ..pose
+        }
+    }
+
+    /// Places the robot afresh (a new start pose), forgetting the last trial.
+    pub fn replace(&mut self, rng: &mut Rng) -> Result<Vec<Real>, LabmateError> {
+        let p = self
+            .place(rng)
+            .ok_or_else(|| LabmateError::NoStart(self.map.name.clone()))?;
+        self.pose = Some(p);
+        self.end = TrialEnd::Running;
+        self.step = 0;
+        self.last = self.sense(p, rng);
+        Ok(self.last.clone())
+    }
+}
+
+impl Environment for Labmate {
+    type Observation = Vec<Real>;
+    type Action = [Real; 2];
+
+    /// Starts a trial: the first call places the robot at a random free
+    /// pose; later calls run the orientation reflex after an approach or a
+    /// random on-the-spot turn after a timeout (seed §4.1), from where the
+    /// last trial ended.
+    ///
+    /// # Panics
+    /// If the map has no free start pose (the built-in maps have).
+    fn reset(&mut self, rng: &mut Rng) -> Vec<Real> {
+        let pose = match (self.pose, self.end) {
+            (None, _) => self.place(rng).expect("the map has free space"),
+            (Some(p), TrialEnd::Approach) => self.reflex(p, rng),
+            (Some(p), _) => Pose {
+                theta: wrap_angle(p.theta + (rng.random::<Real>() * 2.0 - 1.0) * PI),
+                ..p
+            },
+        };
+        self.pose = Some(pose);
+        self.step = 0;
+        self.end = TrialEnd::Running;
+        self.last = self.sense(pose, rng);
+        self.last.clone()
+    }
+
+    /// Drives for one period; the payoff is `W(s_t) − W(s_{t−1})`, or −1 on
+    /// an approach (which ends the trial, as does the last step).
+    fn step(&mut self, action: &[Real; 2], rng: &mut Rng) -> Outcome<Vec<Real>> {
+        let p = &self.params;
+        let pose = self.pose.unwrap_or_default();
+        let v = p.min_speed + action[0].clamp(0.0, 1.0) * (p.max_speed - p.min_speed);
+        let w = action[1].clamp(-1.0, 1.0) * p.max_turn;
+        // Jog mode: wheel speeds from (v, ω).
+        let (vl, vr) = (v - w * p.half_track, v + w * p.half_track);
+        let next = differential_step(pose, vl, vr, p.half_track, p.dt);
+        let bumped = self.world.disc_collides(next.x, next.y, p.radius)
+            && self
+                .bumpers
+                .iter()
+                .any(|b| b.pressed(&self.world, next, p.radius));
+        let crashed = self.world.disc_collides(next.x, next.y, p.radius);
+        // A blocked move is not carried out: the Labmate stops on contact.
+        let pose = if crashed { pose } else { next };
+        self.pose = Some(pose);
+        self.step += 1;
+        let s = self.sense(pose, rng);
+        let approach = crashed || bumped || self.clearance(pose) < p.approach;
+        let payoff = if approach {
+            -1.0
+        } else {
+            self.evaluation(&s) - self.evaluation(&self.last) + p.speed_bonus * v / p.max_speed
+        };
+        self.end = if approach {
+            TrialEnd::Approach
+        } else if self.step >= p.trial_steps {
+            TrialEnd::Timeout
+        } else {
+            TrialEnd::Running
+        };
+        self.last = s.clone();
+        Outcome {
+            observation: s,
+            payoff,
+            done: self.end != TrialEnd::Running,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use armyant_core::SeedStreams;
+
+    fn env(sonar: SonarModel, map: &str) -> Labmate {
+        let params = LabmateParams {
+            sonar,
+            ..LabmateParams::default()
+        };
+        Labmate::new(params, LabmateMap::builtin(map).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn sonar_readings_stay_between_the_minimum_and_the_cut_off() {
+        let mut e = env(SonarModel::realistic(), "training");
+        let mut rng = SeedStreams::new(1).stream("env");
+        let s = e.reset(&mut rng);
+        assert_eq!(s.len(), 8);
+        assert!(
+            s.iter().all(|&x| (0.15 - 1e-9..=2.0 + 1e-9).contains(&x)),
+            "{s:?}"
+        );
+    }
+
+    #[test]
+    fn an_ideal_sonar_facing_a_wall_reads_the_rim_distance() {
+        let mut e = env(SonarModel::ideal(), "training");
+        // Facing the east arena wall from 1.5 m away (centre 1.88 m).
+        let pose = Pose {
+            x: 12.0 - 1.88,
+            y: 8.0,
+            theta: 0.0,
+        };
+        e.pose = Some(pose);
+        let s = e.sense(pose, &mut SeedStreams::new(1).stream("env"));
+        // Sonar 1 at −15°: 1.88/cos 15° − 0.38 from the rim.
+        assert!(
+            (s[0] - (1.88 / 15f64.to_radians().cos() - 0.38)).abs() < 1e-6,
+            "{s:?}"
+        );
+    }
+
+    #[test]
+    fn driving_into_a_wall_ends_the_trial_with_minus_one_and_the_reflex_turns_away() {
+        let mut e = env(SonarModel::ideal(), "training");
+        let mut rng = SeedStreams::new(2).stream("env");
+        e.reset(&mut rng);
+        e.pose = Some(Pose {
+            x: 12.0 - 1.0,
+            y: 8.0,
+            theta: 0.0,
+        });
+        let out = (0..20)
+            .map(|_| e.step(&[1.0, 0.0], &mut rng))
+            .find(|o| o.done)
+            .unwrap();
+        assert_eq!(out.payoff, -1.0);
+        assert_eq!(e.trial_end(), TrialEnd::Approach);
+        let s = e.reset(&mut rng);
+        assert!(FRONT.iter().all(|&i| s[i] > 0.3), "{s:?}");
+        // The reflex leaves the robot clear of the approach zone.
+        assert!(e.clearance(e.pose().unwrap()) >= 0.3);
+    }
+
+    #[test]
+    fn a_trial_without_approach_ends_after_200_steps() {
+        let mut e = env(SonarModel::ideal(), "training");
+        let mut rng = SeedStreams::new(3).stream("env");
+        e.reset(&mut rng);
+        let steps = (1..=300)
+            .find(|_| e.step(&[0.0, 0.5], &mut rng).done)
+            .unwrap();
+        assert_eq!(steps, 200);
+        assert_eq!(e.trial_end(), TrialEnd::Timeout);
+    }
+
+    #[test]
+    fn moving_away_from_a_wall_is_rewarded_by_the_change_of_w() {
+        let mut e = env(SonarModel::ideal(), "training");
+        let mut rng = SeedStreams::new(4).stream("env");
+        e.reset(&mut rng);
+        e.pose = Some(Pose {
+            x: 11.0,
+            y: 8.0,
+            theta: PI,
+        });
+        e.last = e.sense(e.pose.unwrap(), &mut rng);
+        // Facing west, away from the east wall, towards open floor.
+        let out = e.step(&[1.0, 0.0], &mut rng);
+        assert!(out.payoff >= 0.0);
+        let w = e.evaluation(&[2.0; 8]);
+        assert!((w - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn both_built_in_maps_have_free_start_poses() {
+        for m in ["training", "test"] {
+            let mut e = env(SonarModel::realistic(), m);
+            assert!(e.replace(&mut SeedStreams::new(5).stream(m)).is_ok());
+        }
+        assert!(LabmateMap::builtin("moon").is_err());
+    }
+}
