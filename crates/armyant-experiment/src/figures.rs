@@ -34,7 +34,8 @@ pub fn learning_curve(record: &RunRecord, scenario: &Scenario) -> LearningCurve 
     }
 }
 
-fn map_shape(s: &Shape) -> MapShape {
+/// A simulator shape as the plot crate draws it.
+pub fn map_shape(s: &Shape) -> MapShape {
     match *s {
         Shape::Rect {
             x,

@@ -96,6 +96,33 @@ pub fn in_pool<T: Send>(
     }
 }
 
+/// Maps `f` over `items` in parallel — on `threads` workers when given, else
+/// on rayon's global pool — keeping the input order, so the result does not
+/// depend on the thread count. `progress(done, items.len())` is called after
+/// each item, from worker threads. The first error wins.
+pub fn par_map<T: Sync, R: Send>(
+    threads: Option<usize>,
+    items: &[T],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    f: impl Fn(&T) -> Result<R, ExperimentError> + Sync + Send,
+) -> Result<Vec<R>, ExperimentError> {
+    let total = items.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    in_pool(threads, || {
+        items
+            .par_iter()
+            .map(|item| {
+                let out = f(item);
+                progress(
+                    done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                    total,
+                );
+                out
+            })
+            .collect()
+    })
+}
+
 /// Runs every controller for every repetition of a trial-based scenario. `progress(done, total)` is
 /// called after each finished job, from worker threads.
 ///
@@ -113,19 +140,9 @@ pub fn run_trials(
     let jobs: Vec<(usize, usize)> = (0..trials.controllers.len())
         .flat_map(|c| (0..scenario.seeds).map(move |r| (c, r)))
         .collect();
-    let total = jobs.len();
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let work = || {
-        jobs.par_iter()
-            .map(|&(c, r)| {
-                let out = run_job(scenario, trials, seed, c, r);
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(n, total);
-                out
-            })
-            .collect::<Result<Vec<JobOutput>, ExperimentError>>()
-    };
-    let outputs = in_pool(opts.threads, work)?;
+    let outputs = par_map(opts.threads, &jobs, progress, |&(c, r)| {
+        run_job(scenario, trials, seed, c, r)
+    })?;
     let mut record = RunRecord {
         controllers: trials.controllers.iter().map(|c| c.name.clone()).collect(),
         trials: scenario.trials,

@@ -10,20 +10,18 @@
 //! and `dcs/actor` (exploration). Seeds run in parallel; the record does not
 //! depend on the thread count.
 
+use crate::figures::map_shape;
 use crate::result::Recorded;
-use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
+use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule, Modulation, RuleSet};
 use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, SonarModel, TrialEnd};
-use armyant_plot::{LearningCurve, MapShape, Path as PlotPath, PlotError, Series, TrajectoryPlot};
+use armyant_plot::{LearningCurve, Path as PlotPath, PlotError, Series, TrajectoryPlot};
 use armyant_scenario::Scenario;
 use armyant_scenario::family::dcs::{DcsConfig, Sonar};
-use armyant_sim::Shape;
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The seed's prior rule premise: "all sensor readings about 5 m" (eq. 16).
 pub const PRIOR_READING_M: Real = 5.0;
@@ -237,17 +235,11 @@ pub fn run(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<DcsRecord, ExperimentError> {
     let streams = SeedStreams::new(run_seed(scenario, opts));
-    let done = AtomicUsize::new(0);
-    let reps = in_pool(opts.threads, || {
-        Ok((0..scenario.seeds)
-            .into_par_iter()
-            .map(|r| {
-                let mut rec = run_rep(config, scenario.trials, &streams.child(&format!("rep-{r}")));
-                rec.trials.iter_mut().for_each(|t| t.rep = r);
-                progress(done.fetch_add(1, Ordering::SeqCst) + 1, scenario.seeds);
-                rec
-            })
-            .collect::<Vec<_>>())
+    let reps: Vec<usize> = (0..scenario.seeds).collect();
+    let reps = par_map(opts.threads, &reps, progress, |&r| {
+        let mut rec = run_rep(config, scenario.trials, &streams.child(&format!("rep-{r}")));
+        rec.trials.iter_mut().for_each(|t| t.rep = r);
+        Ok(rec)
     })?;
     Ok(DcsRecord {
         reps,
@@ -329,39 +321,6 @@ impl DcsRecord {
             y_label: y.into(),
             series: vec![self.windowed(f)],
         }
-    }
-}
-
-fn map_shape(s: &Shape) -> MapShape {
-    match *s {
-        Shape::Rect {
-            x,
-            y,
-            half_width,
-            half_height,
-            angle,
-        } => MapShape::Rect {
-            x,
-            y,
-            half_width,
-            half_height,
-            angle,
-        },
-        Shape::Circle { x, y, radius } => MapShape::Circle { x, y, radius },
-        Shape::Ellipse {
-            x,
-            y,
-            rx,
-            ry,
-            angle,
-        } => MapShape::Ellipse {
-            x,
-            y,
-            rx,
-            ry,
-            angle,
-        },
-        Shape::Wall { x1, y1, x2, y2 } => MapShape::Wall { x1, y1, x2, y2 },
     }
 }
 

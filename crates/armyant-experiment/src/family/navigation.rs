@@ -8,7 +8,7 @@
 //! and are collected in order, so results do not depend on the thread count.
 
 use crate::result::Recorded;
-use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
+use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use armyant_control::subsumption::vehicles::{LAYER_NAMES, VehicleParams};
 use armyant_core::{Real, SeedStreams};
 use armyant_envs::course::{
@@ -20,7 +20,6 @@ use armyant_scenario::Scenario;
 use armyant_scenario::family::navigation::{NavigationConfig, Task, Vehicle};
 use armyant_sim::Shape;
 use armyant_sim::sensor::Glare;
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -120,28 +119,18 @@ pub fn run(
     let tasks: Vec<(usize, usize)> = (0..conds.len())
         .flat_map(|c| (0..seeds).map(move |k| (c, k)))
         .collect();
-    let total = tasks.len().max(1);
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let work = || {
-        Ok(tasks
-            .par_iter()
-            .map(|&(c, k)| {
-                let (_, v, glare) = &conds[c];
-                let mut out = run_course(
-                    &params(config, *glare),
-                    driver(*v),
-                    &streams.child(&format!("course/{k}")),
-                );
-                if k > 0 {
-                    out.track = Vec::new();
-                }
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(n, total);
-                out
-            })
-            .collect::<Vec<CourseOutcome>>())
-    };
-    let outs = in_pool(opts.threads, work)?;
+    let outs = par_map(opts.threads, &tasks, progress, |&(c, k)| {
+        let (_, v, glare) = &conds[c];
+        let mut out = run_course(
+            &params(config, *glare),
+            driver(*v),
+            &streams.child(&format!("course/{k}")),
+        );
+        if k > 0 {
+            out.track = Vec::new();
+        }
+        Ok(out)
+    })?;
     let mut it = outs.into_iter();
     let conditions = conds
         .iter()
@@ -182,34 +171,24 @@ fn run_caves(
     let tasks: Vec<(usize, usize)> = (0..conds.len())
         .flat_map(|c| (0..maps).map(move |k| (c, k)))
         .collect();
-    let total = tasks.len().max(1);
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let work = || {
-        Ok(tasks
-            .par_iter()
-            .map(|&(c, k)| {
-                let p = CaveParams {
-                    self_tuning: conds[c].1,
-                    ..base
-                };
-                let cave = streams.child(&format!("cave/{k}"));
-                let mut out = if conds[c].2 {
-                    run_cave(&p, CaveDriver::Subsumption(cave_subsumption()), &cave)
-                } else {
-                    // The SSX defaults are valid by construction; a failure here is a bug.
-                    run_ssx(&p, armyant_control::fuzzy::SsxParams::default(), &cave)
-                        .expect("the default SSX rule base is valid")
-                };
-                if k > 0 {
-                    out.path = Vec::new();
-                }
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress(n, total);
-                out
-            })
-            .collect::<Vec<CaveOutcome>>())
-    };
-    let outs = in_pool(opts.threads, work)?;
+    let outs = par_map(opts.threads, &tasks, progress, |&(c, k)| {
+        let p = CaveParams {
+            self_tuning: conds[c].1,
+            ..base
+        };
+        let cave = streams.child(&format!("cave/{k}"));
+        let mut out = if conds[c].2 {
+            run_cave(&p, CaveDriver::Subsumption(cave_subsumption()), &cave)
+        } else {
+            // The SSX defaults are valid by construction; a failure here is a bug.
+            run_ssx(&p, armyant_control::fuzzy::SsxParams::default(), &cave)
+                .expect("the default SSX rule base is valid")
+        };
+        if k > 0 {
+            out.path = Vec::new();
+        }
+        Ok(out)
+    })?;
     let mut it = outs.into_iter();
     let caves = conds
         .iter()

@@ -9,7 +9,7 @@
 //! of threads.
 
 use crate::result::Recorded;
-use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
+use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use armyant_core::{Real, SeedStreams};
 use armyant_plot::{Bar, Lane, LearningCurve, PlotError, Series, TimelinePlot};
 use armyant_scenario::Scenario;
@@ -18,7 +18,6 @@ use armyant_tracking::{
     CatchOutcome, CatchParams, Release, SteadyState, Timeline, TimingParams, catch_run, simulate,
     steady_state, uniform_u,
 };
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -214,29 +213,19 @@ pub fn run(
     let tasks: Vec<(usize, usize)> = (0..jobs.len())
         .flat_map(|j| (0..runs).map(move |r| (j, r)))
         .collect();
-    let total = tasks.len().max(1);
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let work = || {
-        Ok(tasks
-            .par_iter()
-            .map(|&(j, r)| {
-                let (group, value, q, speed, p, child) = &jobs[j];
-                let mut rng = streams.child(child).stream(&format!("run-{r}"));
-                let outcome = catch_run(p, &mut rng);
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                progress((n * runs / total).min(runs), runs);
-                CatchRow {
-                    group: group.clone(),
-                    value: *value,
-                    q: *q,
-                    speed: *speed,
-                    run: r,
-                    outcome,
-                }
-            })
-            .collect::<Vec<CatchRow>>())
-    };
-    let catches = in_pool(opts.threads, work)?;
+    let catches = par_map(opts.threads, &tasks, progress, |&(j, r)| {
+        let (group, value, q, speed, p, child) = &jobs[j];
+        let mut rng = streams.child(child).stream(&format!("run-{r}"));
+        let outcome = catch_run(p, &mut rng);
+        Ok(CatchRow {
+            group: group.clone(),
+            value: *value,
+            q: *q,
+            speed: *speed,
+            run: r,
+            outcome,
+        })
+    })?;
     if tasks.is_empty() {
         progress(runs, runs);
     }

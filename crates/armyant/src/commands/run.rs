@@ -52,8 +52,11 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
             .progress_chars("=> "),
     );
     bar.set_message(scenario.name.clone());
-    let record = armyant_experiment::run(scenario, &opts, &|done, _| bar.set_position(done as u64))
-        .map_err(|e| CliError::Failed(e.into()))?;
+    let record = armyant_experiment::run(scenario, &opts, &|done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    })
+    .map_err(|e| CliError::Failed(e.into()))?;
     bar.finish_and_clear();
 
     let commit = env!("ARMYANT_GIT_COMMIT");
