@@ -10,11 +10,12 @@ pub enum Violation {
         /// The value found.
         got: i64,
     },
-    /// Counts that may be zero must still not be negative.
+    /// Counts and amounts that may be zero (jitter, noise, `trajectory_reps`)
+    /// must still not be negative.
     #[error("must not be negative, got {got}")]
     MustNotBeNegative {
         /// The value found.
-        got: i64,
+        got: f64,
     },
     /// Lengths, ranges and temperatures must be finite and > 0.
     #[error("must be a positive number, got {got}")]

@@ -355,8 +355,22 @@ impl Ctx<'_> {
         match v {
             None => Ok(default),
             Some(n) if n >= 0 => Ok(n as usize),
-            Some(n) => Err(self.invalid(key, Violation::MustNotBeNegative { got: n })),
+            Some(n) => Err(self.invalid(key, Violation::MustNotBeNegative { got: n as f64 })),
         }
+    }
+
+    /// A finite real that may be zero but not negative (`default` when absent).
+    pub(crate) fn non_negative_real(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
+        let x = self.finite(key, v, default)?;
+        if x < 0.0 {
+            return Err(self.invalid(key, Violation::MustNotBeNegative { got: x }));
+        }
+        Ok(x)
     }
 
     pub(crate) fn positive(
@@ -476,7 +490,10 @@ fn validate(wire: &ScenarioWire, ctx: &Ctx<'_>) -> Result<Scenario, ScenarioErro
         None => 1,
         Some(s) if s >= 0 => s as u64,
         Some(s) => {
-            return Err(ctx.invalid("scenario.seed", Violation::MustNotBeNegative { got: s }));
+            return Err(ctx.invalid(
+                "scenario.seed",
+                Violation::MustNotBeNegative { got: s as f64 },
+            ));
         }
     };
     let seeds = ctx.at_least_one("scenario.seeds", m.seeds, DEFAULT_SEEDS)?;
@@ -643,13 +660,7 @@ fn validate_environment(
         half_track: ctx.positive(&k("half_track"), e.half_track, d.half_track)?,
         goal_radius: ctx.positive(&k("goal_radius"), e.goal_radius, d.goal_radius)?,
         max_steps: u32::try_from(max_steps).unwrap_or(u32::MAX),
-        start_jitter: {
-            let j = ctx.finite(&k("start_jitter"), e.start_jitter, d.start_jitter)?;
-            if j < 0.0 {
-                return Err(ctx.invalid(&k("start_jitter"), Violation::MustBePositive { got: j }));
-            }
-            j
-        },
+        start_jitter: ctx.non_negative_real(&k("start_jitter"), e.start_jitter, d.start_jitter)?,
         random_heading: e.random_heading.unwrap_or(d.random_heading),
         sensors,
         payoff,

@@ -528,16 +528,7 @@ pub(crate) fn validate(w: &HeartbeatWire, ctx: &Ctx<'_>) -> Result<HeartbeatConf
         finite_all(ctx, "heartbeat.starts", &s)?;
         starts.push(s);
     }
-    let random_starts = match w.random_starts {
-        None => 2,
-        Some(k) if k >= 0 => k as usize,
-        Some(k) => {
-            return Err(ctx.invalid(
-                "heartbeat.random_starts",
-                Violation::MustNotBeNegative { got: k },
-            ));
-        }
-    };
+    let random_starts = ctx.non_negative("heartbeat.random_starts", w.random_starts, 2)?;
     let trip_margin = ctx.positive("heartbeat.trip_margin", w.trip_margin, DEFAULT_TRIP_MARGIN)?;
     let speed_gain = ctx.positive("heartbeat.speed_gain", w.speed_gain, DEFAULT_SPEED_GAIN)?;
     let slow_agent = agent(ctx, "heartbeat.slow_agent", w.slow_agent, 1, n)?;

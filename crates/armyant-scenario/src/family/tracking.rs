@@ -224,14 +224,9 @@ fn pos(ctx: &Ctx<'_>, key: &str, v: Option<f64>, default: f64) -> Result<f64, Sc
     ctx.positive(&format!("tracking.{key}"), v, default)
 }
 
-/// A finite value ≥ 0 (reported as "must be a positive number" when negative).
+/// A finite value ≥ 0.
 fn non_neg(ctx: &Ctx<'_>, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
-    let key = format!("tracking.{key}");
-    let x = ctx.finite(&key, v, default)?;
-    if x < 0.0 {
-        return Err(ctx.invalid(&key, Violation::MustBePositive { got: x }));
-    }
-    Ok(x)
+    ctx.non_negative_real(&format!("tracking.{key}"), v, default)
 }
 
 fn list(
@@ -318,13 +313,7 @@ pub(crate) fn validate(w: &TrackingWire, ctx: &Ctx<'_>) -> Result<TrackingConfig
         memory: buffering,
         release,
     };
-    let frames = match w.frames {
-        None => DEFAULT_FRAMES,
-        Some(n) if n >= 1 => n as usize,
-        Some(n) => {
-            return Err(ctx.invalid("tracking.frames", Violation::MustBeAtLeastOne { got: n }));
-        }
-    };
+    let frames = ctx.at_least_one("tracking.frames", w.frames, DEFAULT_FRAMES)?;
     let q_ms = list(ctx, "q_ms", &w.q_ms, &DEFAULT_Q_MS, false)?;
     if q_ms.is_empty() {
         return Err(ctx.invalid("tracking.q_ms", Violation::MustBeAtLeastOne { got: 0 }));

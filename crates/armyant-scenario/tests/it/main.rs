@@ -131,7 +131,7 @@ fn counts_must_be_at_least_one() {
 #[test]
 fn trajectory_reps_must_not_be_negative() {
     let (v, _, _) = violation(&good_with("trials = 3", "trials = 3\ntrajectory_reps = -1"));
-    assert_eq!(v, Violation::MustNotBeNegative { got: -1 });
+    assert_eq!(v, Violation::MustNotBeNegative { got: -1.0 });
 }
 
 #[test]
@@ -376,4 +376,14 @@ fn a_scenario_holds_exactly_one_family() {
     let (v, key, _) = violation(&two);
     assert!(matches!(v, Violation::ExactlyOneFamily { .. }), "{v:?}");
     assert_eq!(key, "heartbeat");
+}
+
+#[test]
+fn the_start_jitter_must_not_be_negative() {
+    let (v, key, _) = violation(&good_with(
+        "max_steps = 50",
+        "max_steps = 50\nstart_jitter = -5.0",
+    ));
+    assert_eq!(v, Violation::MustNotBeNegative { got: -5.0 });
+    assert_eq!(key, "environment.start_jitter");
 }

@@ -57,6 +57,13 @@ fn tracking_times_must_be_positive() {
 }
 
 #[test]
+fn tracking_jitter_and_noise_must_not_be_negative() {
+    let (v, key, _) = violation(&CATCH.replace("[tracking]", "[tracking]\nu_jitter_ms = -2.0"));
+    assert_eq!(v, Violation::MustNotBeNegative { got: -2.0 });
+    assert_eq!(key, "tracking.u_jitter_ms");
+}
+
+#[test]
 fn an_unknown_buffering_is_rejected_with_the_known_ones() {
     let (v, key, _) = violation(&CATCH.replace("[tracking]", "[tracking]\nbuffering = \"triple\""));
     match v {
