@@ -108,6 +108,40 @@ pub struct Mamdani {
 }
 
 impl Mamdani {
+    /// The textbook two-input system — three triangular terms per input on
+    /// [−1, 1], nine rules whose output term follows the sum of the input
+    /// terms, centroid over [`DEFAULT_SAMPLES`] points. It is the system the
+    /// benchmark (`benches/fuzzy.rs`) and its scikit-fuzzy peer
+    /// (`bench/fuzzy_ratio.sh`) both run.
+    pub fn nine_rule_example() -> Mamdani {
+        let tri = |a, b, c| Membership::Triangle { a, b, c };
+        let three = |n: &str| {
+            Variable::new(
+                n,
+                vec![
+                    tri(-1.0, -1.0, 0.0),
+                    tri(-1.0, 0.0, 1.0),
+                    tri(0.0, 1.0, 1.0),
+                ],
+            )
+        };
+        let rules = (0..3)
+            .flat_map(|i| (0..3).map(move |j| (i, j)))
+            .map(|(i, j)| Rule {
+                antecedent: vec![Some(i), Some(j)],
+                consequent: (1 + (i + j).cmp(&2) as i64) as usize,
+            })
+            .collect();
+        Mamdani::new(
+            vec![three("a"), three("b")],
+            three("out"),
+            rules,
+            (-1.0, 1.0),
+            DEFAULT_SAMPLES,
+        )
+        .expect("the example's terms and rules are consistent")
+    }
+
     /// Builds the controller, sampling the output universe `[lo, hi]` at
     /// `samples` points.
     pub fn new(
@@ -265,46 +299,15 @@ mod tests {
         Membership::Triangle { a, b, c }
     }
 
-    /// The textbook tipping problem's shape: 2 inputs, 3 terms each, 9 rules.
-    pub(crate) fn nine_rules() -> Mamdani {
-        let three = |n: &str| {
-            Variable::new(
-                n,
-                vec![
-                    tri(-1.0, -1.0, 0.0),
-                    tri(-1.0, 0.0, 1.0),
-                    tri(0.0, 1.0, 1.0),
-                ],
-            )
-        };
-        let mut rules = Vec::new();
-        for i in 0..3 {
-            for j in 0..3 {
-                rules.push(Rule {
-                    antecedent: vec![Some(i), Some(j)],
-                    consequent: (1 + (i + j).cmp(&2) as i64) as usize,
-                });
-            }
-        }
-        Mamdani::new(
-            vec![three("a"), three("b")],
-            three("out"),
-            rules,
-            (-1.0, 1.0),
-            DEFAULT_SAMPLES,
-        )
-        .unwrap()
-    }
-
     #[test]
     fn a_symmetric_mamdani_system_answers_zero_at_the_centre() {
-        let m = nine_rules();
+        let m = Mamdani::nine_rule_example();
         assert!(m.evaluate(&[0.0, 0.0]).unwrap().abs() < 1e-9);
     }
 
     #[test]
     fn mamdani_output_grows_with_both_inputs() {
-        let m = nine_rules();
+        let m = Mamdani::nine_rule_example();
         let lo = m.evaluate(&[-0.8, -0.8]).unwrap();
         let mid = m.evaluate(&[0.1, 0.0]).unwrap();
         let hi = m.evaluate(&[0.8, 0.8]).unwrap();
