@@ -358,13 +358,7 @@ fn sector_pair(span_deg: Real, overlap_deg: Real, range: Real, rays: usize) -> [
 /// Smallest absolute angle between the heading and the direction to `(gx, gy)`.
 fn bearing_error(pose: Pose, gx: Real, gy: Real) -> Real {
     let want = (gy - pose.y).atan2(gx - pose.x);
-    let mut d = (want - pose.theta) % (2.0 * PI);
-    if d > PI {
-        d -= 2.0 * PI;
-    } else if d < -PI {
-        d += 2.0 * PI;
-    }
-    d.abs()
+    armyant_sim::wrap_angle(want - pose.theta).abs()
 }
 
 impl Animat {

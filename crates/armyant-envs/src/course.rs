@@ -892,7 +892,8 @@ pub fn run_cave(p: &CaveParams, mut driver: CaveDriver, streams: &SeedStreams) -
                 sonar.angles[k] + p.bearing_noise_deg.to_radians() * z2,
             )
         };
-        let goal_bearing = wrap_to_pi((goal.1 - pose.y).atan2(goal.0 - pose.x) - pose.theta);
+        let goal_bearing =
+            armyant_sim::wrap_angle((goal.1 - pose.y).atan2(goal.0 - pose.x) - pose.theta);
         let goal_distance = (goal.0 - pose.x).hypot(goal.1 - pose.y);
         let senses = SsxSenses {
             obstacle_range: range,
@@ -928,10 +929,6 @@ pub fn run_cave(p: &CaveParams, mut driver: CaveDriver, streams: &SeedStreams) -
         out.time += SSX_DT;
     }
     out
-}
-
-fn wrap_to_pi(a: Real) -> Real {
-    armyant_sim::wrap_angle(a)
 }
 
 /// A standard normal draw (Box–Muller; a few per step, so speed is moot).
