@@ -12,8 +12,8 @@ repo="$(cd "$(dirname "$0")/.." && pwd)"
 steps="${1:-200000}"
 cd "$repo"
 cargo build --release -q -p armyant-dcs --example dcs_steps
-if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
-if ! .venv/bin/python -c 'import numpy' 2>/dev/null; then .venv/bin/pip install -q numpy; fi
+. "$repo/bench/peer_venv.sh"
+ensure_peer_venv "$repo" 'import numpy' numpy
 
 rs_out="$(target/release/examples/dcs_steps "$steps")"
 py_steps=$((steps / 10))

@@ -14,12 +14,8 @@ cd "$repo"
 cargo build --release -q -p armyant-sim --example anchors_scene
 bin="$repo/target/release/examples/anchors_scene"
 
-if [ ! -x .venv/bin/python ]; then
-  python3 -m venv .venv
-fi
-if ! .venv/bin/python -c 'import numpy' 2>/dev/null; then
-  .venv/bin/pip install -q numpy
-fi
+. "$repo/bench/peer_venv.sh"
+ensure_peer_venv "$repo" 'import numpy' numpy
 
 rate() { grep -oE 'per CPU-second [0-9,]+' | grep -oE '[0-9,]+$' | tr -d ,; }
 checksum() { grep -E '^checksum t=0:' | sed 's/^checksum t=0: //'; }

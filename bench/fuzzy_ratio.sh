@@ -11,12 +11,8 @@ repo="$(cd "$(dirname "$0")/.." && pwd)"
 calls="${1:-5000}"
 cd "$repo"
 
-if [ ! -x .venv/bin/python ]; then
-  python3 -m venv .venv
-fi
-if ! .venv/bin/python -c 'import numpy, skfuzzy, scipy, networkx' 2>/dev/null; then
-  .venv/bin/pip install -q numpy scipy networkx scikit-fuzzy
-fi
+. "$repo/bench/peer_venv.sh"
+ensure_peer_venv "$repo" 'import numpy, skfuzzy, scipy, networkx' numpy scipy networkx scikit-fuzzy
 
 rs_out="$(cargo bench -q -p armyant-control --bench fuzzy -- mamdani_2x9_call 2>/dev/null)"
 echo "$rs_out" | grep -A1 mamdani_2x9_call | head -2

@@ -15,12 +15,8 @@ cd "$repo"
 cargo build --release -q -p armyant-heartbeat --example vdp_bench
 bin="$repo/target/release/examples/vdp_bench"
 
-if [ ! -x .venv/bin/python ]; then
-  python3 -m venv .venv
-fi
-if ! .venv/bin/python -c 'import numpy, scipy' 2>/dev/null; then
-  .venv/bin/pip install -q numpy scipy
-fi
+. "$repo/bench/peer_venv.sh"
+ensure_peer_venv "$repo" 'import numpy, scipy' numpy scipy
 
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT

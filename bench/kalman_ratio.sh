@@ -15,12 +15,8 @@ cd "$repo"
 cargo build --release -q -p armyant-tracking --example kf_bench
 bin="$repo/target/release/examples/kf_bench"
 
-if [ ! -x .venv/bin/python ]; then
-  python3 -m venv .venv
-fi
-if ! .venv/bin/python -c 'import numpy, filterpy' 2>/dev/null; then
-  .venv/bin/pip install -q numpy filterpy
-fi
+. "$repo/bench/peer_venv.sh"
+ensure_peer_venv "$repo" 'import numpy, filterpy' numpy filterpy
 
 # bench_kf.py writes bench_kf_py.json into the working directory: run it in a
 # scratch folder.
