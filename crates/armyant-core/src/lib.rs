@@ -12,9 +12,9 @@
 //!   environment turns actions into observations and payoffs; a controller
 //!   turns observations into actions and learns from payoffs. The same
 //!   controller drives a simulated or a real robot.
-//! - [`Recorder`]: where everything observable goes (rows of named values),
-//!   so libraries never print.
-//! - [`Validate`]: "check once, at the boundary".
+//! - [`Validate`] and [`Valid`]: "check once, at the boundary". A
+//!   `Valid<P>` can only be made by checking `P`, so a constructor that takes
+//!   one needs no second check and cannot fail on its parameters.
 //!
 //! ```
 //! use armyant_core::SeedStreams;
@@ -27,12 +27,12 @@
 #![warn(missing_docs)]
 
 mod env;
-mod record;
 mod seed;
+mod valid;
 
 pub use env::{Controller, Environment, Outcome};
-pub use record::{MemoryRecorder, Recorder, Value};
 pub use seed::{Rng, SeedStreams, derive_seed};
+pub use valid::{Valid, Validate};
 
 /// The real-number type used throughout armyant.
 pub type Real = f64;
@@ -50,13 +50,4 @@ impl std::fmt::Display for AgentId {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "agent-{}", self.0)
     }
-}
-
-/// Types whose invariants can be checked once, at the boundary where they
-/// enter the system (after parsing a scenario, say).
-pub trait Validate {
-    /// The error describing the first violated rule.
-    type Error;
-    /// Checks every invariant; `Ok(())` means the value is safe to use.
-    fn validate(&self) -> Result<(), Self::Error>;
 }

@@ -1,23 +1,25 @@
 //! # armyant-experiment
 //!
-//! The run loop. A validated [`armyant_scenario::Scenario`] goes in; a
-//! [`RunRecord`] (a row per trial, recorded paths, learned rule bases, the
-//! summary metrics) comes out; [`output::stage`] writes it to a run folder
-//! that only appears, whole, when [`output::StagedRun::commit`] renames it
-//! into place.
+//! The run loop. A validated [`armyant_scenario::Scenario`] goes in; its
+//! family's record comes out as a [`RunResult`] (a [`Recorded`]: summary
+//! metrics with their docs, data files, figures); [`output::stage`] writes
+//! it to a run folder that only appears, whole, when
+//! [`output::StagedRun::commit`] renames it into place.
 //!
-//! - [`controllers`]: the controllers a scenario can name (hand-coded
-//!   rules, random, learning classifier system) behind
+//! - [`family`]: one file (or folder) per experiment family, each a
+//!   [`FamilyRun`] on the family's config and a record type; [`run`] and
+//!   [`RunResult`] are generated from the one list of families
+//!   ([`armyant_scenario::for_each_family!`]). The trials family (the
+//!   animat's controllers over trials) is [`family::trials`].
+//! - [`controllers`]: the controllers a trials scenario can name
+//!   (hand-coded rules, random, learning classifier system, QLCS) behind
 //!   [`armyant_core::Controller`].
-//! - [`run`]: repetitions × controllers, in parallel on rayon, each job
-//!   seeded from its own named streams so the result is byte-identical
-//!   whatever the thread count.
-//! - [`record`]: what a run produced, and the summary metrics
-//!   (`controller.metric` names, documented in [`record::METRIC_DOCS`]).
-//! - [`figures`]: the plots of a run (learning curve, trajectories), drawn
-//!   from the record, never from live state.
-//! - [`output`]: the run folder (`scenario.resolved.toml`, `meta.json`,
-//!   `metrics.csv`, `trajectories.csv`, `summary.json`, `rules/`).
+//! - [`run`](mod@run): options, errors and the deterministic parallel map every
+//!   family uses, so the result is byte-identical whatever the thread count.
+//! - [`stats`]: mean, median, mean ± sd with a stated convention.
+//! - [`figures`]: figure helpers shared by the families.
+//! - [`output`]: the run folder (`scenario.resolved.toml`, `meta.json`, the
+//!   family's data files, `summary.json`, `plots/`).
 //!
 //! The library never prints: progress is reported through a callback.
 //!
@@ -49,11 +51,12 @@ pub mod controllers;
 pub mod family;
 pub mod figures;
 pub mod output;
-pub mod record;
-pub mod result;
+pub mod recorded;
 pub mod run;
+pub mod stats;
 
+pub use family::trials::{TrajectoryRecord, TrialRow, TrialsRecord, run_trials};
+pub use family::{FamilyRun, RunResult, jobs, run};
 pub use output::{Meta, StagedRun, stage};
-pub use record::{RunRecord, TrajectoryRecord, TrialRow};
-pub use result::{Recorded, RunResult};
-pub use run::{ExperimentError, RunOptions, jobs, run, run_trials};
+pub use recorded::Recorded;
+pub use run::{ExperimentError, RunOptions};

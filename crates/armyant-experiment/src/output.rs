@@ -14,8 +14,7 @@
 //! the destination and renamed into place by [`StagedRun::commit`], so an
 //! interrupted run never leaves a folder that looks complete.
 
-use crate::record::RunRecord;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
@@ -132,45 +131,6 @@ fn write(dir: &Path, name: &str, contents: &[u8]) -> Result<(), OutputError> {
     let mut f = std::fs::File::create(&path).map_err(io(&path))?;
     f.write_all(contents).map_err(io(&path))?;
     f.sync_all().map_err(io(&path))
-}
-
-/// `metrics.csv`: a row per trial.
-pub fn metrics_csv(record: &RunRecord) -> String {
-    let mut s = String::from("controller,rep,trial,steps,reached_goal,crashes,payoff\n");
-    for r in &record.rows {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{}",
-            r.controller,
-            r.rep,
-            r.trial + 1,
-            r.steps,
-            u8::from(r.reached_goal),
-            r.crashes,
-            r.payoff
-        );
-    }
-    s
-}
-
-/// `trajectories.csv`: the recorded paths.
-pub fn trajectories_csv(record: &RunRecord) -> String {
-    let mut s = String::from("controller,rep,trial,step,x,y\n");
-    for t in &record.trajectories {
-        for (i, (x, y)) in t.points.iter().enumerate() {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{}",
-                t.controller,
-                t.rep,
-                t.trial + 1,
-                i,
-                x,
-                y
-            );
-        }
-    }
-    s
 }
 
 /// `summary.json`: `{"metrics": {...}, "metric_docs": {...}, ...}` plus the
@@ -304,7 +264,7 @@ mod tests {
             started: "t".into(),
             threads: None,
         };
-        let err = stage(&RunRecord::default(), &meta, "", dir.path()).unwrap_err();
+        let err = stage(&crate::TrialsRecord::default(), &meta, "", dir.path()).unwrap_err();
         assert!(matches!(err, OutputError::Exists(_)));
     }
 }

@@ -75,12 +75,12 @@ pub enum Violation {
         got: String,
     },
     /// A scenario file holds exactly one experiment family.
-    #[error(
-        "holds {found}; a scenario holds exactly one of [environment] (with [controllers.*]), [heartbeat], [tracking], [dcs], [navigation]"
-    )]
+    #[error("holds {found}; a scenario holds exactly one of {expected}")]
     ExactlyOneFamily {
         /// The family tables found (comma separated, or "none").
         found: String,
+        /// Every family table ([`crate::Family::tables_listed`]).
+        expected: String,
     },
     /// A scenario must run something.
     #[error("at least one controller is needed, e.g. [controllers.baseline] type = \"rules\"")]
@@ -167,11 +167,14 @@ pub enum Violation {
         /// The interface's conditions per rule.
         want_k: usize,
     },
-    /// A `[dlcs]` setting that must agree with the others (a threshold is
-    /// either relative or absolute, a swarm key is given).
+    /// A setting that must agree with the task or with the others: one
+    /// value per oscillator or state variable, an oscillator number that
+    /// exists, a window inside the run, a multiplexer length `k + 2^k`, a
+    /// threshold that is either relative or absolute, a grid small enough to
+    /// store.
     #[error("must be {expected}, got {got}")]
-    DlcsMustFit {
-        /// What was expected.
+    MustFit {
+        /// What was expected, e.g. "3 values, one per oscillator".
         expected: String,
         /// What was found.
         got: String,
@@ -196,15 +199,6 @@ pub enum Violation {
         c: f64,
         /// `d` (mm).
         d: f64,
-    },
-    /// A heartbeat setting that must agree with the others: one value per
-    /// oscillator, an oscillator number that exists, a window inside the run.
-    #[error("must be {expected}, got {got}")]
-    HeartbeatMustFit {
-        /// What was expected, e.g. "3 values, one per oscillator".
-        expected: String,
-        /// What was found.
-        got: String,
     },
     /// The DCS actor-critic's σ clamp must be an interval: `0 < sigma_min ≤
     /// sigma_max`.
@@ -238,26 +232,6 @@ pub enum Violation {
         cruise: f64,
         /// The limit (km/h).
         limit: f64,
-    },
-    /// An `[xcs]` setting that must agree with the task: a multiplexer
-    /// length `k + 2^k`, `n` at least the number of actions, `theta_mna` at
-    /// most it, a tournament share in (0, 1].
-    #[error("must be {expected}, got {got}")]
-    XcsMustFit {
-        /// What was expected, e.g. "a multiplexer length k + 2^k (6, 11, 20, 37, 70, 135)".
-        expected: String,
-        /// What was found.
-        got: String,
-    },
-    /// A `[qprs]` setting that must agree with the task: one grid entry per
-    /// cart-pole state variable, at least 2 nodes per axis, a grid small
-    /// enough to store.
-    #[error("must be {expected}, got {got}")]
-    QprsMustFit {
-        /// What was expected, e.g. "4 values, one per state variable".
-        expected: String,
-        /// What was found.
-        got: String,
     },
     /// A fuzzy term or rule of `[navigation.fuzzy]` that cannot be used.
     #[error("{item}: {reason}")]

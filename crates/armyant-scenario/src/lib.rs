@@ -11,8 +11,9 @@
 //! A scenario holds one experiment [`Family`]: controllers compared over
 //! trials in an environment (`[environment]` + `[controllers.*]`), or one of
 //! the top-level tables `[heartbeat]`, `[tracking]`, `[dcs]`,
-//! `[navigation]`, `[xcs]`, `[qprs]`, `[dlcs]`, `[docking]`. Each family's wire shape and validation live in
-//! [`family`] (one file each) beside the trial family's in [`wire`]/[`load`].
+//! `[navigation]`, `[xcs]`, `[qprs]`, `[dlcs]`, `[docking]`. Each family's
+//! wire shape, validation and resolved form live in [`family`], one file
+//! each; [`for_each_family!`] is the one list of them.
 //!
 //! A bad file never gets past [`load`]: every problem is a [`ScenarioError`]
 //! naming the file, line, column, key and what was expected; every
@@ -36,14 +37,14 @@
 //! ```
 #![warn(missing_docs)]
 
+mod checks;
 mod config;
 mod error;
 pub mod family;
 pub mod load;
 pub mod wire;
 
-pub use config::{
-    ControllerConfig, ControllerKind, EnvironmentConfig, Family, Scenario, TrialsConfig,
-};
+pub use config::{Family, Scenario};
 pub use error::{ScenarioError, Violation};
+pub use family::trials::{ControllerConfig, ControllerKind, EnvironmentConfig, TrialsConfig};
 pub use load::{LoadedScenario, Override, load_file, load_str};

@@ -16,9 +16,9 @@
 //! on the thread count.
 
 use crate::figures::map_shape;
-use crate::record::{mean, median};
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule, Modulation, RuleSet};
 use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, SonarModel, TrialEnd};
@@ -263,6 +263,8 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
         test_paths,
     }
 }
+
+family_run!(DcsConfig => DcsRecord);
 
 /// Runs a `[dcs]` scenario.
 pub fn run(

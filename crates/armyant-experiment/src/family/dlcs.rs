@@ -14,9 +14,9 @@
 
 use crate::controllers::BuildError;
 use crate::figures::map_shape;
-use crate::record::mean_sd;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::{Spread, mean_sd};
 use armyant_core::{AgentId, Real, SeedStreams};
 use armyant_dlcs::{DlcsAgent, DlcsParams, DlcsStats};
 use armyant_envs::animat::interface;
@@ -337,6 +337,8 @@ fn run_mode(
     out.bus = bus.stats();
     Ok(out)
 }
+
+family_run!(DlcsConfig => DlcsRecord);
 
 /// Runs a `[dlcs]` scenario.
 pub fn run(
@@ -721,7 +723,7 @@ impl Recorded for DlcsRecord {
                     .filter(|p| p.0 > 0)
                     .map(|&(n, k)| k as Real / n as Real)
                     .collect();
-                let (mu, s) = mean_sd(&v);
+                let (mu, s) = mean_sd(&v, Spread::Sample);
                 x.push((t + 1) as Real);
                 mean.push(mu);
                 sd.push(s);
@@ -746,7 +748,7 @@ impl Recorded for DlcsRecord {
             let mut mean = Vec::new();
             let mut sd = Vec::new();
             for n in 1..=v.len() {
-                let (mu, s) = mean_sd(&v[..n]);
+                let (mu, s) = mean_sd(&v[..n], Spread::Sample);
                 x.push(n as Real);
                 mean.push(mu);
                 sd.push(s / (n as Real).sqrt());

@@ -32,9 +32,9 @@
 //! (one per classifier system). Seeds run in parallel; the record does not
 //! depend on the thread count.
 
-use crate::record::median;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::{Spread, mean_sd, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dol::distributed::{BusDol, Parts};
 use armyant_dol::{Composition, Dol, Mediator, Module, Shaping};
@@ -457,6 +457,8 @@ fn scheme_name(config: &DockingConfig, c: &CreditParams) -> String {
     l.name().to_string()
 }
 
+family_run!(DockingConfig => DockingRecord);
+
 /// Runs a `[docking]` scenario.
 pub fn run(
     scenario: &Scenario,
@@ -484,16 +486,6 @@ pub fn run(
             scheme_name(config, &config.combiner_credit),
         ],
     })
-}
-
-fn mean_sd(xs: &[Real]) -> (Real, Real) {
-    if xs.is_empty() {
-        return (Real::NAN, Real::NAN);
-    }
-    let n = xs.len() as Real;
-    let m = xs.iter().sum::<Real>() / n;
-    let var = xs.iter().map(|x| (x - m).powi(2)).sum::<Real>() / n;
-    (m, var.sqrt())
 }
 
 /// Trial (1-based) whose steps the summary reports per variant, with the
@@ -525,13 +517,13 @@ impl DockingRecord {
             .runs(v)
             .map(|r| Real::from(r.trials[k].steps))
             .collect();
-        mean_sd(&xs)
+        mean_sd(&xs, Spread::Population)
     }
 
     /// Mean ± sd over seeds of a per-seed statistic.
     fn over_seeds(&self, v: DockingVariant, f: impl Fn(&VariantRun) -> Real) -> (Real, Real) {
         let xs: Vec<Real> = self.runs(v).map(f).collect();
-        mean_sd(&xs)
+        mean_sd(&xs, Spread::Population)
     }
 
     fn series(&self, v: DockingVariant) -> Series {
@@ -640,7 +632,7 @@ impl Recorded for DockingRecord {
             .collect();
         if !pass.is_empty() {
             let steps: Vec<Real> = pass.iter().map(|t| Real::from(t.steps)).collect();
-            let (mu, sd) = mean_sd(&steps);
+            let (mu, sd) = mean_sd(&steps, Spread::Population);
             m.insert("modular.pass_through_steps".into(), mu);
             m.insert("modular.pass_through_steps_sd".into(), sd);
             let docked = pass.iter().filter(|t| t.goal).count();

@@ -7,8 +7,9 @@
 //! that run). Sweep points run on the pool and are collected in order, so
 //! results do not depend on the number of threads.
 
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
+use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
 use armyant_heartbeat::run::{Measurement, measure};
 use armyant_heartbeat::speed::SpeedConverter;
@@ -84,6 +85,8 @@ pub struct HeartbeatRecord {
     pub info: serde_json::Value,
 }
 
+family_run!(HeartbeatConfig => HeartbeatRecord);
+
 /// Runs a `[heartbeat]` scenario.
 pub fn run(
     scenario: &Scenario,
@@ -135,10 +138,6 @@ fn natural(c: &HeartbeatConfig) -> Vec<Real> {
             measure(&mut net, c.dt, c.duration, c.window, &mut |_| {}).omegas[0]
         })
         .collect()
-}
-
-fn mean(xs: &[Real]) -> Real {
-    xs.iter().sum::<Real>() / xs.len().max(1) as Real
 }
 
 /// Records every `stride`-th step of chosen signals.
@@ -252,9 +251,9 @@ fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
     let locked = !m.diverged && entrain::locked(&live_omegas, c.lock_tolerance);
     m.omegas = live_omegas.clone();
     if !m.diverged {
-        m.amplitude = mean(&live.iter().map(|&i| m.peaks[i]).collect::<Vec<_>>());
+        m.amplitude = mean(live.iter().map(|&i| m.peaks[i]));
     }
-    let natural_mean = mean(&free);
+    let natural_mean = mean(free.iter().copied());
     let mut metrics = BTreeMap::new();
     metrics.insert("network.locked".into(), Real::from(u8::from(locked)));
     metrics.insert("network.diverged".into(), Real::from(u8::from(m.diverged)));
@@ -332,7 +331,7 @@ fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
 fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
     let n = c.omega2.len();
     let free = natural(c);
-    let natural_mean = mean(&free);
+    let natural_mean = mean(free.iter().copied());
     let mut starts: Vec<(String, Vec<Real>)> = c
         .starts
         .iter()
@@ -538,7 +537,7 @@ fn speed_control(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord 
         let speeds: Vec<Real> = live.omega.iter().map(|&w| conv.speed(w)).collect();
         for (p, &(a, b)) in phases.iter().enumerate() {
             if t > b - 0.25 * (b - a) && t <= b {
-                sums[p].0 += mean(&speeds);
+                sums[p].0 += mean(speeds.iter().copied());
                 sums[p].1 += 1;
             }
         }
@@ -585,7 +584,7 @@ fn speed_control(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord 
         table: ("agent,natural_omega,final_speed".into(), rows),
         waves: vec![rec.wave("speed", title, "speed command", agent_labels(n, "agent"))],
         sweep: Vec::new(),
-        natural_mean: mean(&free),
+        natural_mean: mean(free.iter().copied()),
         info: serde_json::json!({ "experiment": "speed-control", "trip": conv.trip, "gain": conv.gain }),
     }
 }
@@ -649,7 +648,7 @@ fn load_run(c: &HeartbeatConfig, ring: bool, lambda: Real, streams: &SeedStreams
     LoadRun {
         detectors,
         threshold,
-        error: mean(&peaks),
+        error: mean(peaks.iter().copied()),
         time_to_lock,
         wave: rec.wave(
             &format!("errors_{name}"),
@@ -810,7 +809,7 @@ fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
                 }
             }
         }
-        let mean_v = mean(&v);
+        let mean_v = mean(v.iter().copied());
         if detect_at.is_none() && coupled && t > on_at + 0.5 * (c.duration - on_at) * 0.2 {
             cruise.0 += mean_v;
             cruise.1 += 1;
@@ -873,10 +872,7 @@ fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
         let m = l.iter().rposition(|&x| x > 0.0).unwrap_or(0);
         l[m]
     });
-    metrics.insert(
-        "pallet.speed_before_contact".into(),
-        mean(&end_v.collect::<Vec<_>>()),
-    );
+    metrics.insert("pallet.speed_before_contact".into(), mean(end_v));
     let rows = (0..n)
         .map(|i| {
             format!(
@@ -914,7 +910,7 @@ fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
         table: ("robot,start_time,slowed_time,final_x".into(), rows),
         waves: vec![wave, progress_wave],
         sweep: Vec::new(),
-        natural_mean: mean(&free),
+        natural_mean: mean(free.iter().copied()),
         info: serde_json::json!({
             "experiment": "pallet",
             "wall_x": wall_x,

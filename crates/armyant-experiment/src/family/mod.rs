@@ -1,5 +1,34 @@
-//! The runs of experiment families beyond trials, one file each: a `run`
-//! function and a record type implementing [`crate::result::Recorded`].
+//! The runs of the experiment families, one file (or folder) each: a
+//! [`FamilyRun`] impl on the family's validated config and a record type
+//! implementing [`Recorded`]. [`RunResult`], [`run`] and [`jobs`] are
+//! generated from [`armyant_scenario::for_each_family!`], the one list of
+//! families.
+
+use crate::recorded::Recorded;
+use crate::run::{ExperimentError, RunOptions};
+use armyant_core::Real;
+use armyant_scenario::{Family, Scenario};
+use std::collections::BTreeMap;
+
+/// `impl FamilyRun for $config` by the family module's own
+/// `run(scenario, config, opts, progress)` function (one progress step per
+/// repetition).
+macro_rules! family_run {
+    ($config:ty => $record:ty) => {
+        impl $crate::family::FamilyRun for $config {
+            type Record = $record;
+
+            fn run(
+                &self,
+                scenario: &armyant_scenario::Scenario,
+                opts: &$crate::run::RunOptions,
+                progress: &(dyn Fn(usize, usize) + Sync),
+            ) -> Result<$record, $crate::run::ExperimentError> {
+                run(scenario, self, opts, progress)
+            }
+        }
+    };
+}
 
 pub mod dcs;
 pub mod dlcs;
@@ -8,7 +37,87 @@ pub mod heartbeat;
 pub mod navigation;
 pub mod qprs;
 pub mod tracking;
+pub mod trials;
 pub mod xcs;
+
+/// The experiment side of a family, implemented on its validated config.
+pub trait FamilyRun {
+    /// What a run of the family records.
+    type Record: Recorded + Clone + std::fmt::Debug;
+
+    /// Runs the family's experiment. `progress(done, total)` is called as
+    /// jobs finish, from worker threads; `total` is [`FamilyRun::jobs`].
+    fn run(
+        &self,
+        scenario: &Scenario,
+        opts: &RunOptions,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<Self::Record, ExperimentError>;
+
+    /// How many progress steps [`FamilyRun::run`] reports (default: one per
+    /// repetition).
+    fn jobs(&self, scenario: &Scenario) -> usize {
+        scenario.seeds
+    }
+}
+
+macro_rules! define_run_result {
+    ($( $(#[$doc:meta])* $variant:ident: $module:ident::{$config:ident, $wire:ident},
+        table $table:ident, name $name:literal; )*) => {
+        /// The record of a run of any family.
+        #[derive(Debug, Clone)]
+        pub enum RunResult {
+            $(
+                $(#[$doc])*
+                $variant(<armyant_scenario::family::$module::$config as FamilyRun>::Record),
+            )*
+        }
+
+        impl RunResult {
+            /// The family's record behind the common trait.
+            pub fn recorded(&self) -> &dyn Recorded {
+                match self {
+                    $( RunResult::$variant(r) => r, )*
+                }
+            }
+        }
+
+        /// Runs a scenario of any family.
+        pub fn run(
+            scenario: &Scenario,
+            opts: &RunOptions,
+            progress: &(dyn Fn(usize, usize) + Sync),
+        ) -> Result<RunResult, ExperimentError> {
+            Ok(match &scenario.family {
+                $( Family::$variant(c) => RunResult::$variant(c.run(scenario, opts, progress)?), )*
+            })
+        }
+
+        /// How many progress steps [`run`] reports for a scenario.
+        pub fn jobs(scenario: &Scenario) -> usize {
+            match &scenario.family {
+                $( Family::$variant(c) => c.jobs(scenario), )*
+            }
+        }
+    };
+}
+
+armyant_scenario::for_each_family!(define_run_result);
+
+impl RunResult {
+    /// The trial record, when this was a trials run.
+    pub fn trials(&self) -> Option<&trials::TrialsRecord> {
+        match self {
+            RunResult::Trials(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// Summary metrics.
+    pub fn summary(&self) -> BTreeMap<String, Real> {
+        self.recorded().summary()
+    }
+}
 
 /// Set-up shared by the families' unit tests.
 #[cfg(test)]

@@ -15,9 +15,9 @@
 
 pub mod drive;
 
-use crate::record::mean;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::mean;
 use armyant_control::fuzzy::{SelfTuner, Ssx, SsxParams};
 use armyant_control::learned::{LcsNavParams, LcsNavigator};
 use armyant_control::subsumption::vehicles::{LAYER_NAMES, VehicleParams};
@@ -111,6 +111,8 @@ fn params(c: &NavigationConfig, glare: bool) -> CourseParams {
         ..CourseParams::default()
     }
 }
+
+family_run!(NavigationConfig => NavigationRecord);
 
 /// Runs a `[navigation]` scenario.
 pub fn run(

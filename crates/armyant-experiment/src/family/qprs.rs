@@ -18,9 +18,9 @@
 //! `qprs` or `quantized_q`. Seeds run in parallel; the record
 //! does not depend on the thread count.
 
-use crate::record::{mean, median};
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_envs::cartpole::{CartPole, CartPoleParams, CartPoleReward, Push};
 use armyant_lcs::qprs::{GridAxis, GridQ, QprsParams, Representation};
@@ -203,6 +203,8 @@ pub fn run_learner(
         pairs: q.nodes() * q.action_count(),
     }
 }
+
+family_run!(QprsConfig => QprsRecord);
 
 /// Runs a `[qprs]` scenario.
 pub fn run(

@@ -8,9 +8,9 @@
 //! and are collected in job order, so results do not depend on the number
 //! of threads.
 
-use crate::record::mean;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
 use armyant_plot::{Bar, Lane, LearningCurve, PlotError, Series, TimelinePlot};
 use armyant_scenario::Scenario;
@@ -114,6 +114,8 @@ fn label_ms(x: f64) -> String {
     let r = (x * 10.0).round() / 10.0;
     num(r)
 }
+
+family_run!(TrackingConfig => TrackingRecord);
 
 /// Runs a `[tracking]` scenario.
 pub fn run(

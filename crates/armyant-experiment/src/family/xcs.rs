@@ -9,9 +9,9 @@
 //! data files is independent of the thread count. The one machine-dependent
 //! figure, `xcs.pairs_per_cpu_s`, lives only in the summary.
 
-use crate::record::mean;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::mean;
 use armyant_core::{Real, Rng, SeedStreams};
 use armyant_envs::multiplexer::Multiplexer;
 use armyant_envs::woods::{INPUT_BITS, Woods};
@@ -215,6 +215,8 @@ fn run_rep(
         population: config.save_populations.then(|| xcs.to_json()),
     })
 }
+
+family_run!(XcsConfig => XcsRecord);
 
 /// Runs a `[xcs]` scenario: `scenario.seeds` seeds of `scenario.trials`
 /// explore problems each (plus as many exploit problems).

@@ -1,6 +1,7 @@
 //! The run loop end to end: determinism across thread counts, learning beats random.
 
-use armyant_experiment::{RunOptions, RunRecord, output};
+use armyant_experiment::family::trials::record::{metrics_csv, trajectories_csv};
+use armyant_experiment::{RunOptions, TrialsRecord, output};
 use armyant_scenario::{Override, load_str};
 use std::path::Path;
 
@@ -38,7 +39,7 @@ fn run(
     s: &armyant_scenario::Scenario,
     opts: &RunOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<RunRecord, armyant_experiment::ExperimentError> {
+) -> Result<TrialsRecord, armyant_experiment::ExperimentError> {
     armyant_experiment::run_trials(s, s.trials_config().unwrap(), opts, progress)
 }
 
@@ -63,12 +64,9 @@ fn the_same_seed_gives_identical_metrics_and_rules_with_one_or_several_threads()
         &no_progress,
     )
     .unwrap();
-    assert_eq!(output::metrics_csv(&one), output::metrics_csv(&four));
-    assert_eq!(
-        output::trajectories_csv(&one),
-        output::trajectories_csv(&four)
-    );
-    let texts = |r: &armyant_experiment::RunRecord| -> Vec<String> {
+    assert_eq!(metrics_csv(&one), metrics_csv(&four));
+    assert_eq!(trajectories_csv(&one), trajectories_csv(&four));
+    let texts = |r: &armyant_experiment::TrialsRecord| -> Vec<String> {
         r.rules.iter().map(|f| f.rules.to_text()).collect()
     };
     assert_eq!(texts(&one), texts(&four));
@@ -95,7 +93,7 @@ fn a_different_seed_gives_different_learning_runs() {
         &no_progress,
     )
     .unwrap();
-    assert_ne!(output::metrics_csv(&a), output::metrics_csv(&b));
+    assert_ne!(metrics_csv(&a), metrics_csv(&b));
 }
 
 #[test]

@@ -3,8 +3,10 @@
 //! `training` map for `scenario.trials` trials per seed, then tested on the
 //! `test` map. Every key has a default; `resolve` spells every one out.
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use serde::{Deserialize, Serialize};
 
 /// The `[dcs]` table as written.
@@ -332,262 +334,275 @@ fn not_for(ctx: &Ctx<'_>, task: &str, keys: &[(&str, bool)]) -> Result<(), Scena
     ctx.reject_given("dcs", keys, "dcs task", task)
 }
 
-/// Validates the `[dcs]` table.
-pub(crate) fn validate(w: &DcsWire, ctx: &Ctx<'_>) -> Result<DcsConfig, ScenarioError> {
-    let task_name = w.task.as_deref().unwrap_or("labmate");
-    let labmate_keys = [
-        ("sonar", w.sonar.is_some()),
-        ("test_trials", w.test_trials.is_some()),
-        ("criterion", w.criterion.is_some()),
-        ("stop_at_criterion", w.stop_at_criterion.is_some()),
-        ("stop_criterion", w.stop_criterion.is_some()),
-        ("speed_bonus", w.speed_bonus.is_some()),
-        ("straight_bonus", w.straight_bonus.is_some()),
-        ("phi_exponent", w.phi_exponent.is_some()),
-        ("min_speed", w.min_speed.is_some()),
-        ("test_starts", w.test_starts.is_some()),
-        ("prior_speed", w.prior_speed.is_some()),
-    ];
-    let cartpole_keys = [
-        ("max_failures", w.max_failures.is_some()),
-        ("balance_steps", w.balance_steps.is_some()),
-        ("prior_boxes", w.prior_boxes.is_some()),
-    ];
-    let ring_keys = [("points", w.points.is_some())];
-    let learning_keys = [
-        ("window", w.window.is_some()),
-        ("insert_distance", w.insert_distance.is_some()),
-        ("insert_every", w.insert_every.is_some()),
-        ("width", w.width.is_some()),
-        ("gamma", w.gamma.is_some()),
-        ("critic_rate", w.critic_rate.is_some()),
-        ("actor_rate_mu", w.actor_rate_mu.is_some()),
-        ("actor_rate_sigma", w.actor_rate_sigma.is_some()),
-        ("sigma_min", w.sigma_min.is_some()),
-        ("sigma_max", w.sigma_max.is_some()),
-        ("lambda", w.lambda.is_some()),
-        ("prior_sigma", w.prior_sigma.is_some()),
-    ];
-    let task = match task_name {
-        "labmate" => {
-            not_for(ctx, task_name, &cartpole_keys)?;
-            not_for(ctx, task_name, &ring_keys)?;
-            DcsTask::Labmate
-        }
-        "cartpole" => {
-            not_for(ctx, task_name, &labmate_keys)?;
-            not_for(ctx, task_name, &ring_keys)?;
-            DcsTask::CartPole {
-                max_failures: ctx.at_least_one(
-                    &key("max_failures"),
-                    w.max_failures,
-                    DEFAULT_MAX_FAILURES as usize,
-                )?,
-                balance_steps: ctx.at_least_one(
-                    &key("balance_steps"),
-                    w.balance_steps,
-                    DEFAULT_BALANCE_STEPS as usize,
-                )?,
-                prior_boxes: w.prior_boxes.unwrap_or(false),
+impl FamilySpec for DcsConfig {
+    type Wire = DcsWire;
+
+    /// Validates the `[dcs]` table.
+    fn validate(
+        w: &DcsWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<DcsConfig, ScenarioError> {
+        let task_name = w.task.as_deref().unwrap_or("labmate");
+        let labmate_keys = [
+            ("sonar", w.sonar.is_some()),
+            ("test_trials", w.test_trials.is_some()),
+            ("criterion", w.criterion.is_some()),
+            ("stop_at_criterion", w.stop_at_criterion.is_some()),
+            ("stop_criterion", w.stop_criterion.is_some()),
+            ("speed_bonus", w.speed_bonus.is_some()),
+            ("straight_bonus", w.straight_bonus.is_some()),
+            ("phi_exponent", w.phi_exponent.is_some()),
+            ("min_speed", w.min_speed.is_some()),
+            ("test_starts", w.test_starts.is_some()),
+            ("prior_speed", w.prior_speed.is_some()),
+        ];
+        let cartpole_keys = [
+            ("max_failures", w.max_failures.is_some()),
+            ("balance_steps", w.balance_steps.is_some()),
+            ("prior_boxes", w.prior_boxes.is_some()),
+        ];
+        let ring_keys = [("points", w.points.is_some())];
+        let learning_keys = [
+            ("window", w.window.is_some()),
+            ("insert_distance", w.insert_distance.is_some()),
+            ("insert_every", w.insert_every.is_some()),
+            ("width", w.width.is_some()),
+            ("gamma", w.gamma.is_some()),
+            ("critic_rate", w.critic_rate.is_some()),
+            ("actor_rate_mu", w.actor_rate_mu.is_some()),
+            ("actor_rate_sigma", w.actor_rate_sigma.is_some()),
+            ("sigma_min", w.sigma_min.is_some()),
+            ("sigma_max", w.sigma_max.is_some()),
+            ("lambda", w.lambda.is_some()),
+            ("prior_sigma", w.prior_sigma.is_some()),
+        ];
+        let task = match task_name {
+            "labmate" => {
+                not_for(ctx, task_name, &cartpole_keys)?;
+                not_for(ctx, task_name, &ring_keys)?;
+                DcsTask::Labmate
             }
-        }
-        "ring" => {
-            not_for(ctx, task_name, &labmate_keys)?;
-            not_for(ctx, task_name, &cartpole_keys)?;
-            not_for(ctx, task_name, &learning_keys)?;
-            let points =
-                ctx.at_least_one(&key("points"), w.points, DEFAULT_RING_POINTS as usize)?;
-            if points < 2 {
-                return Err(ctx.invalid(
-                    &key("points"),
-                    Violation::MustBeAtLeast {
-                        min: 2,
-                        got: points as i64,
-                    },
+            "cartpole" => {
+                not_for(ctx, task_name, &labmate_keys)?;
+                not_for(ctx, task_name, &ring_keys)?;
+                DcsTask::CartPole {
+                    max_failures: ctx.at_least_one(
+                        &key("max_failures"),
+                        w.max_failures,
+                        DEFAULT_MAX_FAILURES as usize,
+                    )?,
+                    balance_steps: ctx.at_least_one(
+                        &key("balance_steps"),
+                        w.balance_steps,
+                        DEFAULT_BALANCE_STEPS as usize,
+                    )?,
+                    prior_boxes: w.prior_boxes.unwrap_or(false),
+                }
+            }
+            "ring" => {
+                not_for(ctx, task_name, &labmate_keys)?;
+                not_for(ctx, task_name, &cartpole_keys)?;
+                not_for(ctx, task_name, &learning_keys)?;
+                let points =
+                    ctx.at_least_one(&key("points"), w.points, DEFAULT_RING_POINTS as usize)?;
+                if points < 2 {
+                    return Err(ctx.invalid(
+                        &key("points"),
+                        Violation::MustBeAtLeast {
+                            min: 2,
+                            got: points as i64,
+                        },
+                    ));
+                }
+                DcsTask::Ring { points }
+            }
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("task"),
+                    "dcs task",
+                    other.to_string(),
+                    "labmate, cartpole, ring".to_string(),
                 ));
             }
-            DcsTask::Ring { points }
-        }
-        other => {
-            return Err(ctx.unknown_type(
-                &key("task"),
-                "dcs task",
-                other.to_string(),
-                "labmate, cartpole, ring".to_string(),
+        };
+        let sonar = match w.sonar.as_deref().unwrap_or("realistic") {
+            "ideal" => Sonar::Ideal,
+            "realistic" => Sonar::Realistic,
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("sonar"),
+                    "sonar model",
+                    other.to_string(),
+                    "ideal, realistic".to_string(),
+                ));
+            }
+        };
+        let test_starts = match w.test_starts.as_deref().unwrap_or("random") {
+            "random" => TestStarts::Random,
+            "continue" => TestStarts::Continue,
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("test_starts"),
+                    "test start",
+                    other.to_string(),
+                    "random, continue".to_string(),
+                ));
+            }
+        };
+        let cartpole = matches!(task, DcsTask::CartPole { .. });
+        let [g, b, am, asg, smin, smax] = DEFAULT_LEARNING;
+        let ([g, b, am, asg, smin, smax], lambda0, sigma0) = if cartpole {
+            let c = CARTPOLE_LEARNING;
+            ([c[0], c[1], c[2], c[3], c[4], c[5]], c[6], c[7])
+        } else {
+            ([g, b, am, asg, smin, smax], 0.0, DEFAULT_PRIOR.1)
+        };
+        let (d_ins, d_width, d_eps, d_units) = match task {
+            DcsTask::CartPole { .. } => (
+                CARTPOLE_NET[0],
+                CARTPOLE_NET[1],
+                (CARTPOLE_NET[2], CARTPOLE_NET[3]),
+                CARTPOLE_UNITS_MAX,
+            ),
+            DcsTask::Ring { .. } => (
+                DEFAULT_INSERT_DISTANCE,
+                DEFAULT_WIDTH,
+                DEFAULT_EPS,
+                DEFAULT_RING_UNITS,
+            ),
+            DcsTask::Labmate => (
+                DEFAULT_INSERT_DISTANCE,
+                DEFAULT_WIDTH,
+                DEFAULT_EPS,
+                DEFAULT_UNITS_MAX,
+            ),
+        };
+        let sigma_min = ctx.positive(&key("sigma_min"), w.sigma_min, smin)?;
+        let sigma_max = ctx.positive(&key("sigma_max"), w.sigma_max, smax)?;
+        if sigma_min > sigma_max {
+            return Err(ctx.invalid(
+                &key("sigma_min"),
+                Violation::SigmaClampReversed {
+                    min: sigma_min,
+                    max: sigma_max,
+                },
             ));
         }
-    };
-    let sonar = match w.sonar.as_deref().unwrap_or("realistic") {
-        "ideal" => Sonar::Ideal,
-        "realistic" => Sonar::Realistic,
-        other => {
-            return Err(ctx.unknown_type(
-                &key("sonar"),
-                "sonar model",
-                other.to_string(),
-                "ideal, realistic".to_string(),
+        let units_max = ctx.at_least_one(&key("units_max"), w.units_max, d_units as usize)?;
+        if units_max < 2 {
+            return Err(ctx.invalid(
+                &key("units_max"),
+                Violation::MustBeAtLeast {
+                    min: 2,
+                    got: units_max as i64,
+                },
             ));
         }
-    };
-    let test_starts = match w.test_starts.as_deref().unwrap_or("random") {
-        "random" => TestStarts::Random,
-        "continue" => TestStarts::Continue,
-        other => {
-            return Err(ctx.unknown_type(
-                &key("test_starts"),
-                "test start",
-                other.to_string(),
-                "random, continue".to_string(),
+        let min_speed = ctx.non_negative_real(&key("min_speed"), w.min_speed, DEFAULT_MIN_SPEED)?;
+        // The Labmate's top speed (the experiment keeps the default).
+        let top = armyant_envs::labmate::LabmateParams::default().max_speed;
+        if min_speed > top {
+            return Err(ctx.invalid(
+                &key("min_speed"),
+                Violation::MustBeAtMost {
+                    max: top,
+                    got: min_speed,
+                },
             ));
         }
-    };
-    let cartpole = matches!(task, DcsTask::CartPole { .. });
-    let [g, b, am, asg, smin, smax] = DEFAULT_LEARNING;
-    let ([g, b, am, asg, smin, smax], lambda0, sigma0) = if cartpole {
-        let c = CARTPOLE_LEARNING;
-        ([c[0], c[1], c[2], c[3], c[4], c[5]], c[6], c[7])
-    } else {
-        ([g, b, am, asg, smin, smax], 0.0, DEFAULT_PRIOR.1)
-    };
-    let (d_ins, d_width, d_eps, d_units) = match task {
-        DcsTask::CartPole { .. } => (
-            CARTPOLE_NET[0],
-            CARTPOLE_NET[1],
-            (CARTPOLE_NET[2], CARTPOLE_NET[3]),
-            CARTPOLE_UNITS_MAX,
-        ),
-        DcsTask::Ring { .. } => (
-            DEFAULT_INSERT_DISTANCE,
-            DEFAULT_WIDTH,
-            DEFAULT_EPS,
-            DEFAULT_RING_UNITS,
-        ),
-        DcsTask::Labmate => (
-            DEFAULT_INSERT_DISTANCE,
-            DEFAULT_WIDTH,
-            DEFAULT_EPS,
-            DEFAULT_UNITS_MAX,
-        ),
-    };
-    let sigma_min = ctx.positive(&key("sigma_min"), w.sigma_min, smin)?;
-    let sigma_max = ctx.positive(&key("sigma_max"), w.sigma_max, smax)?;
-    if sigma_min > sigma_max {
-        return Err(ctx.invalid(
-            &key("sigma_min"),
-            Violation::SigmaClampReversed {
-                min: sigma_min,
-                max: sigma_max,
-            },
-        ));
+        let criterion = prob(ctx, "criterion", w.criterion, DEFAULT_CRITERION)?;
+        Ok(DcsConfig {
+            task,
+            sonar,
+            test_trials: ctx.at_least_one(
+                &key("test_trials"),
+                w.test_trials,
+                DEFAULT_TEST_TRIALS,
+            )?,
+            window: ctx.at_least_one(&key("window"), w.window, DEFAULT_WINDOW)?,
+            criterion,
+            stop_at_criterion: w.stop_at_criterion.unwrap_or(false),
+            stop_criterion: prob(ctx, "stop_criterion", w.stop_criterion, criterion)?,
+            speed_bonus: ctx.non_negative_real(&key("speed_bonus"), w.speed_bonus, 0.0)?,
+            straight_bonus: ctx.non_negative_real(&key("straight_bonus"), w.straight_bonus, 0.0)?,
+            phi_exponent: ctx.positive(&key("phi_exponent"), w.phi_exponent, 1.0)?,
+            min_speed,
+            test_starts,
+            units_max,
+            insert_distance: ctx.positive(&key("insert_distance"), w.insert_distance, d_ins)?,
+            insert_every: ctx.non_negative(
+                &key("insert_every"),
+                w.insert_every,
+                DEFAULT_INSERT_EVERY as usize,
+            )?,
+            width: ctx.positive(&key("width"), w.width, d_width)?,
+            eps_bmu: prob(ctx, "eps_bmu", w.eps_bmu, d_eps.0)?,
+            eps_neighbour: prob(ctx, "eps_neighbour", w.eps_neighbour, d_eps.1)?,
+            gamma: prob(ctx, "gamma", w.gamma, g)?,
+            critic_rate: ctx.positive(&key("critic_rate"), w.critic_rate, b)?,
+            actor_rate_mu: ctx.positive(&key("actor_rate_mu"), w.actor_rate_mu, am)?,
+            actor_rate_sigma: ctx.positive(&key("actor_rate_sigma"), w.actor_rate_sigma, asg)?,
+            sigma_min,
+            sigma_max,
+            lambda: prob(ctx, "lambda", w.lambda, lambda0)?,
+            prior_speed: prob(ctx, "prior_speed", w.prior_speed, DEFAULT_PRIOR.0)?,
+            prior_sigma: ctx.positive(&key("prior_sigma"), w.prior_sigma, sigma0)?,
+        })
     }
-    let units_max = ctx.at_least_one(&key("units_max"), w.units_max, d_units as usize)?;
-    if units_max < 2 {
-        return Err(ctx.invalid(
-            &key("units_max"),
-            Violation::MustBeAtLeast {
-                min: 2,
-                got: units_max as i64,
-            },
-        ));
-    }
-    let min_speed = ctx.non_negative_real(&key("min_speed"), w.min_speed, DEFAULT_MIN_SPEED)?;
-    // The Labmate's top speed (the experiment keeps the default).
-    let top = armyant_envs::labmate::LabmateParams::default().max_speed;
-    if min_speed > top {
-        return Err(ctx.invalid(
-            &key("min_speed"),
-            Violation::MustBeAtMost {
-                max: top,
-                got: min_speed,
-            },
-        ));
-    }
-    let criterion = prob(ctx, "criterion", w.criterion, DEFAULT_CRITERION)?;
-    Ok(DcsConfig {
-        task,
-        sonar,
-        test_trials: ctx.at_least_one(&key("test_trials"), w.test_trials, DEFAULT_TEST_TRIALS)?,
-        window: ctx.at_least_one(&key("window"), w.window, DEFAULT_WINDOW)?,
-        criterion,
-        stop_at_criterion: w.stop_at_criterion.unwrap_or(false),
-        stop_criterion: prob(ctx, "stop_criterion", w.stop_criterion, criterion)?,
-        speed_bonus: ctx.non_negative_real(&key("speed_bonus"), w.speed_bonus, 0.0)?,
-        straight_bonus: ctx.non_negative_real(&key("straight_bonus"), w.straight_bonus, 0.0)?,
-        phi_exponent: ctx.positive(&key("phi_exponent"), w.phi_exponent, 1.0)?,
-        min_speed,
-        test_starts,
-        units_max,
-        insert_distance: ctx.positive(&key("insert_distance"), w.insert_distance, d_ins)?,
-        insert_every: ctx.non_negative(
-            &key("insert_every"),
-            w.insert_every,
-            DEFAULT_INSERT_EVERY as usize,
-        )?,
-        width: ctx.positive(&key("width"), w.width, d_width)?,
-        eps_bmu: prob(ctx, "eps_bmu", w.eps_bmu, d_eps.0)?,
-        eps_neighbour: prob(ctx, "eps_neighbour", w.eps_neighbour, d_eps.1)?,
-        gamma: prob(ctx, "gamma", w.gamma, g)?,
-        critic_rate: ctx.positive(&key("critic_rate"), w.critic_rate, b)?,
-        actor_rate_mu: ctx.positive(&key("actor_rate_mu"), w.actor_rate_mu, am)?,
-        actor_rate_sigma: ctx.positive(&key("actor_rate_sigma"), w.actor_rate_sigma, asg)?,
-        sigma_min,
-        sigma_max,
-        lambda: prob(ctx, "lambda", w.lambda, lambda0)?,
-        prior_speed: prob(ctx, "prior_speed", w.prior_speed, DEFAULT_PRIOR.0)?,
-        prior_sigma: ctx.positive(&key("prior_sigma"), w.prior_sigma, sigma0)?,
-    })
-}
 
-/// The resolved form of the settings: every key the task reads, spelled
-/// out (keys the task ignores are left out, so the resolved file loads
-/// again).
-pub(crate) fn resolve(c: &DcsConfig) -> DcsWire {
-    let mut w = DcsWire {
-        task: Some(c.task.name().to_string()),
-        units_max: Some(c.units_max as i64),
-        eps_bmu: Some(c.eps_bmu),
-        eps_neighbour: Some(c.eps_neighbour),
-        ..DcsWire::default()
-    };
-    match c.task {
-        DcsTask::Ring { points } => {
-            w.points = Some(points as i64);
-            return w;
+    /// The resolved form of the settings: every key the task reads, spelled
+    /// out (keys the task ignores are left out, so the resolved file loads
+    /// again).
+    fn resolve(&self) -> DcsWire {
+        let c = self;
+        let mut w = DcsWire {
+            task: Some(c.task.name().to_string()),
+            units_max: Some(c.units_max as i64),
+            eps_bmu: Some(c.eps_bmu),
+            eps_neighbour: Some(c.eps_neighbour),
+            ..DcsWire::default()
+        };
+        match c.task {
+            DcsTask::Ring { points } => {
+                w.points = Some(points as i64);
+                return w;
+            }
+            DcsTask::CartPole {
+                max_failures,
+                balance_steps,
+                prior_boxes,
+            } => {
+                w.max_failures = Some(max_failures as i64);
+                w.balance_steps = Some(balance_steps as i64);
+                w.prior_boxes = Some(prior_boxes);
+            }
+            DcsTask::Labmate => {
+                w.sonar = Some(c.sonar.name().to_string());
+                w.test_trials = Some(c.test_trials as i64);
+                w.criterion = Some(c.criterion);
+                w.stop_at_criterion = Some(c.stop_at_criterion);
+                w.stop_criterion = Some(c.stop_criterion);
+                w.speed_bonus = Some(c.speed_bonus);
+                w.straight_bonus = Some(c.straight_bonus);
+                w.phi_exponent = Some(c.phi_exponent);
+                w.min_speed = Some(c.min_speed);
+                w.test_starts = Some(c.test_starts.name().to_string());
+                w.prior_speed = Some(c.prior_speed);
+            }
         }
-        DcsTask::CartPole {
-            max_failures,
-            balance_steps,
-            prior_boxes,
-        } => {
-            w.max_failures = Some(max_failures as i64);
-            w.balance_steps = Some(balance_steps as i64);
-            w.prior_boxes = Some(prior_boxes);
-        }
-        DcsTask::Labmate => {
-            w.sonar = Some(c.sonar.name().to_string());
-            w.test_trials = Some(c.test_trials as i64);
-            w.criterion = Some(c.criterion);
-            w.stop_at_criterion = Some(c.stop_at_criterion);
-            w.stop_criterion = Some(c.stop_criterion);
-            w.speed_bonus = Some(c.speed_bonus);
-            w.straight_bonus = Some(c.straight_bonus);
-            w.phi_exponent = Some(c.phi_exponent);
-            w.min_speed = Some(c.min_speed);
-            w.test_starts = Some(c.test_starts.name().to_string());
-            w.prior_speed = Some(c.prior_speed);
-        }
+        w.window = Some(c.window as i64);
+        w.insert_distance = Some(c.insert_distance);
+        w.insert_every = Some(c.insert_every as i64);
+        w.width = Some(c.width);
+        w.gamma = Some(c.gamma);
+        w.critic_rate = Some(c.critic_rate);
+        w.actor_rate_mu = Some(c.actor_rate_mu);
+        w.actor_rate_sigma = Some(c.actor_rate_sigma);
+        w.sigma_min = Some(c.sigma_min);
+        w.sigma_max = Some(c.sigma_max);
+        w.lambda = Some(c.lambda);
+        w.prior_sigma = Some(c.prior_sigma);
+        w
     }
-    w.window = Some(c.window as i64);
-    w.insert_distance = Some(c.insert_distance);
-    w.insert_every = Some(c.insert_every as i64);
-    w.width = Some(c.width);
-    w.gamma = Some(c.gamma);
-    w.critic_rate = Some(c.critic_rate);
-    w.actor_rate_mu = Some(c.actor_rate_mu);
-    w.actor_rate_sigma = Some(c.actor_rate_sigma);
-    w.sigma_min = Some(c.sigma_min);
-    w.sigma_max = Some(c.sigma_max);
-    w.lambda = Some(c.lambda);
-    w.prior_sigma = Some(c.prior_sigma);
-    w
 }

@@ -7,8 +7,10 @@
 //! same start poses. Every key has a default; `resolve` spells every one
 //! out.
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use armyant_dlcs::{DlcsParams, Threshold};
 use armyant_envs::animat::{AnimatMap, AnimatParams};
 use armyant_envs::multi_animat;
@@ -224,7 +226,7 @@ fn threshold(
         }),
         Some(other) => Err(ctx.invalid(
             &key(k),
-            Violation::DlcsMustFit {
+            Violation::MustFit {
                 expected: "exactly one of `relative` or `absolute`".into(),
                 got: format!("{other:?}"),
             },
@@ -245,189 +247,198 @@ fn threshold_wire(t: Threshold) -> ThresholdWire {
     }
 }
 
-/// Validates the `[dlcs]` table.
-pub(crate) fn validate(w: &DlcsWire, ctx: &Ctx<'_>) -> Result<DlcsConfig, ScenarioError> {
-    let map_name = w.map.as_deref().unwrap_or(multi_animat::TWO_WALLS);
-    let map = match map_name {
-        multi_animat::TWO_WALLS => multi_animat::two_walls(),
-        other => match AnimatMap::builtin(other) {
-            Some(m) => m,
-            None => {
-                return Err(ctx.invalid(
-                    &key("map"),
-                    Violation::UnknownMap {
-                        got: other.to_string(),
-                        expected: format!(
-                            "{}, {}",
-                            multi_animat::TWO_WALLS,
-                            armyant_envs::animat::BUILTIN_MAPS.join(", ")
-                        ),
-                    },
-                ));
-            }
-        },
-    };
-    let d = AnimatParams::default();
-    let animat = AnimatParams {
-        max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, 400)? as u32,
-        start_jitter: ctx.non_negative_real(&key("start_jitter"), w.start_jitter, 40.0)?,
-        random_heading: w.random_heading.unwrap_or(true),
-        goal_radius: ctx.positive(&key("goal_radius"), w.goal_radius, d.goal_radius)?,
-        ..d
-    };
-    let base = LcsParams::default();
-    let lcs = armyant_envs::animat::interface::fit_params(LcsParams {
-        population: ctx.at_least_one(&key("population"), w.population, 32)?,
-        bid_coefficient: ctx.positive(&key("bid_coefficient"), w.bid_coefficient, 0.1)?,
-        initial_strength: ctx.finite(&key("initial_strength"), w.initial_strength, 10.0)?,
-        strength_floor: ctx.finite(&key("strength_floor"), w.strength_floor, 0.1)?,
-        dont_care_probability: {
-            let p = ctx.finite(
-                &key("dont_care_probability"),
-                w.dont_care_probability,
-                1.0 / 3.0,
-            )?;
-            ctx.probability(&key("dont_care_probability"), p)?
-        },
-        ..base
-    });
-    if lcs.bid_coefficient > 1.0 {
-        return Err(ctx.invalid(
-            &key("bid_coefficient"),
-            Violation::BidCoefficientMustBeInUnitInterval {
-                got: lcs.bid_coefficient,
-            },
-        ));
-    }
-    if lcs.initial_strength < lcs.strength_floor {
-        return Err(ctx.invalid(
-            &key("initial_strength"),
-            Violation::InitialStrengthMustExceedFloor {
-                initial: lcs.initial_strength,
-                floor: lcs.strength_floor,
-            },
-        ));
-    }
-    let rejected = |k: &str, e: armyant_lcs::LcsError| {
-        ctx.invalid(
-            &key(k),
-            Violation::LcsRejected {
-                reason: e.to_string(),
-            },
-        )
-    };
-    lcs.validate().map_err(|e| rejected("population", e))?;
-    let credit = w
-        .credit
-        .clone()
-        .unwrap_or(CreditParams::RewardDistribution { w_pen: 0.0 });
-    credit.validate().map_err(|e| rejected("credit", e))?;
-    let discovery = w.discovery.clone().unwrap_or(DiscoveryParams::None);
-    discovery.validate().map_err(|e| rejected("discovery", e))?;
-    let count = |k: &str, v: Option<i64>| ctx.at_least_one(&key(k), v, 1);
-    let net = DlcsParams {
-        action_passing: w.action_passing.unwrap_or(false),
-        classifier_passing: w.classifier_passing.unwrap_or(true),
-        payoff_passing: w.payoff_passing.unwrap_or(false),
-        b_tx: threshold(ctx, "b_tx", &w.b_tx)?,
-        n_tx_action: count("n_tx_action", w.n_tx_action)?,
-        s_tx: threshold(ctx, "s_tx", &w.s_tx)?,
-        n_tx_classifier: count("n_tx_classifier", w.n_tx_classifier)?,
-        b_rx: threshold(ctx, "b_rx", &w.b_rx)?,
-        n_rx_action: count("n_rx_action", w.n_rx_action)?,
-        s_rx: threshold(ctx, "s_rx", &w.s_rx)?,
-        n_rx_classifier: count("n_rx_classifier", w.n_rx_classifier)?,
-        t_action: count("t_action", w.t_action)? as u64,
-        t_classifier: count("t_classifier", w.t_classifier)? as u64,
-        accept_duplicates: w.accept_duplicates.unwrap_or(true),
-        queue_capacity: ctx.at_least_one(&key("queue_capacity"), w.queue_capacity, 1024)?,
-    };
-    let f = w.faults.clone().unwrap_or_default();
-    let (loss, dup, delay, jitter) = DEFAULT_FAULTS;
-    let prob = |k: &str, v: Option<f64>, dflt: f64| {
-        let x = ctx.finite(&key(k), v, dflt)?;
-        ctx.probability(&key(k), x)
-    };
-    let faults = FaultModel {
-        loss: prob("faults.loss", f.loss, loss)?,
-        duplicate: prob("faults.duplicate", f.duplicate, dup)?,
-        delay: ctx.non_negative(&key("faults.delay"), f.delay, delay as usize)? as u32,
-        jitter: ctx.non_negative(&key("faults.jitter"), f.jitter, jitter as usize)? as u32,
-    };
-    let swarm = ctx.name(&key("swarm"), w.swarm.as_deref().unwrap_or("dlcs"))?;
-    if let Some(k) = &w.swarm_key
-        && k.is_empty()
-    {
-        return Err(ctx.invalid(
-            &key("swarm_key"),
-            Violation::DlcsMustFit {
-                expected: "a non-empty passphrase".into(),
-                got: "\"\"".into(),
-            },
-        ));
-    }
-    Ok(DlcsConfig {
-        agents: ctx.at_least_one(&key("agents"), w.agents, 2)?,
-        spacing: ctx.non_negative_real(&key("spacing"), w.spacing, 200.0)?,
-        map,
-        animat,
-        lcs,
-        credit,
-        discovery,
-        net,
-        compare_isolated: w.compare_isolated.unwrap_or(true),
-        run_faulty: w.run_faulty.unwrap_or(true),
-        faults,
-        swarm,
-        swarm_key: w.swarm_key.clone(),
-    })
-}
+impl FamilySpec for DlcsConfig {
+    type Wire = DlcsWire;
 
-/// Spells every setting out.
-pub(crate) fn resolve(c: &DlcsConfig) -> DlcsWire {
-    let n = &c.net;
-    DlcsWire {
-        agents: Some(c.agents as i64),
-        spacing: Some(c.spacing),
-        map: Some(c.map.name.clone()),
-        max_steps: Some(i64::from(c.animat.max_steps)),
-        start_jitter: Some(c.animat.start_jitter),
-        random_heading: Some(c.animat.random_heading),
-        goal_radius: Some(c.animat.goal_radius),
-        population: Some(c.lcs.population as i64),
-        bid_coefficient: Some(c.lcs.bid_coefficient),
-        initial_strength: Some(c.lcs.initial_strength),
-        strength_floor: Some(c.lcs.strength_floor),
-        dont_care_probability: Some(c.lcs.dont_care_probability),
-        credit: Some(c.credit.clone()),
-        discovery: Some(c.discovery.clone()),
-        action_passing: Some(n.action_passing),
-        classifier_passing: Some(n.classifier_passing),
-        payoff_passing: Some(n.payoff_passing),
-        b_tx: Some(threshold_wire(n.b_tx)),
-        n_tx_action: Some(n.n_tx_action as i64),
-        s_tx: Some(threshold_wire(n.s_tx)),
-        n_tx_classifier: Some(n.n_tx_classifier as i64),
-        b_rx: Some(threshold_wire(n.b_rx)),
-        n_rx_action: Some(n.n_rx_action as i64),
-        s_rx: Some(threshold_wire(n.s_rx)),
-        n_rx_classifier: Some(n.n_rx_classifier as i64),
-        t_action: Some(n.t_action as i64),
-        t_classifier: Some(n.t_classifier as i64),
-        queue_capacity: Some(n.queue_capacity as i64),
-        accept_duplicates: Some(n.accept_duplicates),
-        compare_isolated: Some(c.compare_isolated),
-        run_faulty: Some(c.run_faulty),
-        faults: Some(FaultsWire {
-            loss: Some(c.faults.loss),
-            duplicate: Some(c.faults.duplicate),
-            delay: Some(i64::from(c.faults.delay)),
-            jitter: Some(i64::from(c.faults.jitter)),
-        }),
-        swarm: Some(c.swarm.clone()),
-        // A secret never goes into the resolved scenario of a run folder;
-        // it does not change any result.
-        swarm_key: None,
+    /// Validates the `[dlcs]` table.
+    fn validate(
+        w: &DlcsWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<DlcsConfig, ScenarioError> {
+        let map_name = w.map.as_deref().unwrap_or(multi_animat::TWO_WALLS);
+        let map = match map_name {
+            multi_animat::TWO_WALLS => multi_animat::two_walls(),
+            other => match AnimatMap::builtin(other) {
+                Some(m) => m,
+                None => {
+                    return Err(ctx.invalid(
+                        &key("map"),
+                        Violation::UnknownMap {
+                            got: other.to_string(),
+                            expected: format!(
+                                "{}, {}",
+                                multi_animat::TWO_WALLS,
+                                armyant_envs::animat::BUILTIN_MAPS.join(", ")
+                            ),
+                        },
+                    ));
+                }
+            },
+        };
+        let d = AnimatParams::default();
+        let animat = AnimatParams {
+            max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, 400)? as u32,
+            start_jitter: ctx.non_negative_real(&key("start_jitter"), w.start_jitter, 40.0)?,
+            random_heading: w.random_heading.unwrap_or(true),
+            goal_radius: ctx.positive(&key("goal_radius"), w.goal_radius, d.goal_radius)?,
+            ..d
+        };
+        let base = LcsParams::default();
+        let lcs = armyant_envs::animat::interface::fit_params(LcsParams {
+            population: ctx.at_least_one(&key("population"), w.population, 32)?,
+            bid_coefficient: ctx.positive(&key("bid_coefficient"), w.bid_coefficient, 0.1)?,
+            initial_strength: ctx.finite(&key("initial_strength"), w.initial_strength, 10.0)?,
+            strength_floor: ctx.finite(&key("strength_floor"), w.strength_floor, 0.1)?,
+            dont_care_probability: {
+                let p = ctx.finite(
+                    &key("dont_care_probability"),
+                    w.dont_care_probability,
+                    1.0 / 3.0,
+                )?;
+                ctx.probability(&key("dont_care_probability"), p)?
+            },
+            ..base
+        });
+        if lcs.bid_coefficient > 1.0 {
+            return Err(ctx.invalid(
+                &key("bid_coefficient"),
+                Violation::BidCoefficientMustBeInUnitInterval {
+                    got: lcs.bid_coefficient,
+                },
+            ));
+        }
+        if lcs.initial_strength < lcs.strength_floor {
+            return Err(ctx.invalid(
+                &key("initial_strength"),
+                Violation::InitialStrengthMustExceedFloor {
+                    initial: lcs.initial_strength,
+                    floor: lcs.strength_floor,
+                },
+            ));
+        }
+        let rejected = |k: &str, e: armyant_lcs::LcsError| {
+            ctx.invalid(
+                &key(k),
+                Violation::LcsRejected {
+                    reason: e.to_string(),
+                },
+            )
+        };
+        lcs.validate().map_err(|e| rejected("population", e))?;
+        let credit = w
+            .credit
+            .clone()
+            .unwrap_or(CreditParams::RewardDistribution { w_pen: 0.0 });
+        credit.validate().map_err(|e| rejected("credit", e))?;
+        let discovery = w.discovery.clone().unwrap_or(DiscoveryParams::None);
+        discovery.validate().map_err(|e| rejected("discovery", e))?;
+        let count = |k: &str, v: Option<i64>| ctx.at_least_one(&key(k), v, 1);
+        let net = DlcsParams {
+            action_passing: w.action_passing.unwrap_or(false),
+            classifier_passing: w.classifier_passing.unwrap_or(true),
+            payoff_passing: w.payoff_passing.unwrap_or(false),
+            b_tx: threshold(ctx, "b_tx", &w.b_tx)?,
+            n_tx_action: count("n_tx_action", w.n_tx_action)?,
+            s_tx: threshold(ctx, "s_tx", &w.s_tx)?,
+            n_tx_classifier: count("n_tx_classifier", w.n_tx_classifier)?,
+            b_rx: threshold(ctx, "b_rx", &w.b_rx)?,
+            n_rx_action: count("n_rx_action", w.n_rx_action)?,
+            s_rx: threshold(ctx, "s_rx", &w.s_rx)?,
+            n_rx_classifier: count("n_rx_classifier", w.n_rx_classifier)?,
+            t_action: count("t_action", w.t_action)? as u64,
+            t_classifier: count("t_classifier", w.t_classifier)? as u64,
+            accept_duplicates: w.accept_duplicates.unwrap_or(true),
+            queue_capacity: ctx.at_least_one(&key("queue_capacity"), w.queue_capacity, 1024)?,
+        };
+        let f = w.faults.clone().unwrap_or_default();
+        let (loss, dup, delay, jitter) = DEFAULT_FAULTS;
+        let prob = |k: &str, v: Option<f64>, dflt: f64| {
+            let x = ctx.finite(&key(k), v, dflt)?;
+            ctx.probability(&key(k), x)
+        };
+        let faults = FaultModel {
+            loss: prob("faults.loss", f.loss, loss)?,
+            duplicate: prob("faults.duplicate", f.duplicate, dup)?,
+            delay: ctx.non_negative(&key("faults.delay"), f.delay, delay as usize)? as u32,
+            jitter: ctx.non_negative(&key("faults.jitter"), f.jitter, jitter as usize)? as u32,
+        };
+        let swarm = ctx.name(&key("swarm"), w.swarm.as_deref().unwrap_or("dlcs"))?;
+        if let Some(k) = &w.swarm_key
+            && k.is_empty()
+        {
+            return Err(ctx.invalid(
+                &key("swarm_key"),
+                Violation::MustFit {
+                    expected: "a non-empty passphrase".into(),
+                    got: "\"\"".into(),
+                },
+            ));
+        }
+        Ok(DlcsConfig {
+            agents: ctx.at_least_one(&key("agents"), w.agents, 2)?,
+            spacing: ctx.non_negative_real(&key("spacing"), w.spacing, 200.0)?,
+            map,
+            animat,
+            lcs,
+            credit,
+            discovery,
+            net,
+            compare_isolated: w.compare_isolated.unwrap_or(true),
+            run_faulty: w.run_faulty.unwrap_or(true),
+            faults,
+            swarm,
+            swarm_key: w.swarm_key.clone(),
+        })
+    }
+
+    /// Spells every setting out.
+    fn resolve(&self) -> DlcsWire {
+        let c = self;
+        let n = &c.net;
+        DlcsWire {
+            agents: Some(c.agents as i64),
+            spacing: Some(c.spacing),
+            map: Some(c.map.name.clone()),
+            max_steps: Some(i64::from(c.animat.max_steps)),
+            start_jitter: Some(c.animat.start_jitter),
+            random_heading: Some(c.animat.random_heading),
+            goal_radius: Some(c.animat.goal_radius),
+            population: Some(c.lcs.population as i64),
+            bid_coefficient: Some(c.lcs.bid_coefficient),
+            initial_strength: Some(c.lcs.initial_strength),
+            strength_floor: Some(c.lcs.strength_floor),
+            dont_care_probability: Some(c.lcs.dont_care_probability),
+            credit: Some(c.credit.clone()),
+            discovery: Some(c.discovery.clone()),
+            action_passing: Some(n.action_passing),
+            classifier_passing: Some(n.classifier_passing),
+            payoff_passing: Some(n.payoff_passing),
+            b_tx: Some(threshold_wire(n.b_tx)),
+            n_tx_action: Some(n.n_tx_action as i64),
+            s_tx: Some(threshold_wire(n.s_tx)),
+            n_tx_classifier: Some(n.n_tx_classifier as i64),
+            b_rx: Some(threshold_wire(n.b_rx)),
+            n_rx_action: Some(n.n_rx_action as i64),
+            s_rx: Some(threshold_wire(n.s_rx)),
+            n_rx_classifier: Some(n.n_rx_classifier as i64),
+            t_action: Some(n.t_action as i64),
+            t_classifier: Some(n.t_classifier as i64),
+            queue_capacity: Some(n.queue_capacity as i64),
+            accept_duplicates: Some(n.accept_duplicates),
+            compare_isolated: Some(c.compare_isolated),
+            run_faulty: Some(c.run_faulty),
+            faults: Some(FaultsWire {
+                loss: Some(c.faults.loss),
+                duplicate: Some(c.faults.duplicate),
+                delay: Some(i64::from(c.faults.delay)),
+                jitter: Some(i64::from(c.faults.jitter)),
+            }),
+            swarm: Some(c.swarm.clone()),
+            // A secret never goes into the resolved scenario of a run folder;
+            // it does not change any result.
+            swarm_key: None,
+        }
     }
 }
 
@@ -487,7 +498,7 @@ mod tests {
     #[test]
     fn resolving_spells_every_key_and_reloads_the_same() {
         let c = load("s_tx = { absolute = 12.0 }\nswarm_key = \"secret\"\n").unwrap();
-        let w = super::resolve(&c);
+        let w = crate::family::FamilySpec::resolve(&c);
         assert_eq!(
             w.swarm_key, None,
             "a secret leaked into the resolved scenario"

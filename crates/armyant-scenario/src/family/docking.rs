@@ -17,8 +17,10 @@
 //!
 //! Every key has a default; `resolve` spells every one out.
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use armyant_envs::docking::DockingParams;
 use armyant_lcs::{CreditParams, QConvention, Selection};
 use serde::{Deserialize, Serialize};
@@ -240,198 +242,213 @@ fn credit(ctx: &Ctx<'_>, k: &str, c: &CreditParams) -> Result<CreditParams, Scen
     Ok(c.clone())
 }
 
-/// Validates the `[docking]` table.
-pub(crate) fn validate(w: &DockingWire, ctx: &Ctx<'_>) -> Result<DockingConfig, ScenarioError> {
-    let mut variants = Vec::new();
-    match &w.variants {
-        None => variants.extend(DockingVariant::ALL),
-        Some(list) => {
-            if list.is_empty() {
-                // An empty list would run nothing.
-                return Err(ctx.invalid(&key("variants"), Violation::MustBeAtLeastOne { got: 0 }));
+impl FamilySpec for DockingConfig {
+    type Wire = DockingWire;
+
+    /// Validates the `[docking]` table.
+    fn validate(
+        w: &DockingWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<DockingConfig, ScenarioError> {
+        let mut variants = Vec::new();
+        match &w.variants {
+            None => variants.extend(DockingVariant::ALL),
+            Some(list) => {
+                if list.is_empty() {
+                    // An empty list would run nothing.
+                    return Err(
+                        ctx.invalid(&key("variants"), Violation::MustBeAtLeastOne { got: 0 })
+                    );
+                }
+                for s in list {
+                    let v = DockingVariant::parse(s).ok_or_else(|| {
+                        ctx.unknown_type(
+                            &key("variants"),
+                            "docking variant",
+                            s.clone(),
+                            "monolithic, holistic, approach, locate, modular",
+                        )
+                    })?;
+                    variants.push(v);
+                }
             }
-            for s in list {
-                let v = DockingVariant::parse(s).ok_or_else(|| {
-                    ctx.unknown_type(
-                        &key("variants"),
-                        "docking variant",
-                        s.clone(),
-                        "monolithic, holistic, approach, locate, modular",
-                    )
-                })?;
-                variants.push(v);
+        }
+        variants.sort();
+        variants.dedup();
+        let base = credit(
+            ctx,
+            "credit",
+            w.credit.as_ref().unwrap_or(&default_credit()),
+        )?;
+        let thinker_credit = credit(
+            ctx,
+            "thinker_credit",
+            w.thinker_credit.as_ref().unwrap_or(&base),
+        )?;
+        let combiner_credit = credit(
+            ctx,
+            "combiner_credit",
+            w.combiner_credit.as_ref().unwrap_or(&base),
+        )?;
+        let selection = w.selection.clone().unwrap_or_else(default_selection);
+        match selection {
+            Selection::Boltzmann { temperature } => {
+                ctx.positive(&key("selection.temperature"), Some(temperature), 1.0)?;
             }
+            Selection::EpsilonGreedy { epsilon } => {
+                ctx.probability(&key("selection.epsilon"), epsilon)?;
+            }
+            Selection::Roulette => {}
         }
-    }
-    variants.sort();
-    variants.dedup();
-    let base = credit(
-        ctx,
-        "credit",
-        w.credit.as_ref().unwrap_or(&default_credit()),
-    )?;
-    let thinker_credit = credit(
-        ctx,
-        "thinker_credit",
-        w.thinker_credit.as_ref().unwrap_or(&base),
-    )?;
-    let combiner_credit = credit(
-        ctx,
-        "combiner_credit",
-        w.combiner_credit.as_ref().unwrap_or(&base),
-    )?;
-    let selection = w.selection.clone().unwrap_or_else(default_selection);
-    match selection {
-        Selection::Boltzmann { temperature } => {
-            ctx.positive(&key("selection.temperature"), Some(temperature), 1.0)?;
-        }
-        Selection::EpsilonGreedy { epsilon } => {
-            ctx.probability(&key("selection.epsilon"), epsilon)?;
-        }
-        Selection::Roulette => {}
-    }
-    let d = DockingParams::default();
-    let env = DockingParams {
-        arena_radius: ctx.positive(&key("arena_radius"), w.arena_radius, d.arena_radius)?,
-        contact: ctx.positive(&key("contact"), w.contact, d.contact)?,
-        ir_half_angle_deg: {
-            let a = ctx.angle(
-                &key("ir_half_angle_deg"),
-                w.ir_half_angle_deg,
-                d.ir_half_angle_deg,
-            )?;
-            if a >= 90.0 {
-                return Err(ctx.invalid(
+        let d = DockingParams::default();
+        let env = DockingParams {
+            arena_radius: ctx.positive(&key("arena_radius"), w.arena_radius, d.arena_radius)?,
+            contact: ctx.positive(&key("contact"), w.contact, d.contact)?,
+            ir_half_angle_deg: {
+                let a = ctx.angle(
                     &key("ir_half_angle_deg"),
-                    Violation::AngleMustBeWithinHalfCircle { got: 2.0 * a },
-                ));
-            }
-            a
-        },
-        range_unit: d.range_unit,
-        turn_deg: ctx.angle(&key("turn_deg"), w.turn_deg, d.turn_deg)?,
-        step: ctx.positive(&key("step"), w.step, d.step)?,
-        start_distance: ctx.positive(&key("start_distance"), w.start_distance, d.start_distance)?,
-        start_bearing_deg: ctx.finite(
-            &key("start_bearing_deg"),
-            w.start_bearing_deg,
-            d.start_bearing_deg,
-        )?,
-        start_jitter_distance: ctx.non_negative_real(
-            &key("start_jitter_distance"),
-            w.start_jitter_distance,
-            d.start_jitter_distance,
-        )?,
-        start_jitter_bearing_deg: ctx.non_negative_real(
-            &key("start_jitter_bearing_deg"),
-            w.start_jitter_bearing_deg,
-            d.start_jitter_bearing_deg,
-        )?,
-        approach_cost: ctx.non_negative_real(
-            &key("approach_cost"),
-            w.approach_cost,
-            d.approach_cost,
-        )?,
-        locate_left_until: ctx.non_negative(
-            &key("locate_left_until"),
-            w.locate_left_until,
-            d.locate_left_until,
-        )?,
-        locate_right_until: ctx.non_negative(
-            &key("locate_right_until"),
-            w.locate_right_until,
-            d.locate_right_until,
-        )?,
-        // Saturates rather than wraps: a wrapped 2^32 would be 0 steps.
-        max_steps: u32::try_from(ctx.at_least_one(
-            &key("max_steps"),
-            w.max_steps,
-            d.max_steps as usize,
-        )?)
-        .unwrap_or(u32::MAX),
-    };
-    let (s, j) = (env.start_distance, env.start_jitter_distance);
-    if s - j <= env.contact || s + j >= env.arena_radius {
-        return Err(ctx.invalid(
-            &key("start_distance"),
-            Violation::DockingStartOutsideArena {
-                start: s,
-                jitter: j,
-                contact: env.contact,
-                radius: env.arena_radius,
+                    w.ir_half_angle_deg,
+                    d.ir_half_angle_deg,
+                )?;
+                if a >= 90.0 {
+                    return Err(ctx.invalid(
+                        &key("ir_half_angle_deg"),
+                        Violation::AngleMustBeWithinHalfCircle { got: 2.0 * a },
+                    ));
+                }
+                a
             },
-        ));
-    }
-    let transport = match w.transport.as_deref().unwrap_or("local") {
-        "local" => DockingTransport::Local,
-        "bus" => DockingTransport::Bus,
-        other => {
-            return Err(ctx.unknown_type(
-                &key("transport"),
-                "docking transport",
-                other.to_string(),
-                "local, bus",
+            range_unit: d.range_unit,
+            turn_deg: ctx.angle(&key("turn_deg"), w.turn_deg, d.turn_deg)?,
+            step: ctx.positive(&key("step"), w.step, d.step)?,
+            start_distance: ctx.positive(
+                &key("start_distance"),
+                w.start_distance,
+                d.start_distance,
+            )?,
+            start_bearing_deg: ctx.finite(
+                &key("start_bearing_deg"),
+                w.start_bearing_deg,
+                d.start_bearing_deg,
+            )?,
+            start_jitter_distance: ctx.non_negative_real(
+                &key("start_jitter_distance"),
+                w.start_jitter_distance,
+                d.start_jitter_distance,
+            )?,
+            start_jitter_bearing_deg: ctx.non_negative_real(
+                &key("start_jitter_bearing_deg"),
+                w.start_jitter_bearing_deg,
+                d.start_jitter_bearing_deg,
+            )?,
+            approach_cost: ctx.non_negative_real(
+                &key("approach_cost"),
+                w.approach_cost,
+                d.approach_cost,
+            )?,
+            locate_left_until: ctx.non_negative(
+                &key("locate_left_until"),
+                w.locate_left_until,
+                d.locate_left_until,
+            )?,
+            locate_right_until: ctx.non_negative(
+                &key("locate_right_until"),
+                w.locate_right_until,
+                d.locate_right_until,
+            )?,
+            // Saturates rather than wraps: a wrapped 2^32 would be 0 steps.
+            max_steps: u32::try_from(ctx.at_least_one(
+                &key("max_steps"),
+                w.max_steps,
+                d.max_steps as usize,
+            )?)
+            .unwrap_or(u32::MAX),
+        };
+        let (s, j) = (env.start_distance, env.start_jitter_distance);
+        if s - j <= env.contact || s + j >= env.arena_radius {
+            return Err(ctx.invalid(
+                &key("start_distance"),
+                Violation::DockingStartOutsideArena {
+                    start: s,
+                    jitter: j,
+                    contact: env.contact,
+                    radius: env.arena_radius,
+                },
             ));
         }
-    };
-    Ok(DockingConfig {
-        transport,
-        variants,
-        approach_trials: ctx.at_least_one(
-            &key("approach_trials"),
-            w.approach_trials,
-            DEFAULT_APPROACH_TRIALS,
-        )?,
-        locate_trials: ctx.at_least_one(
-            &key("locate_trials"),
-            w.locate_trials,
-            DEFAULT_LOCATE_TRIALS,
-        )?,
-        combiner_trials: ctx.at_least_one(
-            &key("combiner_trials"),
-            w.combiner_trials,
-            DEFAULT_COMBINER_TRIALS,
-        )?,
-        credit: base,
-        thinker_credit,
-        combiner_credit,
-        selection,
-        initial_strength: ctx.finite(
-            &key("initial_strength"),
-            w.initial_strength,
-            DEFAULT_INITIAL_STRENGTH,
-        )?,
-        env,
-    })
-}
+        let transport = match w.transport.as_deref().unwrap_or("local") {
+            "local" => DockingTransport::Local,
+            "bus" => DockingTransport::Bus,
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("transport"),
+                    "docking transport",
+                    other.to_string(),
+                    "local, bus",
+                ));
+            }
+        };
+        Ok(DockingConfig {
+            transport,
+            variants,
+            approach_trials: ctx.at_least_one(
+                &key("approach_trials"),
+                w.approach_trials,
+                DEFAULT_APPROACH_TRIALS,
+            )?,
+            locate_trials: ctx.at_least_one(
+                &key("locate_trials"),
+                w.locate_trials,
+                DEFAULT_LOCATE_TRIALS,
+            )?,
+            combiner_trials: ctx.at_least_one(
+                &key("combiner_trials"),
+                w.combiner_trials,
+                DEFAULT_COMBINER_TRIALS,
+            )?,
+            credit: base,
+            thinker_credit,
+            combiner_credit,
+            selection,
+            initial_strength: ctx.finite(
+                &key("initial_strength"),
+                w.initial_strength,
+                DEFAULT_INITIAL_STRENGTH,
+            )?,
+            env,
+        })
+    }
 
-/// The resolved form of the settings.
-pub(crate) fn resolve(c: &DockingConfig) -> DockingWire {
-    let e = &c.env;
-    DockingWire {
-        variants: Some(c.variants.iter().map(|v| v.name().to_string()).collect()),
-        approach_trials: Some(c.approach_trials as i64),
-        locate_trials: Some(c.locate_trials as i64),
-        combiner_trials: Some(c.combiner_trials as i64),
-        credit: Some(c.credit.clone()),
-        thinker_credit: Some(c.thinker_credit.clone()),
-        combiner_credit: Some(c.combiner_credit.clone()),
-        selection: Some(c.selection.clone()),
-        initial_strength: Some(c.initial_strength),
-        max_steps: Some(i64::from(e.max_steps)),
-        arena_radius: Some(e.arena_radius),
-        contact: Some(e.contact),
-        ir_half_angle_deg: Some(e.ir_half_angle_deg),
-        turn_deg: Some(e.turn_deg),
-        step: Some(e.step),
-        start_distance: Some(e.start_distance),
-        start_bearing_deg: Some(e.start_bearing_deg),
-        start_jitter_distance: Some(e.start_jitter_distance),
-        start_jitter_bearing_deg: Some(e.start_jitter_bearing_deg),
-        approach_cost: Some(e.approach_cost),
-        locate_left_until: Some(e.locate_left_until as i64),
-        locate_right_until: Some(e.locate_right_until as i64),
-        transport: Some(c.transport.name().to_string()),
+    /// The resolved form of the settings.
+    fn resolve(&self) -> DockingWire {
+        let c = self;
+        let e = &c.env;
+        DockingWire {
+            variants: Some(c.variants.iter().map(|v| v.name().to_string()).collect()),
+            approach_trials: Some(c.approach_trials as i64),
+            locate_trials: Some(c.locate_trials as i64),
+            combiner_trials: Some(c.combiner_trials as i64),
+            credit: Some(c.credit.clone()),
+            thinker_credit: Some(c.thinker_credit.clone()),
+            combiner_credit: Some(c.combiner_credit.clone()),
+            selection: Some(c.selection.clone()),
+            initial_strength: Some(c.initial_strength),
+            max_steps: Some(i64::from(e.max_steps)),
+            arena_radius: Some(e.arena_radius),
+            contact: Some(e.contact),
+            ir_half_angle_deg: Some(e.ir_half_angle_deg),
+            turn_deg: Some(e.turn_deg),
+            step: Some(e.step),
+            start_distance: Some(e.start_distance),
+            start_bearing_deg: Some(e.start_bearing_deg),
+            start_jitter_distance: Some(e.start_jitter_distance),
+            start_jitter_bearing_deg: Some(e.start_jitter_bearing_deg),
+            approach_cost: Some(e.approach_cost),
+            locate_left_until: Some(e.locate_left_until as i64),
+            locate_right_until: Some(e.locate_right_until as i64),
+            transport: Some(c.transport.name().to_string()),
+        }
     }
 }
 
@@ -478,7 +495,7 @@ mod tests {
         let mut t = toml::Table::new();
         t.insert(
             "docking".into(),
-            toml::Value::try_from(resolve(&c)).unwrap(),
+            toml::Value::try_from(FamilySpec::resolve(&c)).unwrap(),
         );
         let text = format!("[scenario]\nname = \"d\"\n{}", toml::to_string(&t).unwrap());
         let s = load_str(&text, "d.toml", Path::new("."), &[])

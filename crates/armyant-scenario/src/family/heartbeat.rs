@@ -25,8 +25,10 @@
 //! x0 = [1.0, 0.0, 0.0]
 //! ```
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use armyant_heartbeat::{Channel, CouplingForm};
 use serde::{Deserialize, Serialize};
 
@@ -325,7 +327,7 @@ fn pick<T: Copy>(
 }
 
 fn fit(ctx: &Ctx<'_>, key: &str, expected: String, got: String) -> ScenarioError {
-    ctx.invalid(key, Violation::HeartbeatMustFit { expected, got })
+    ctx.invalid(key, Violation::MustFit { expected, got })
 }
 
 fn finite_all(ctx: &Ctx<'_>, key: &str, xs: &[f64]) -> Result<(), ScenarioError> {
@@ -357,294 +359,305 @@ fn agent(
     Ok(Some(k as usize - 1))
 }
 
-/// Validates the `[heartbeat]` table.
-pub(crate) fn validate(w: &HeartbeatWire, ctx: &Ctx<'_>) -> Result<HeartbeatConfig, ScenarioError> {
-    let experiment = pick(
-        ctx,
-        "heartbeat.experiment",
-        w.experiment.as_ref(),
-        &EXPERIMENTS,
-        Experiment::Entrainment,
-        "heartbeat experiment",
-    )?;
-    let form = pick(
-        ctx,
-        "heartbeat.form",
-        w.form.as_ref(),
-        &FORMS,
-        CouplingForm::Literal,
-        "coupling form",
-    )?;
-    let ring = pick(
-        ctx,
-        "heartbeat.topology",
-        w.topology.as_ref(),
-        &[("full", false), ("ring", true)],
-        false,
-        "topology",
-    )?;
-    let coupling = ctx.finite("heartbeat.coupling", w.coupling, 0.3)?;
-    let load = experiment == Experiment::LoadError;
-    // The load experiment's oscillators all run at ω² = 1 ("we set all
-    // oscillator frequencies to 1", seed §V-A), five of them.
-    let default_w2: Vec<f64> = if load {
-        vec![1.0; 5]
-    } else {
-        DEFAULT_OMEGA2.to_vec()
-    };
-    let omega2 = w.omega2.clone().unwrap_or(default_w2);
-    if omega2.is_empty() {
-        return Err(fit(
-            ctx,
-            "heartbeat.omega2",
-            "at least one value".into(),
-            "none".into(),
-        ));
-    }
-    for &x in &omega2 {
-        ctx.positive("heartbeat.omega2", Some(x), 1.0)?;
-    }
-    let n = omega2.len();
-    let mu = ctx.positive("heartbeat.mu", w.mu, 1.0)?;
-    let default_x0: Vec<f64> = if load {
-        vec![1.0, 0.5, -0.3, 0.8, -1.0]
-    } else if n == 3 {
-        DEFAULT_X0.to_vec()
-    } else {
-        (0..n).map(|i| if i == 0 { 1.0 } else { 0.0 }).collect()
-    };
-    let x0 = w.x0.clone().unwrap_or(default_x0);
-    if x0.len() != n {
-        return Err(fit(
-            ctx,
-            "heartbeat.x0",
-            format!("{n} values, one per oscillator (omega2)"),
-            format!("{} values", x0.len()),
-        ));
-    }
-    finite_all(ctx, "heartbeat.x0", &x0)?;
-    let leader = agent(ctx, "heartbeat.leader", w.leader, 0, n)?;
-    let leave_agent = agent(ctx, "heartbeat.leave_agent", w.leave_agent, 0, n)?;
-    let leave_at = ctx.finite("heartbeat.leave_at", w.leave_at, 0.0)?;
-    let join_at = ctx.finite("heartbeat.join_at", w.join_at, -1.0)?;
-    let join_at = (join_at >= 0.0).then_some(join_at);
-    let dt = ctx.positive("heartbeat.dt", w.dt, DEFAULT_DT)?;
-    let duration = ctx.positive("heartbeat.duration", w.duration, DEFAULT_DURATION)?;
-    let leader_at = ctx.finite("heartbeat.leader_at", w.leader_at, 0.0)?;
-    let couple_at = ctx.finite("heartbeat.couple_at", w.couple_at, 0.0)?;
-    let window = match &w.window {
-        None => (duration / 2.0, duration),
-        Some(v)
-            if v.len() == 2
-                && v[0].is_finite()
-                && v[1].is_finite()
-                && 0.0 <= v[0]
-                && v[0] < v[1]
-                && v[1] <= duration =>
-        {
-            (v[0], v[1])
-        }
-        Some(v) => {
-            return Err(fit(
-                ctx,
-                "heartbeat.window",
-                format!("[t0, t1] with 0 ≤ t0 < t1 ≤ duration = {duration}"),
-                format!("{v:?}"),
-            ));
-        }
-    };
-    let lock_tolerance = ctx.positive(
-        "heartbeat.lock_tolerance",
-        w.lock_tolerance,
-        DEFAULT_LOCK_TOLERANCE,
-    )?;
-    let channel = match &w.channel {
-        None => None,
-        Some(c) => {
-            let delay = ctx.finite("heartbeat.channel.delay", c.delay, 0.0)?;
-            if delay < 0.0 {
-                return Err(fit(
-                    ctx,
-                    "heartbeat.channel.delay",
-                    "a delay ≥ 0".into(),
-                    delay.to_string(),
-                ));
-            }
-            let noise = ctx.finite("heartbeat.channel.noise", c.noise, 0.0)?;
-            if noise < 0.0 {
-                return Err(fit(
-                    ctx,
-                    "heartbeat.channel.noise",
-                    "a standard deviation ≥ 0".into(),
-                    noise.to_string(),
-                ));
-            }
-            Some(Channel {
-                delay,
-                gain: ctx.finite("heartbeat.channel.gain", c.gain, 1.0)?,
-                noise,
-                dropout: ctx.probability("heartbeat.channel.dropout", c.dropout.unwrap_or(0.0))?,
-            })
-        }
-    };
-    let sweep = w.sweep.clone().unwrap_or_else(|| DEFAULT_SWEEP.to_vec());
-    finite_all(ctx, "heartbeat.sweep", &sweep)?;
-    let mut forms = vec![form];
-    for (k, name) in w.compare_forms.iter().flatten().enumerate() {
-        let key = format!("heartbeat.compare_forms.{k}");
-        let f = pick(ctx, &key, Some(name), &FORMS, form, "coupling form")?;
-        if !forms.contains(&f) {
-            forms.push(f);
-        }
-    }
-    let mut starts = vec![x0.clone()];
-    let default_starts = if n == 3 {
-        vec![vec![0.5, 1.0, 1.5]]
-    } else {
-        Vec::new()
-    };
-    for s in w.starts.clone().unwrap_or(default_starts) {
-        if s.len() != n {
-            return Err(fit(
-                ctx,
-                "heartbeat.starts",
-                format!("starts of {n} values, one per oscillator"),
-                format!("{} values", s.len()),
-            ));
-        }
-        finite_all(ctx, "heartbeat.starts", &s)?;
-        starts.push(s);
-    }
-    let random_starts = ctx.non_negative("heartbeat.random_starts", w.random_starts, 2)?;
-    let trip_margin = ctx.positive("heartbeat.trip_margin", w.trip_margin, DEFAULT_TRIP_MARGIN)?;
-    let speed_gain = ctx.positive("heartbeat.speed_gain", w.speed_gain, DEFAULT_SPEED_GAIN)?;
-    let slow_agent = agent(ctx, "heartbeat.slow_agent", w.slow_agent, 1, n)?;
-    let slow_listening = ctx.finite("heartbeat.slow_listening", w.slow_listening, 0.7)?;
-    let slow_at = ctx.finite("heartbeat.slow_at", w.slow_at, duration * 2.0 / 3.0)?;
-    let forces = w.forces.clone().unwrap_or_else(|| vec![0.5; n]);
-    if forces.len() != n {
-        return Err(fit(
-            ctx,
-            "heartbeat.forces",
-            format!("{n} readings, one per oscillator"),
-            format!("{} values", forces.len()),
-        ));
-    }
-    for &f in &forces {
-        ctx.probability("heartbeat.forces", f)?;
-    }
-    let fault_agent = agent(
-        ctx,
-        "heartbeat.fault_agent",
-        w.fault_agent,
-        3.min(n as i64),
-        n,
-    )?
-    .unwrap_or(0);
-    let fault_force = ctx.probability("heartbeat.fault_force", w.fault_force.unwrap_or(1.0))?;
-    Ok(HeartbeatConfig {
-        experiment,
-        form,
-        ring,
-        coupling,
-        omega2,
-        mu,
-        x0,
-        leader,
-        leader_at,
-        leave_agent,
-        leave_at,
-        join_at,
-        couple_at,
-        dt,
-        duration,
-        window,
-        lock_tolerance,
-        channel,
-        sweep,
-        forms,
-        starts,
-        random_starts,
-        trip_margin,
-        speed_gain,
-        slow_agent,
-        slow_listening,
-        slow_at,
-        forces,
-        fault_agent,
-        fault_force,
-        ring_coupling: ctx.finite(
-            "heartbeat.ring_coupling",
-            w.ring_coupling,
-            DEFAULT_RING_COUPLING,
-        )?,
-        full_coupling: ctx.finite(
-            "heartbeat.full_coupling",
-            w.full_coupling,
-            DEFAULT_FULL_COUPLING,
-        )?,
-        margin: ctx.positive("heartbeat.margin", w.margin, DEFAULT_MARGIN)?,
-        obstacle_distance: ctx.positive(
-            "heartbeat.obstacle_distance",
-            w.obstacle_distance,
-            DEFAULT_OBSTACLE_DISTANCE,
-        )?,
-        sight: ctx.positive("heartbeat.sight", w.sight, DEFAULT_SIGHT)?,
-    })
-}
+impl FamilySpec for HeartbeatConfig {
+    type Wire = HeartbeatWire;
 
-/// The resolved form of the settings.
-pub(crate) fn resolve(c: &HeartbeatConfig) -> HeartbeatWire {
-    let name = |t: &[(&str, Experiment)]| {
-        t.iter()
-            .find(|(_, e)| *e == c.experiment)
-            .map(|(n, _)| n.to_string())
-    };
-    HeartbeatWire {
-        experiment: name(&EXPERIMENTS),
-        form: Some(form_name(c.form).to_string()),
-        topology: Some(if c.ring { "ring" } else { "full" }.to_string()),
-        coupling: Some(c.coupling),
-        omega2: Some(c.omega2.clone()),
-        mu: Some(c.mu),
-        x0: Some(c.x0.clone()),
-        leader: Some(c.leader.map_or(0, |k| k as i64 + 1)),
-        leader_at: Some(c.leader_at),
-        leave_agent: Some(c.leave_agent.map_or(0, |k| k as i64 + 1)),
-        leave_at: Some(c.leave_at),
-        join_at: Some(c.join_at.unwrap_or(-1.0)),
-        couple_at: Some(c.couple_at),
-        dt: Some(c.dt),
-        duration: Some(c.duration),
-        window: Some(vec![c.window.0, c.window.1]),
-        lock_tolerance: Some(c.lock_tolerance),
-        channel: c.channel.map(|ch| ChannelWire {
-            delay: Some(ch.delay),
-            gain: Some(ch.gain),
-            noise: Some(ch.noise),
-            dropout: Some(ch.dropout),
-        }),
-        sweep: Some(c.sweep.clone()),
-        compare_forms: Some(
-            c.forms[1..]
-                .iter()
-                .map(|f| form_name(*f).to_string())
-                .collect(),
-        ),
-        starts: Some(c.starts[1..].to_vec()),
-        random_starts: Some(c.random_starts as i64),
-        trip_margin: Some(c.trip_margin),
-        speed_gain: Some(c.speed_gain),
-        slow_agent: Some(c.slow_agent.map_or(0, |k| k as i64 + 1)),
-        slow_listening: Some(c.slow_listening),
-        slow_at: Some(c.slow_at),
-        forces: Some(c.forces.clone()),
-        fault_agent: Some(c.fault_agent as i64 + 1),
-        fault_force: Some(c.fault_force),
-        ring_coupling: Some(c.ring_coupling),
-        full_coupling: Some(c.full_coupling),
-        margin: Some(c.margin),
-        obstacle_distance: Some(c.obstacle_distance),
-        sight: Some(c.sight),
+    /// Validates the `[heartbeat]` table.
+    fn validate(
+        w: &HeartbeatWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<HeartbeatConfig, ScenarioError> {
+        let experiment = pick(
+            ctx,
+            "heartbeat.experiment",
+            w.experiment.as_ref(),
+            &EXPERIMENTS,
+            Experiment::Entrainment,
+            "heartbeat experiment",
+        )?;
+        let form = pick(
+            ctx,
+            "heartbeat.form",
+            w.form.as_ref(),
+            &FORMS,
+            CouplingForm::Literal,
+            "coupling form",
+        )?;
+        let ring = pick(
+            ctx,
+            "heartbeat.topology",
+            w.topology.as_ref(),
+            &[("full", false), ("ring", true)],
+            false,
+            "topology",
+        )?;
+        let coupling = ctx.finite("heartbeat.coupling", w.coupling, 0.3)?;
+        let load = experiment == Experiment::LoadError;
+        // The load experiment's oscillators all run at ω² = 1 ("we set all
+        // oscillator frequencies to 1", seed §V-A), five of them.
+        let default_w2: Vec<f64> = if load {
+            vec![1.0; 5]
+        } else {
+            DEFAULT_OMEGA2.to_vec()
+        };
+        let omega2 = w.omega2.clone().unwrap_or(default_w2);
+        if omega2.is_empty() {
+            return Err(fit(
+                ctx,
+                "heartbeat.omega2",
+                "at least one value".into(),
+                "none".into(),
+            ));
+        }
+        for &x in &omega2 {
+            ctx.positive("heartbeat.omega2", Some(x), 1.0)?;
+        }
+        let n = omega2.len();
+        let mu = ctx.positive("heartbeat.mu", w.mu, 1.0)?;
+        let default_x0: Vec<f64> = if load {
+            vec![1.0, 0.5, -0.3, 0.8, -1.0]
+        } else if n == 3 {
+            DEFAULT_X0.to_vec()
+        } else {
+            (0..n).map(|i| if i == 0 { 1.0 } else { 0.0 }).collect()
+        };
+        let x0 = w.x0.clone().unwrap_or(default_x0);
+        if x0.len() != n {
+            return Err(fit(
+                ctx,
+                "heartbeat.x0",
+                format!("{n} values, one per oscillator (omega2)"),
+                format!("{} values", x0.len()),
+            ));
+        }
+        finite_all(ctx, "heartbeat.x0", &x0)?;
+        let leader = agent(ctx, "heartbeat.leader", w.leader, 0, n)?;
+        let leave_agent = agent(ctx, "heartbeat.leave_agent", w.leave_agent, 0, n)?;
+        let leave_at = ctx.finite("heartbeat.leave_at", w.leave_at, 0.0)?;
+        let join_at = ctx.finite("heartbeat.join_at", w.join_at, -1.0)?;
+        let join_at = (join_at >= 0.0).then_some(join_at);
+        let dt = ctx.positive("heartbeat.dt", w.dt, DEFAULT_DT)?;
+        let duration = ctx.positive("heartbeat.duration", w.duration, DEFAULT_DURATION)?;
+        let leader_at = ctx.finite("heartbeat.leader_at", w.leader_at, 0.0)?;
+        let couple_at = ctx.finite("heartbeat.couple_at", w.couple_at, 0.0)?;
+        let window = match &w.window {
+            None => (duration / 2.0, duration),
+            Some(v)
+                if v.len() == 2
+                    && v[0].is_finite()
+                    && v[1].is_finite()
+                    && 0.0 <= v[0]
+                    && v[0] < v[1]
+                    && v[1] <= duration =>
+            {
+                (v[0], v[1])
+            }
+            Some(v) => {
+                return Err(fit(
+                    ctx,
+                    "heartbeat.window",
+                    format!("[t0, t1] with 0 ≤ t0 < t1 ≤ duration = {duration}"),
+                    format!("{v:?}"),
+                ));
+            }
+        };
+        let lock_tolerance = ctx.positive(
+            "heartbeat.lock_tolerance",
+            w.lock_tolerance,
+            DEFAULT_LOCK_TOLERANCE,
+        )?;
+        let channel = match &w.channel {
+            None => None,
+            Some(c) => {
+                let delay = ctx.finite("heartbeat.channel.delay", c.delay, 0.0)?;
+                if delay < 0.0 {
+                    return Err(fit(
+                        ctx,
+                        "heartbeat.channel.delay",
+                        "a delay ≥ 0".into(),
+                        delay.to_string(),
+                    ));
+                }
+                let noise = ctx.finite("heartbeat.channel.noise", c.noise, 0.0)?;
+                if noise < 0.0 {
+                    return Err(fit(
+                        ctx,
+                        "heartbeat.channel.noise",
+                        "a standard deviation ≥ 0".into(),
+                        noise.to_string(),
+                    ));
+                }
+                Some(Channel {
+                    delay,
+                    gain: ctx.finite("heartbeat.channel.gain", c.gain, 1.0)?,
+                    noise,
+                    dropout: ctx
+                        .probability("heartbeat.channel.dropout", c.dropout.unwrap_or(0.0))?,
+                })
+            }
+        };
+        let sweep = w.sweep.clone().unwrap_or_else(|| DEFAULT_SWEEP.to_vec());
+        finite_all(ctx, "heartbeat.sweep", &sweep)?;
+        let mut forms = vec![form];
+        for (k, name) in w.compare_forms.iter().flatten().enumerate() {
+            let key = format!("heartbeat.compare_forms.{k}");
+            let f = pick(ctx, &key, Some(name), &FORMS, form, "coupling form")?;
+            if !forms.contains(&f) {
+                forms.push(f);
+            }
+        }
+        let mut starts = vec![x0.clone()];
+        let default_starts = if n == 3 {
+            vec![vec![0.5, 1.0, 1.5]]
+        } else {
+            Vec::new()
+        };
+        for s in w.starts.clone().unwrap_or(default_starts) {
+            if s.len() != n {
+                return Err(fit(
+                    ctx,
+                    "heartbeat.starts",
+                    format!("starts of {n} values, one per oscillator"),
+                    format!("{} values", s.len()),
+                ));
+            }
+            finite_all(ctx, "heartbeat.starts", &s)?;
+            starts.push(s);
+        }
+        let random_starts = ctx.non_negative("heartbeat.random_starts", w.random_starts, 2)?;
+        let trip_margin =
+            ctx.positive("heartbeat.trip_margin", w.trip_margin, DEFAULT_TRIP_MARGIN)?;
+        let speed_gain = ctx.positive("heartbeat.speed_gain", w.speed_gain, DEFAULT_SPEED_GAIN)?;
+        let slow_agent = agent(ctx, "heartbeat.slow_agent", w.slow_agent, 1, n)?;
+        let slow_listening = ctx.finite("heartbeat.slow_listening", w.slow_listening, 0.7)?;
+        let slow_at = ctx.finite("heartbeat.slow_at", w.slow_at, duration * 2.0 / 3.0)?;
+        let forces = w.forces.clone().unwrap_or_else(|| vec![0.5; n]);
+        if forces.len() != n {
+            return Err(fit(
+                ctx,
+                "heartbeat.forces",
+                format!("{n} readings, one per oscillator"),
+                format!("{} values", forces.len()),
+            ));
+        }
+        for &f in &forces {
+            ctx.probability("heartbeat.forces", f)?;
+        }
+        let fault_agent = agent(
+            ctx,
+            "heartbeat.fault_agent",
+            w.fault_agent,
+            3.min(n as i64),
+            n,
+        )?
+        .unwrap_or(0);
+        let fault_force = ctx.probability("heartbeat.fault_force", w.fault_force.unwrap_or(1.0))?;
+        Ok(HeartbeatConfig {
+            experiment,
+            form,
+            ring,
+            coupling,
+            omega2,
+            mu,
+            x0,
+            leader,
+            leader_at,
+            leave_agent,
+            leave_at,
+            join_at,
+            couple_at,
+            dt,
+            duration,
+            window,
+            lock_tolerance,
+            channel,
+            sweep,
+            forms,
+            starts,
+            random_starts,
+            trip_margin,
+            speed_gain,
+            slow_agent,
+            slow_listening,
+            slow_at,
+            forces,
+            fault_agent,
+            fault_force,
+            ring_coupling: ctx.finite(
+                "heartbeat.ring_coupling",
+                w.ring_coupling,
+                DEFAULT_RING_COUPLING,
+            )?,
+            full_coupling: ctx.finite(
+                "heartbeat.full_coupling",
+                w.full_coupling,
+                DEFAULT_FULL_COUPLING,
+            )?,
+            margin: ctx.positive("heartbeat.margin", w.margin, DEFAULT_MARGIN)?,
+            obstacle_distance: ctx.positive(
+                "heartbeat.obstacle_distance",
+                w.obstacle_distance,
+                DEFAULT_OBSTACLE_DISTANCE,
+            )?,
+            sight: ctx.positive("heartbeat.sight", w.sight, DEFAULT_SIGHT)?,
+        })
+    }
+
+    /// The resolved form of the settings.
+    fn resolve(&self) -> HeartbeatWire {
+        let c = self;
+        let name = |t: &[(&str, Experiment)]| {
+            t.iter()
+                .find(|(_, e)| *e == c.experiment)
+                .map(|(n, _)| n.to_string())
+        };
+        HeartbeatWire {
+            experiment: name(&EXPERIMENTS),
+            form: Some(form_name(c.form).to_string()),
+            topology: Some(if c.ring { "ring" } else { "full" }.to_string()),
+            coupling: Some(c.coupling),
+            omega2: Some(c.omega2.clone()),
+            mu: Some(c.mu),
+            x0: Some(c.x0.clone()),
+            leader: Some(c.leader.map_or(0, |k| k as i64 + 1)),
+            leader_at: Some(c.leader_at),
+            leave_agent: Some(c.leave_agent.map_or(0, |k| k as i64 + 1)),
+            leave_at: Some(c.leave_at),
+            join_at: Some(c.join_at.unwrap_or(-1.0)),
+            couple_at: Some(c.couple_at),
+            dt: Some(c.dt),
+            duration: Some(c.duration),
+            window: Some(vec![c.window.0, c.window.1]),
+            lock_tolerance: Some(c.lock_tolerance),
+            channel: c.channel.map(|ch| ChannelWire {
+                delay: Some(ch.delay),
+                gain: Some(ch.gain),
+                noise: Some(ch.noise),
+                dropout: Some(ch.dropout),
+            }),
+            sweep: Some(c.sweep.clone()),
+            compare_forms: Some(
+                c.forms[1..]
+                    .iter()
+                    .map(|f| form_name(*f).to_string())
+                    .collect(),
+            ),
+            starts: Some(c.starts[1..].to_vec()),
+            random_starts: Some(c.random_starts as i64),
+            trip_margin: Some(c.trip_margin),
+            speed_gain: Some(c.speed_gain),
+            slow_agent: Some(c.slow_agent.map_or(0, |k| k as i64 + 1)),
+            slow_listening: Some(c.slow_listening),
+            slow_at: Some(c.slow_at),
+            forces: Some(c.forces.clone()),
+            fault_agent: Some(c.fault_agent as i64 + 1),
+            fault_force: Some(c.fault_force),
+            ring_coupling: Some(c.ring_coupling),
+            full_coupling: Some(c.full_coupling),
+            margin: Some(c.margin),
+            obstacle_distance: Some(c.obstacle_distance),
+            sight: Some(c.sight),
+        }
     }
 }

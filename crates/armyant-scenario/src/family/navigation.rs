@@ -15,8 +15,10 @@
 //! ([`armyant_control::fuzzy::SsxRuleBase::default`]) is used, and `resolve`
 //! spells it out like every other default.
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use armyant_control::fuzzy::{Membership, NamedTerm, Rule, SsxRuleBase};
 use serde::{Deserialize, Serialize};
 
@@ -246,104 +248,146 @@ impl NavigationConfig {
     }
 }
 
-/// Validates the `[navigation]` table.
-pub(crate) fn validate(
-    w: &NavigationWire,
-    ctx: &Ctx<'_>,
-) -> Result<NavigationConfig, ScenarioError> {
-    let task = match w.task.as_deref().unwrap_or("course") {
-        "course" => Task::Course,
-        "ssx" => Task::Ssx,
-        "compare" => Task::Compare,
-        other => {
-            return Err(ctx.unknown_type(
-                "navigation.task",
-                "navigation task",
-                other,
-                "course, ssx, compare",
-            ));
-        }
-    };
-    check_applicable(w, task, ctx)?;
-    let names = w
-        .vehicles
-        .clone()
-        .unwrap_or_else(|| vec!["calvin".into(), "bob".into()]);
-    let mut vehicles = Vec::new();
-    for n in &names {
-        let v = ctx.one_of("navigation.vehicles", n, &VEHICLES, "navigation vehicle")?;
-        vehicles.push(v);
-    }
-    if vehicles.is_empty() {
-        return Err(ctx.invalid(
-            "navigation.vehicles",
-            Violation::MustBeAtLeastOne { got: 0 },
-        ));
-    }
-    let speed_limit_kmh = ctx.positive("navigation.speed_limit_kmh", w.speed_limit_kmh, 8.0)?;
-    let cruise_speed_kmh = ctx.positive("navigation.cruise_speed_kmh", w.cruise_speed_kmh, 3.22)?;
-    if cruise_speed_kmh > speed_limit_kmh {
-        return Err(ctx.invalid(
-            "navigation.cruise_speed_kmh",
-            Violation::CruiseMustNotExceedSpeedLimit {
-                cruise: cruise_speed_kmh,
-                limit: speed_limit_kmh,
-            },
-        ));
-    }
-    Ok(NavigationConfig {
-        task,
-        vehicles,
-        course_length_m: ctx.positive("navigation.course_length_m", w.course_length_m, 150.0)?,
-        lane_width_m: ctx.positive("navigation.lane_width_m", w.lane_width_m, 3.0)?,
-        bales: ctx.non_negative("navigation.bales", w.bales, 5)?,
-        speed_limit_kmh,
-        cruise_speed_kmh,
-        glare_probability: ctx.probability(
-            "navigation.glare_probability",
-            w.glare_probability.unwrap_or(0.0),
-        )?,
-        shadow_probability: ctx.probability(
-            "navigation.shadow_probability",
-            w.shadow_probability.unwrap_or(0.0),
-        )?,
-        glare_blobs: ctx.non_negative("navigation.glare_blobs", w.glare_blobs, 2)?,
-        glare_radius: ctx.positive("navigation.glare_radius", w.glare_radius, 0.25)?,
-        sonar_noise: ctx.probability("navigation.sonar_noise", w.sonar_noise.unwrap_or(0.02))?,
-        range_noise: ctx.probability("navigation.range_noise", w.range_noise.unwrap_or(0.1))?,
-        range_bias: ctx.finite("navigation.range_bias", w.range_bias, 0.0)?,
-        bearing_noise_deg: ctx.positive(
-            "navigation.bearing_noise_deg",
-            w.bearing_noise_deg,
-            10.0,
-        )?,
-        rocks: {
-            let rocks = ctx.non_negative("navigation.rocks", w.rocks, 14)?;
-            let max = armyant_envs::course::MAX_CAVE_ROCKS;
-            if rocks > max {
-                return Err(ctx.invalid(
-                    "navigation.rocks",
-                    Violation::MustBeAtMost {
-                        max: max as f64,
-                        got: rocks as f64,
-                    },
+impl FamilySpec for NavigationConfig {
+    type Wire = NavigationWire;
+
+    /// Validates the `[navigation]` table.
+    fn validate(
+        w: &NavigationWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<NavigationConfig, ScenarioError> {
+        let task = match w.task.as_deref().unwrap_or("course") {
+            "course" => Task::Course,
+            "ssx" => Task::Ssx,
+            "compare" => Task::Compare,
+            other => {
+                return Err(ctx.unknown_type(
+                    "navigation.task",
+                    "navigation task",
+                    other,
+                    "course, ssx, compare",
                 ));
             }
-            rocks
-        },
-        compare_untuned: w.compare_untuned.unwrap_or(true),
-        tuning_rate: ctx.non_negative_real(
-            "navigation.tuning_rate",
-            w.tuning_rate,
-            armyant_control::fuzzy::SelfTuner::default().rate,
-        )?,
-        rule_base: rule_base(w.fuzzy.as_ref(), ctx)?,
-        lcs_training_caves: ctx.non_negative(
-            "navigation.lcs_training_caves",
-            w.lcs_training_caves,
-            200,
-        )?,
-    })
+        };
+        check_applicable(w, task, ctx)?;
+        let names = w
+            .vehicles
+            .clone()
+            .unwrap_or_else(|| vec!["calvin".into(), "bob".into()]);
+        let mut vehicles = Vec::new();
+        for n in &names {
+            let v = ctx.one_of("navigation.vehicles", n, &VEHICLES, "navigation vehicle")?;
+            vehicles.push(v);
+        }
+        if vehicles.is_empty() {
+            return Err(ctx.invalid(
+                "navigation.vehicles",
+                Violation::MustBeAtLeastOne { got: 0 },
+            ));
+        }
+        let speed_limit_kmh = ctx.positive("navigation.speed_limit_kmh", w.speed_limit_kmh, 8.0)?;
+        let cruise_speed_kmh =
+            ctx.positive("navigation.cruise_speed_kmh", w.cruise_speed_kmh, 3.22)?;
+        if cruise_speed_kmh > speed_limit_kmh {
+            return Err(ctx.invalid(
+                "navigation.cruise_speed_kmh",
+                Violation::CruiseMustNotExceedSpeedLimit {
+                    cruise: cruise_speed_kmh,
+                    limit: speed_limit_kmh,
+                },
+            ));
+        }
+        Ok(NavigationConfig {
+            task,
+            vehicles,
+            course_length_m: ctx.positive(
+                "navigation.course_length_m",
+                w.course_length_m,
+                150.0,
+            )?,
+            lane_width_m: ctx.positive("navigation.lane_width_m", w.lane_width_m, 3.0)?,
+            bales: ctx.non_negative("navigation.bales", w.bales, 5)?,
+            speed_limit_kmh,
+            cruise_speed_kmh,
+            glare_probability: ctx.probability(
+                "navigation.glare_probability",
+                w.glare_probability.unwrap_or(0.0),
+            )?,
+            shadow_probability: ctx.probability(
+                "navigation.shadow_probability",
+                w.shadow_probability.unwrap_or(0.0),
+            )?,
+            glare_blobs: ctx.non_negative("navigation.glare_blobs", w.glare_blobs, 2)?,
+            glare_radius: ctx.positive("navigation.glare_radius", w.glare_radius, 0.25)?,
+            sonar_noise: ctx
+                .probability("navigation.sonar_noise", w.sonar_noise.unwrap_or(0.02))?,
+            range_noise: ctx.probability("navigation.range_noise", w.range_noise.unwrap_or(0.1))?,
+            range_bias: ctx.finite("navigation.range_bias", w.range_bias, 0.0)?,
+            bearing_noise_deg: ctx.positive(
+                "navigation.bearing_noise_deg",
+                w.bearing_noise_deg,
+                10.0,
+            )?,
+            rocks: {
+                let rocks = ctx.non_negative("navigation.rocks", w.rocks, 14)?;
+                let max = armyant_envs::course::MAX_CAVE_ROCKS;
+                if rocks > max {
+                    return Err(ctx.invalid(
+                        "navigation.rocks",
+                        Violation::MustBeAtMost {
+                            max: max as f64,
+                            got: rocks as f64,
+                        },
+                    ));
+                }
+                rocks
+            },
+            compare_untuned: w.compare_untuned.unwrap_or(true),
+            tuning_rate: ctx.non_negative_real(
+                "navigation.tuning_rate",
+                w.tuning_rate,
+                armyant_control::fuzzy::SelfTuner::default().rate,
+            )?,
+            rule_base: rule_base(w.fuzzy.as_ref(), ctx)?,
+            lcs_training_caves: ctx.non_negative(
+                "navigation.lcs_training_caves",
+                w.lcs_training_caves,
+                200,
+            )?,
+        })
+    }
+
+    /// The resolved form of the settings: every key that applies to the task,
+    /// defaults spelt out (the rule base in full for the cave tasks).
+    fn resolve(&self) -> NavigationWire {
+        let c = self;
+        let course = c.task == Task::Course;
+        let on = |b: bool| move |x| if b { Some(x) } else { None };
+        let (cs, cv) = (on(course), on(!course));
+        NavigationWire {
+            task: Some(task_name(c.task).into()),
+            vehicles: course.then(|| c.vehicles.iter().map(|v| v.name().to_string()).collect()),
+            course_length_m: cs(c.course_length_m),
+            lane_width_m: cs(c.lane_width_m),
+            bales: course.then_some(c.bales as i64),
+            speed_limit_kmh: cs(c.speed_limit_kmh),
+            cruise_speed_kmh: cs(c.cruise_speed_kmh),
+            glare_probability: cs(c.glare_probability),
+            shadow_probability: cs(c.shadow_probability),
+            glare_blobs: course.then_some(c.glare_blobs as i64),
+            glare_radius: cs(c.glare_radius),
+            sonar_noise: cs(c.sonar_noise),
+            range_noise: cv(c.range_noise),
+            range_bias: cv(c.range_bias),
+            bearing_noise_deg: cv(c.bearing_noise_deg),
+            rocks: (!course).then_some(c.rocks as i64),
+            compare_untuned: (c.task == Task::Ssx).then_some(c.compare_untuned),
+            tuning_rate: cv(c.tuning_rate),
+            fuzzy: (!course).then(|| fuzzy_wire(&c.rule_base)),
+            lcs_training_caves: (c.task == Task::Compare).then_some(c.lcs_training_caves as i64),
+        }
+    }
 }
 
 fn task_name(t: Task) -> &'static str {
@@ -773,35 +817,5 @@ fn fuzzy_wire(rb: &SsxRuleBase) -> FuzzyWire {
                 .collect(),
         ),
         avoid_weight: Some(rb.avoid_weight.clone()),
-    }
-}
-
-/// The resolved form of the settings: every key that applies to the task,
-/// defaults spelt out (the rule base in full for the cave tasks).
-pub(crate) fn resolve(c: &NavigationConfig) -> NavigationWire {
-    let course = c.task == Task::Course;
-    let on = |b: bool| move |x| if b { Some(x) } else { None };
-    let (cs, cv) = (on(course), on(!course));
-    NavigationWire {
-        task: Some(task_name(c.task).into()),
-        vehicles: course.then(|| c.vehicles.iter().map(|v| v.name().to_string()).collect()),
-        course_length_m: cs(c.course_length_m),
-        lane_width_m: cs(c.lane_width_m),
-        bales: course.then_some(c.bales as i64),
-        speed_limit_kmh: cs(c.speed_limit_kmh),
-        cruise_speed_kmh: cs(c.cruise_speed_kmh),
-        glare_probability: cs(c.glare_probability),
-        shadow_probability: cs(c.shadow_probability),
-        glare_blobs: course.then_some(c.glare_blobs as i64),
-        glare_radius: cs(c.glare_radius),
-        sonar_noise: cs(c.sonar_noise),
-        range_noise: cv(c.range_noise),
-        range_bias: cv(c.range_bias),
-        bearing_noise_deg: cv(c.bearing_noise_deg),
-        rocks: (!course).then_some(c.rocks as i64),
-        compare_untuned: (c.task == Task::Ssx).then_some(c.compare_untuned),
-        tuning_rate: cv(c.tuning_rate),
-        fuzzy: (!course).then(|| fuzzy_wire(&c.rule_base)),
-        lcs_training_caves: (c.task == Task::Compare).then_some(c.lcs_training_caves as i64),
     }
 }

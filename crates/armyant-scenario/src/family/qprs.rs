@@ -17,8 +17,10 @@
 //! payoff = "failure"              # "failure", "gymnasium" or "quadratic"
 //! ```
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use serde::{Deserialize, Serialize};
 
 /// The `[qprs]` table as written.
@@ -179,7 +181,7 @@ fn four<T: Copy>(
         Some(v) if v.len() == 4 => Ok([v[0], v[1], v[2], v[3]]),
         Some(v) => Err(ctx.invalid(
             &key(k),
-            Violation::QprsMustFit {
+            Violation::MustFit {
                 expected: "4 values, one per state variable [x, ẋ, θ, θ̇]".into(),
                 got: format!("{} value(s)", v.len()),
             },
@@ -192,182 +194,203 @@ fn not_for(ctx: &Ctx<'_>, kind: &str, keys: &[(&str, bool)]) -> Result<(), Scena
     ctx.reject_given("qprs", keys, "qprs", kind)
 }
 
-/// Validates the `[qprs]` table.
-pub(crate) fn validate(w: &QprsWire, ctx: &Ctx<'_>) -> Result<QprsConfig, ScenarioError> {
-    match w.task.as_deref().unwrap_or("cartpole") {
-        "cartpole" => {}
-        other => {
-            return Err(ctx.unknown_type(
-                &key("task"),
-                "qprs task",
-                other.to_string(),
-                "cartpole".to_string(),
-            ));
+impl FamilySpec for QprsConfig {
+    type Wire = QprsWire;
+
+    /// Validates the `[qprs]` table.
+    fn validate(
+        w: &QprsWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<QprsConfig, ScenarioError> {
+        match w.task.as_deref().unwrap_or("cartpole") {
+            "cartpole" => {}
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("task"),
+                    "qprs task",
+                    other.to_string(),
+                    "cartpole".to_string(),
+                ));
+            }
         }
-    }
-    let raw_nodes = four(ctx, "nodes", &w.nodes, DEFAULT_NODES)?;
-    let mut nodes = [0usize; 4];
-    for (i, &n) in raw_nodes.iter().enumerate() {
-        if n < 2 {
+        let raw_nodes = four(ctx, "nodes", &w.nodes, DEFAULT_NODES)?;
+        let mut nodes = [0usize; 4];
+        for (i, &n) in raw_nodes.iter().enumerate() {
+            if n < 2 {
+                return Err(ctx.invalid(
+                    &key("nodes"),
+                    Violation::MustFit {
+                        expected: "at least 2 nodes on every axis".into(),
+                        got: format!("{n} on axis {i}"),
+                    },
+                ));
+            }
+            nodes[i] = n as usize;
+        }
+        let pairs = nodes
+            .iter()
+            .try_fold(2usize, |p, &n| p.checked_mul(n))
+            .unwrap_or(usize::MAX);
+        if pairs > MAX_PAIRS {
             return Err(ctx.invalid(
                 &key("nodes"),
-                Violation::QprsMustFit {
-                    expected: "at least 2 nodes on every axis".into(),
-                    got: format!("{n} on axis {i}"),
+                Violation::MustFit {
+                    expected: format!("at most {MAX_PAIRS} node-action pairs"),
+                    got: format!("{pairs}"),
                 },
             ));
         }
-        nodes[i] = n as usize;
-    }
-    let pairs = nodes
-        .iter()
-        .try_fold(2usize, |p, &n| p.checked_mul(n))
-        .unwrap_or(usize::MAX);
-    if pairs > MAX_PAIRS {
-        return Err(ctx.invalid(
-            &key("nodes"),
-            Violation::QprsMustFit {
-                expected: format!("at most {MAX_PAIRS} node-action pairs"),
-                got: format!("{pairs}"),
-            },
-        ));
-    }
-    let bounds = four(ctx, "bounds", &w.bounds, DEFAULT_BOUNDS)?;
-    for b in bounds {
-        ctx.positive(&key("bounds"), Some(b), 1.0)?;
-    }
-    let [a0, g0, e0] = DEFAULT_LEARNING;
-    let alpha = ctx.positive(&key("alpha"), w.alpha, a0)?;
-    ctx.probability(&key("alpha"), alpha)?;
-    let gamma = ctx.finite(&key("gamma"), w.gamma, g0)?;
-    ctx.probability(&key("gamma"), gamma)?;
-    let exploration = match w.exploration.as_deref().unwrap_or("epsilon_greedy") {
-        "epsilon_greedy" => {
-            not_for(
-                ctx,
-                "epsilon_greedy exploration",
-                &[("temperature", w.temperature.is_some())],
-            )?;
-            let e = ctx.finite(&key("epsilon"), w.epsilon, e0)?;
-            QprsExploration::EpsilonGreedy(ctx.probability(&key("epsilon"), e)?)
+        let bounds = four(ctx, "bounds", &w.bounds, DEFAULT_BOUNDS)?;
+        for b in bounds {
+            ctx.positive(&key("bounds"), Some(b), 1.0)?;
         }
-        "boltzmann" => {
-            not_for(
-                ctx,
-                "boltzmann exploration",
-                &[("epsilon", w.epsilon.is_some())],
-            )?;
-            QprsExploration::Boltzmann(ctx.positive(&key("temperature"), w.temperature, 0.05)?)
-        }
-        other => {
-            return Err(ctx.unknown_type(
-                &key("exploration"),
-                "qprs exploration",
-                other.to_string(),
-                "epsilon_greedy, boltzmann".to_string(),
-            ));
-        }
-    };
-    let quadratic_keys = [
-        ("state_weights", w.state_weights.is_some()),
-        ("force_weight", w.force_weight.is_some()),
-        ("failure_cost", w.failure_cost.is_some()),
-    ];
-    let payoff = match w.payoff.as_deref().unwrap_or("failure") {
-        "failure" => {
-            not_for(ctx, "failure payoff", &quadratic_keys)?;
-            QprsPayoff::Failure
-        }
-        "gymnasium" => {
-            not_for(ctx, "gymnasium payoff", &quadratic_keys)?;
-            QprsPayoff::Gymnasium
-        }
-        "quadratic" => {
-            let state_weights = four(
-                ctx,
-                "state_weights",
-                &w.state_weights,
-                DEFAULT_STATE_WEIGHTS,
-            )?;
-            for x in state_weights {
-                ctx.non_negative_real(&key("state_weights"), Some(x), 0.0)?;
+        let [a0, g0, e0] = DEFAULT_LEARNING;
+        let alpha = ctx.positive(&key("alpha"), w.alpha, a0)?;
+        ctx.probability(&key("alpha"), alpha)?;
+        let gamma = ctx.finite(&key("gamma"), w.gamma, g0)?;
+        ctx.probability(&key("gamma"), gamma)?;
+        let exploration = match w.exploration.as_deref().unwrap_or("epsilon_greedy") {
+            "epsilon_greedy" => {
+                not_for(
+                    ctx,
+                    "epsilon_greedy exploration",
+                    &[("temperature", w.temperature.is_some())],
+                )?;
+                let e = ctx.finite(&key("epsilon"), w.epsilon, e0)?;
+                QprsExploration::EpsilonGreedy(ctx.probability(&key("epsilon"), e)?)
             }
+            "boltzmann" => {
+                not_for(
+                    ctx,
+                    "boltzmann exploration",
+                    &[("epsilon", w.epsilon.is_some())],
+                )?;
+                QprsExploration::Boltzmann(ctx.positive(
+                    &key("temperature"),
+                    w.temperature,
+                    0.05,
+                )?)
+            }
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("exploration"),
+                    "qprs exploration",
+                    other.to_string(),
+                    "epsilon_greedy, boltzmann".to_string(),
+                ));
+            }
+        };
+        let quadratic_keys = [
+            ("state_weights", w.state_weights.is_some()),
+            ("force_weight", w.force_weight.is_some()),
+            ("failure_cost", w.failure_cost.is_some()),
+        ];
+        let payoff = match w.payoff.as_deref().unwrap_or("failure") {
+            "failure" => {
+                not_for(ctx, "failure payoff", &quadratic_keys)?;
+                QprsPayoff::Failure
+            }
+            "gymnasium" => {
+                not_for(ctx, "gymnasium payoff", &quadratic_keys)?;
+                QprsPayoff::Gymnasium
+            }
+            "quadratic" => {
+                let state_weights = four(
+                    ctx,
+                    "state_weights",
+                    &w.state_weights,
+                    DEFAULT_STATE_WEIGHTS,
+                )?;
+                for x in state_weights {
+                    ctx.non_negative_real(&key("state_weights"), Some(x), 0.0)?;
+                }
+                QprsPayoff::Quadratic {
+                    state_weights,
+                    force_weight: ctx.non_negative_real(
+                        &key("force_weight"),
+                        w.force_weight,
+                        0.0,
+                    )?,
+                    failure_cost: ctx.non_negative_real(
+                        &key("failure_cost"),
+                        w.failure_cost,
+                        DEFAULT_FAILURE_COST,
+                    )?,
+                }
+            }
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("payoff"),
+                    "qprs payoff",
+                    other.to_string(),
+                    "failure, gymnasium, quadratic".to_string(),
+                ));
+            }
+        };
+        Ok(QprsConfig {
+            nodes,
+            bounds,
+            alpha,
+            gamma,
+            exploration,
+            initial_q: ctx.finite(&key("initial_q"), w.initial_q, 0.0)?,
+            payoff,
+            max_steps: ctx.at_least_one(
+                &key("max_steps"),
+                w.max_steps,
+                DEFAULT_MAX_STEPS as usize,
+            )?,
+            criterion_streak: ctx.at_least_one(
+                &key("criterion_streak"),
+                w.criterion_streak,
+                DEFAULT_STREAK as usize,
+            )?,
+            test_episodes: ctx.non_negative(
+                &key("test_episodes"),
+                w.test_episodes,
+                DEFAULT_TEST_EPISODES as usize,
+            )?,
+        })
+    }
+
+    /// The table with every default spelled out.
+    fn resolve(&self) -> QprsWire {
+        let c = self;
+        let (exploration, epsilon, temperature) = match c.exploration {
+            QprsExploration::EpsilonGreedy(e) => ("epsilon_greedy", Some(e), None),
+            QprsExploration::Boltzmann(t) => ("boltzmann", None, Some(t)),
+        };
+        let (state_weights, force_weight, failure_cost) = match &c.payoff {
             QprsPayoff::Quadratic {
                 state_weights,
-                force_weight: ctx.non_negative_real(&key("force_weight"), w.force_weight, 0.0)?,
-                failure_cost: ctx.non_negative_real(
-                    &key("failure_cost"),
-                    w.failure_cost,
-                    DEFAULT_FAILURE_COST,
-                )?,
-            }
-        }
-        other => {
-            return Err(ctx.unknown_type(
-                &key("payoff"),
-                "qprs payoff",
-                other.to_string(),
-                "failure, gymnasium, quadratic".to_string(),
-            ));
-        }
-    };
-    Ok(QprsConfig {
-        nodes,
-        bounds,
-        alpha,
-        gamma,
-        exploration,
-        initial_q: ctx.finite(&key("initial_q"), w.initial_q, 0.0)?,
-        payoff,
-        max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, DEFAULT_MAX_STEPS as usize)?,
-        criterion_streak: ctx.at_least_one(
-            &key("criterion_streak"),
-            w.criterion_streak,
-            DEFAULT_STREAK as usize,
-        )?,
-        test_episodes: ctx.non_negative(
-            &key("test_episodes"),
-            w.test_episodes,
-            DEFAULT_TEST_EPISODES as usize,
-        )?,
-    })
-}
-
-/// The table with every default spelled out.
-pub(crate) fn resolve(c: &QprsConfig) -> QprsWire {
-    let (exploration, epsilon, temperature) = match c.exploration {
-        QprsExploration::EpsilonGreedy(e) => ("epsilon_greedy", Some(e), None),
-        QprsExploration::Boltzmann(t) => ("boltzmann", None, Some(t)),
-    };
-    let (state_weights, force_weight, failure_cost) = match &c.payoff {
-        QprsPayoff::Quadratic {
+                force_weight,
+                failure_cost,
+            } => (
+                Some(state_weights.to_vec()),
+                Some(*force_weight),
+                Some(*failure_cost),
+            ),
+            _ => (None, None, None),
+        };
+        QprsWire {
+            task: Some("cartpole".into()),
+            nodes: Some(c.nodes.iter().map(|&n| n as i64).collect()),
+            bounds: Some(c.bounds.to_vec()),
+            alpha: Some(c.alpha),
+            gamma: Some(c.gamma),
+            exploration: Some(exploration.into()),
+            epsilon,
+            temperature,
+            initial_q: Some(c.initial_q),
+            payoff: Some(c.payoff.name().into()),
             state_weights,
             force_weight,
             failure_cost,
-        } => (
-            Some(state_weights.to_vec()),
-            Some(*force_weight),
-            Some(*failure_cost),
-        ),
-        _ => (None, None, None),
-    };
-    QprsWire {
-        task: Some("cartpole".into()),
-        nodes: Some(c.nodes.iter().map(|&n| n as i64).collect()),
-        bounds: Some(c.bounds.to_vec()),
-        alpha: Some(c.alpha),
-        gamma: Some(c.gamma),
-        exploration: Some(exploration.into()),
-        epsilon,
-        temperature,
-        initial_q: Some(c.initial_q),
-        payoff: Some(c.payoff.name().into()),
-        state_weights,
-        force_weight,
-        failure_cost,
-        max_steps: Some(c.max_steps as i64),
-        criterion_streak: Some(c.criterion_streak as i64),
-        test_episodes: Some(c.test_episodes as i64),
+            max_steps: Some(c.max_steps as i64),
+            criterion_streak: Some(c.criterion_streak as i64),
+            test_episodes: Some(c.test_episodes as i64),
+        }
     }
 }
 
@@ -408,7 +431,7 @@ mod tests {
     fn bad_grids_and_keys_name_the_key() {
         let (k, v) = violation("nodes = [5, 5, 7]\n");
         assert_eq!(k, "qprs.nodes");
-        assert!(matches!(v, Violation::QprsMustFit { .. }), "{v}");
+        assert!(matches!(v, Violation::MustFit { .. }), "{v}");
         let (k, v) = violation("nodes = [5, 1, 7, 7]\n");
         assert_eq!(k, "qprs.nodes");
         assert!(v.to_string().contains("at least 2 nodes"), "{v}");

@@ -5,8 +5,10 @@
 //! speeds in mm/s. Every key has a default taken from the seed's workcell
 //! (seed 002 §II-A and §III-A); `resolve` spells every one out.
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use armyant_tracking::{Buffering, Completion, Controller, Release, TimingParams};
 use serde::{Deserialize, Serialize};
 
@@ -258,182 +260,191 @@ fn choice<T: Copy>(
     ctx.one_of(&format!("tracking.{key}"), got, options, "tracking setting")
 }
 
-/// Validates the `[tracking]` table.
-pub(crate) fn validate(w: &TrackingWire, ctx: &Ctx<'_>) -> Result<TrackingConfig, ScenarioError> {
-    let experiment = choice(
-        ctx,
-        "experiment",
-        &w.experiment,
-        &[
-            ("timeline", Experiment::Timeline),
-            ("catch", Experiment::Catch),
-            ("catch-sweep", Experiment::CatchSweep),
-        ],
-    )?;
-    let buffering = choice(
-        ctx,
-        "buffering",
-        &w.buffering,
-        &[("double", Buffering::Double), ("single", Buffering::Single)],
-    )?;
-    let release = choice(
-        ctx,
-        "release",
-        &w.release,
-        &[
-            ("processing", Release::AfterProcessing),
-            ("display", Release::AfterDisplay),
-        ],
-    )?;
-    let seed = TimingParams::seed_workcell();
-    let timing = TimingParams {
-        s: pos(ctx, "s_ms", w.s_ms, seed.s)?,
-        transfer: pos(ctx, "transfer_ms", w.transfer_ms, seed.transfer)?,
-        u: pos(ctx, "u_ms", w.u_ms, seed.u)?,
-        u_jitter: non_neg(ctx, "u_jitter_ms", w.u_jitter_ms, seed.u_jitter)?,
-        display: pos(ctx, "display_ms", w.display_ms, seed.display)?,
-        grabber: buffering,
-        memory: buffering,
-        release,
-    };
-    let frames = ctx.at_least_one("tracking.frames", w.frames, DEFAULT_FRAMES)?;
-    let q_ms = list(ctx, "q_ms", &w.q_ms, &DEFAULT_Q_MS, false)?;
-    if q_ms.is_empty() {
-        return Err(ctx.invalid("tracking.q_ms", Violation::MustBeAtLeastOne { got: 0 }));
-    }
-    // The seed's Adept MV-19 (§II-A): an Alter every 4 ms; completion 120–150
-    // ms, median 130.
-    let controller = Controller {
-        c: pos(ctx, "c_ms", w.c_ms, 4.0)?,
-        d: pos(ctx, "d_mm", w.d_mm, DEFAULT_D_MM)?,
-        f: pos(ctx, "f_median_ms", w.f_median_ms, 130.0)?,
-    };
-    let f_min = non_neg(ctx, "f_min_ms", w.f_min_ms, 120.0)?.min(controller.f);
-    let f_max = pos(ctx, "f_max_ms", w.f_max_ms, 150.0)?.max(controller.f);
-    let completion = Completion {
-        min: f_min,
-        median: controller.f,
-        max: f_max,
-    };
-    let speeds_mm_s = list(
-        ctx,
-        "speeds_mm_s",
-        &w.speeds_mm_s,
-        &DEFAULT_SPEEDS_MM_S,
-        false,
-    )?;
-    let sw = w.sweep.clone().unwrap_or_default();
-    let sweep = SweepAxes {
-        speed_mm_s: list(ctx, "sweep.speed_mm_s", &sw.speed_mm_s, &[], false)?,
-        extra_lag_ms: list(ctx, "sweep.extra_lag_ms", &sw.extra_lag_ms, &[], true)?,
-        u_jitter_ms: list(ctx, "sweep.u_jitter_ms", &sw.u_jitter_ms, &[], true)?,
-        q_ms: list(ctx, "sweep.q_ms", &sw.q_ms, &[], false)?,
-        velocity_sd_mm_s: list(
-            ctx,
-            "sweep.velocity_sd_mm_s",
-            &sw.velocity_sd_mm_s,
-            &[],
-            true,
-        )?,
-    };
-    // The seed's constraint (equation 5), checked for the fastest planned
-    // speed. Sweep speeds are exempt: showing where catching breaks is
-    // their point.
-    if experiment == Experiment::Catch {
-        let fastest = speeds_mm_s.iter().copied().fold(0.0, f64::max);
-        let per_command = fastest / 1000.0 * controller.c;
-        if per_command >= controller.d {
-            return Err(ctx.invalid(
-                "tracking.speeds_mm_s",
-                Violation::InterceptNeedsVcBelowD {
-                    speed: fastest,
-                    per_command,
-                    c: controller.c,
-                    d: controller.d,
-                },
-            ));
-        }
-    }
-    Ok(TrackingConfig {
-        experiment,
-        timing,
-        frames,
-        q_ms,
-        controller,
-        completion,
-        speeds_mm_s,
-        velocity_sd_mm_s: non_neg(
-            ctx,
-            "velocity_sd_mm_s",
-            w.velocity_sd_mm_s,
-            DEFAULT_VELOCITY_SD_MM_S,
-        )?,
-        measurement_sd_mm: non_neg(
-            ctx,
-            "measurement_sd_mm",
-            w.measurement_sd_mm,
-            DEFAULT_MEASUREMENT_SD_MM,
-        )?,
-        extra_lag_ms: non_neg(ctx, "extra_lag_ms", w.extra_lag_ms, 0.0)?,
-        // §III-A: "approximately 300 mm above the object", a 70 mm object
-        // and a 90 mm bowl.
-        height_mm: pos(ctx, "height_mm", w.height_mm, 300.0)?,
-        bowl_mm: pos(ctx, "bowl_mm", w.bowl_mm, 90.0)?,
-        object_mm: pos(ctx, "object_mm", w.object_mm, 70.0)?,
-        follow_ms: pos(ctx, "follow_ms", w.follow_ms, DEFAULT_FOLLOW_MS)?,
-        kalman_q: pos(ctx, "kalman_q", w.kalman_q, DEFAULT_KALMAN_Q)?,
-        kalman_r_mm: pos(ctx, "kalman_r_mm", w.kalman_r_mm, DEFAULT_KALMAN_R_MM)?,
-        sweep,
-    })
-}
+impl FamilySpec for TrackingConfig {
+    type Wire = TrackingWire;
 
-/// The resolved form of the settings.
-pub(crate) fn resolve(c: &TrackingConfig) -> TrackingWire {
-    let opt = |v: &Vec<f64>| (!v.is_empty()).then(|| v.clone());
-    TrackingWire {
-        experiment: Some(c.experiment.name().to_string()),
-        s_ms: Some(c.timing.s),
-        transfer_ms: Some(c.timing.transfer),
-        u_ms: Some(c.timing.u),
-        u_jitter_ms: Some(c.timing.u_jitter),
-        display_ms: Some(c.timing.display),
-        buffering: Some(
-            match c.timing.memory {
-                Buffering::Double => "double",
-                Buffering::Single => "single",
+    /// Validates the `[tracking]` table.
+    fn validate(
+        w: &TrackingWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<TrackingConfig, ScenarioError> {
+        let experiment = choice(
+            ctx,
+            "experiment",
+            &w.experiment,
+            &[
+                ("timeline", Experiment::Timeline),
+                ("catch", Experiment::Catch),
+                ("catch-sweep", Experiment::CatchSweep),
+            ],
+        )?;
+        let buffering = choice(
+            ctx,
+            "buffering",
+            &w.buffering,
+            &[("double", Buffering::Double), ("single", Buffering::Single)],
+        )?;
+        let release = choice(
+            ctx,
+            "release",
+            &w.release,
+            &[
+                ("processing", Release::AfterProcessing),
+                ("display", Release::AfterDisplay),
+            ],
+        )?;
+        let seed = TimingParams::seed_workcell();
+        let timing = TimingParams {
+            s: pos(ctx, "s_ms", w.s_ms, seed.s)?,
+            transfer: pos(ctx, "transfer_ms", w.transfer_ms, seed.transfer)?,
+            u: pos(ctx, "u_ms", w.u_ms, seed.u)?,
+            u_jitter: non_neg(ctx, "u_jitter_ms", w.u_jitter_ms, seed.u_jitter)?,
+            display: pos(ctx, "display_ms", w.display_ms, seed.display)?,
+            grabber: buffering,
+            memory: buffering,
+            release,
+        };
+        let frames = ctx.at_least_one("tracking.frames", w.frames, DEFAULT_FRAMES)?;
+        let q_ms = list(ctx, "q_ms", &w.q_ms, &DEFAULT_Q_MS, false)?;
+        if q_ms.is_empty() {
+            return Err(ctx.invalid("tracking.q_ms", Violation::MustBeAtLeastOne { got: 0 }));
+        }
+        // The seed's Adept MV-19 (§II-A): an Alter every 4 ms; completion 120–150
+        // ms, median 130.
+        let controller = Controller {
+            c: pos(ctx, "c_ms", w.c_ms, 4.0)?,
+            d: pos(ctx, "d_mm", w.d_mm, DEFAULT_D_MM)?,
+            f: pos(ctx, "f_median_ms", w.f_median_ms, 130.0)?,
+        };
+        let f_min = non_neg(ctx, "f_min_ms", w.f_min_ms, 120.0)?.min(controller.f);
+        let f_max = pos(ctx, "f_max_ms", w.f_max_ms, 150.0)?.max(controller.f);
+        let completion = Completion {
+            min: f_min,
+            median: controller.f,
+            max: f_max,
+        };
+        let speeds_mm_s = list(
+            ctx,
+            "speeds_mm_s",
+            &w.speeds_mm_s,
+            &DEFAULT_SPEEDS_MM_S,
+            false,
+        )?;
+        let sw = w.sweep.clone().unwrap_or_default();
+        let sweep = SweepAxes {
+            speed_mm_s: list(ctx, "sweep.speed_mm_s", &sw.speed_mm_s, &[], false)?,
+            extra_lag_ms: list(ctx, "sweep.extra_lag_ms", &sw.extra_lag_ms, &[], true)?,
+            u_jitter_ms: list(ctx, "sweep.u_jitter_ms", &sw.u_jitter_ms, &[], true)?,
+            q_ms: list(ctx, "sweep.q_ms", &sw.q_ms, &[], false)?,
+            velocity_sd_mm_s: list(
+                ctx,
+                "sweep.velocity_sd_mm_s",
+                &sw.velocity_sd_mm_s,
+                &[],
+                true,
+            )?,
+        };
+        // The seed's constraint (equation 5), checked for the fastest planned
+        // speed. Sweep speeds are exempt: showing where catching breaks is
+        // their point.
+        if experiment == Experiment::Catch {
+            let fastest = speeds_mm_s.iter().copied().fold(0.0, f64::max);
+            let per_command = fastest / 1000.0 * controller.c;
+            if per_command >= controller.d {
+                return Err(ctx.invalid(
+                    "tracking.speeds_mm_s",
+                    Violation::InterceptNeedsVcBelowD {
+                        speed: fastest,
+                        per_command,
+                        c: controller.c,
+                        d: controller.d,
+                    },
+                ));
             }
-            .to_string(),
-        ),
-        release: Some(
-            match c.timing.release {
-                Release::AfterProcessing => "processing",
-                Release::AfterDisplay => "display",
-            }
-            .to_string(),
-        ),
-        frames: Some(c.frames as i64),
-        q_ms: Some(c.q_ms.clone()),
-        c_ms: Some(c.controller.c),
-        d_mm: Some(c.controller.d),
-        f_median_ms: Some(c.controller.f),
-        f_min_ms: Some(c.completion.min),
-        f_max_ms: Some(c.completion.max),
-        speeds_mm_s: Some(c.speeds_mm_s.clone()),
-        velocity_sd_mm_s: Some(c.velocity_sd_mm_s),
-        measurement_sd_mm: Some(c.measurement_sd_mm),
-        extra_lag_ms: Some(c.extra_lag_ms),
-        height_mm: Some(c.height_mm),
-        bowl_mm: Some(c.bowl_mm),
-        object_mm: Some(c.object_mm),
-        follow_ms: Some(c.follow_ms),
-        kalman_q: Some(c.kalman_q),
-        kalman_r_mm: Some(c.kalman_r_mm),
-        sweep: (c.sweep != SweepAxes::default()).then(|| SweepWire {
-            speed_mm_s: opt(&c.sweep.speed_mm_s),
-            extra_lag_ms: opt(&c.sweep.extra_lag_ms),
-            u_jitter_ms: opt(&c.sweep.u_jitter_ms),
-            q_ms: opt(&c.sweep.q_ms),
-            velocity_sd_mm_s: opt(&c.sweep.velocity_sd_mm_s),
-        }),
+        }
+        Ok(TrackingConfig {
+            experiment,
+            timing,
+            frames,
+            q_ms,
+            controller,
+            completion,
+            speeds_mm_s,
+            velocity_sd_mm_s: non_neg(
+                ctx,
+                "velocity_sd_mm_s",
+                w.velocity_sd_mm_s,
+                DEFAULT_VELOCITY_SD_MM_S,
+            )?,
+            measurement_sd_mm: non_neg(
+                ctx,
+                "measurement_sd_mm",
+                w.measurement_sd_mm,
+                DEFAULT_MEASUREMENT_SD_MM,
+            )?,
+            extra_lag_ms: non_neg(ctx, "extra_lag_ms", w.extra_lag_ms, 0.0)?,
+            // §III-A: "approximately 300 mm above the object", a 70 mm object
+            // and a 90 mm bowl.
+            height_mm: pos(ctx, "height_mm", w.height_mm, 300.0)?,
+            bowl_mm: pos(ctx, "bowl_mm", w.bowl_mm, 90.0)?,
+            object_mm: pos(ctx, "object_mm", w.object_mm, 70.0)?,
+            follow_ms: pos(ctx, "follow_ms", w.follow_ms, DEFAULT_FOLLOW_MS)?,
+            kalman_q: pos(ctx, "kalman_q", w.kalman_q, DEFAULT_KALMAN_Q)?,
+            kalman_r_mm: pos(ctx, "kalman_r_mm", w.kalman_r_mm, DEFAULT_KALMAN_R_MM)?,
+            sweep,
+        })
+    }
+
+    /// The resolved form of the settings.
+    fn resolve(&self) -> TrackingWire {
+        let c = self;
+        let opt = |v: &Vec<f64>| (!v.is_empty()).then(|| v.clone());
+        TrackingWire {
+            experiment: Some(c.experiment.name().to_string()),
+            s_ms: Some(c.timing.s),
+            transfer_ms: Some(c.timing.transfer),
+            u_ms: Some(c.timing.u),
+            u_jitter_ms: Some(c.timing.u_jitter),
+            display_ms: Some(c.timing.display),
+            buffering: Some(
+                match c.timing.memory {
+                    Buffering::Double => "double",
+                    Buffering::Single => "single",
+                }
+                .to_string(),
+            ),
+            release: Some(
+                match c.timing.release {
+                    Release::AfterProcessing => "processing",
+                    Release::AfterDisplay => "display",
+                }
+                .to_string(),
+            ),
+            frames: Some(c.frames as i64),
+            q_ms: Some(c.q_ms.clone()),
+            c_ms: Some(c.controller.c),
+            d_mm: Some(c.controller.d),
+            f_median_ms: Some(c.controller.f),
+            f_min_ms: Some(c.completion.min),
+            f_max_ms: Some(c.completion.max),
+            speeds_mm_s: Some(c.speeds_mm_s.clone()),
+            velocity_sd_mm_s: Some(c.velocity_sd_mm_s),
+            measurement_sd_mm: Some(c.measurement_sd_mm),
+            extra_lag_ms: Some(c.extra_lag_ms),
+            height_mm: Some(c.height_mm),
+            bowl_mm: Some(c.bowl_mm),
+            object_mm: Some(c.object_mm),
+            follow_ms: Some(c.follow_ms),
+            kalman_q: Some(c.kalman_q),
+            kalman_r_mm: Some(c.kalman_r_mm),
+            sweep: (c.sweep != SweepAxes::default()).then(|| SweepWire {
+                speed_mm_s: opt(&c.sweep.speed_mm_s),
+                extra_lag_ms: opt(&c.sweep.extra_lag_ms),
+                u_jitter_ms: opt(&c.sweep.u_jitter_ms),
+                q_ms: opt(&c.sweep.q_ms),
+                velocity_sd_mm_s: opt(&c.sweep.velocity_sd_mm_s),
+            }),
+        }
     }
 }

@@ -13,8 +13,10 @@
 //! `p_hash` 0.33 (6, 11) or 0.6 (longer); Woods `n` 800, `p_hash` 0.5,
 //! `gamma` 0.71. `resolve` spells every one out.
 
+use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
-use crate::load::Ctx;
+use crate::family::FamilySpec;
+use crate::wire::ScenarioWire;
 use armyant_xcs::{Crossover, GaSelection, Xcs, XcsParams};
 use serde::{Deserialize, Serialize};
 
@@ -248,245 +250,256 @@ fn not_for(ctx: &Ctx<'_>, set: bool, k: &str, task: &str) -> Result<(), Scenario
     ctx.reject_given("xcs", &[(k, set)], "xcs task", task)
 }
 
-/// Validates the `[xcs]` table.
-pub(crate) fn validate(w: &XcsWire, ctx: &Ctx<'_>) -> Result<XcsConfig, ScenarioError> {
-    let task_name = w.task.as_deref().unwrap_or("multiplexer");
-    let (task, base, actions, sample_default) = match task_name {
-        "multiplexer" => {
-            not_for(ctx, w.map.is_some(), "map", task_name)?;
-            not_for(ctx, w.max_steps.is_some(), "max_steps", task_name)?;
-            not_for(ctx, w.window.is_some(), "window", task_name)?;
-            not_for(ctx, w.tolerance.is_some(), "tolerance", task_name)?;
-            let bits = w.bits.unwrap_or(6);
-            if !MUX_SIZES.iter().any(|(b, _)| *b as i64 == bits) {
-                return Err(ctx.invalid(
-                    &key("bits"),
-                    Violation::XcsMustFit {
-                        expected: "a multiplexer length k + 2^k: 6, 11, 20, 37, 70 or 135".into(),
-                        got: bits.to_string(),
-                    },
-                ));
-            }
-            let bits = bits as usize;
-            let stop_after = ctx.non_negative(&key("stop_after"), w.stop_after, 1000)?;
-            (
-                XcsTask::Multiplexer { bits, stop_after },
-                mux_defaults(bits),
-                2,
-                1000,
-            )
-        }
-        "woods" => {
-            not_for(ctx, w.bits.is_some(), "bits", task_name)?;
-            not_for(ctx, w.stop_after.is_some(), "stop_after", task_name)?;
-            let map = w.map.clone().unwrap_or_else(|| "woods2".into());
-            if map != "woods1" && map != "woods2" {
-                return Err(ctx.invalid(
-                    &key("map"),
-                    Violation::UnknownMap {
-                        got: map,
-                        expected: "woods1, woods2".into(),
-                    },
-                ));
-            }
-            let task = XcsTask::Woods {
-                map,
-                max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, 50)?,
-                window: ctx.at_least_one(&key("window"), w.window, 500)?,
-                tolerance: ctx.non_negative_real(&key("tolerance"), w.tolerance, 0.05)?,
-            };
-            (task, woods_defaults(), 8, 50)
-        }
-        other => {
-            return Err(ctx.unknown_type(
-                &key("task"),
-                "xcs task",
-                other.to_string(),
-                "multiplexer, woods",
-            ));
-        }
-    };
-    let n = ctx.at_least_one(&key("n"), w.n, base.n)?;
-    if n < actions {
-        return Err(ctx.invalid(
-            &key("n"),
-            Violation::XcsMustFit {
-                expected: format!("at least the number of actions ({actions})"),
-                got: n.to_string(),
-            },
-        ));
-    }
-    let theta_mna = ctx.non_negative(&key("theta_mna"), w.theta_mna, base.theta_mna)?;
-    if theta_mna > actions {
-        return Err(ctx.invalid(
-            &key("theta_mna"),
-            Violation::XcsMustFit {
-                expected: format!("at most the number of actions ({actions}); 0 means all"),
-                got: theta_mna.to_string(),
-            },
-        ));
-    }
-    let selection = match w.selection.as_deref().unwrap_or("roulette") {
-        "roulette" => {
-            not_for(ctx, w.tau.is_some(), "tau", "roulette selection")?;
-            GaSelection::Roulette
-        }
-        "tournament" => {
-            let tau = ctx.positive(&key("tau"), w.tau, 0.4)?;
-            GaSelection::Tournament {
-                tau: ctx.probability(&key("tau"), tau)?,
-            }
-        }
-        other => {
-            return Err(ctx.unknown_type(
-                &key("selection"),
-                "GA selection",
-                other.to_string(),
-                "roulette, tournament",
-            ));
-        }
-    };
-    let crossover = match w.crossover.as_deref().unwrap_or("two_point") {
-        "two_point" => Crossover::TwoPoint,
-        "uniform" => Crossover::Uniform,
-        other => {
-            return Err(ctx.unknown_type(
-                &key("crossover"),
-                "crossover",
-                other.to_string(),
-                "two_point, uniform",
-            ));
-        }
-    };
-    let beta = ctx.positive(&key("beta"), w.beta, base.beta)?;
-    let alpha = ctx.positive(&key("alpha"), w.alpha, base.alpha)?;
-    let params = XcsParams {
-        n,
-        beta: ctx.probability(&key("beta"), beta)?,
-        alpha: ctx.probability(&key("alpha"), alpha)?,
-        epsilon_0: ctx.positive(&key("epsilon_0"), w.epsilon_0, base.epsilon_0)?,
-        nu: ctx.positive(&key("nu"), w.nu, base.nu)?,
-        gamma: prob(ctx, "gamma", w.gamma, base.gamma)?,
-        theta_ga: ctx.non_negative(&key("theta_ga"), w.theta_ga, base.theta_ga as usize)? as u64,
-        chi: prob(ctx, "chi", w.chi, base.chi)?,
-        mu: prob(ctx, "mu", w.mu, base.mu)?,
-        theta_del: ctx.non_negative(&key("theta_del"), w.theta_del, base.theta_del as usize)?
-            as u64,
-        delta: prob(ctx, "delta", w.delta, base.delta)?,
-        theta_sub: ctx.non_negative(&key("theta_sub"), w.theta_sub, base.theta_sub as usize)?
-            as u64,
-        p_hash: prob(ctx, "p_hash", w.p_hash, base.p_hash)?,
-        p_i: ctx.finite(&key("p_i"), w.p_i, base.p_i)?,
-        epsilon_i: ctx.non_negative_real(&key("epsilon_i"), w.epsilon_i, base.epsilon_i)?,
-        f_i: ctx.positive(&key("f_i"), w.f_i, base.f_i)?,
-        theta_mna,
-        do_ga_subsumption: w.ga_subsumption.unwrap_or(base.do_ga_subsumption),
-        do_action_set_subsumption: w
-            .action_set_subsumption
-            .unwrap_or(base.do_action_set_subsumption),
-        selection,
-        crossover,
-        fitness_reduction: prob(
-            ctx,
-            "fitness_reduction",
-            w.fitness_reduction,
-            base.fitness_reduction,
-        )?,
-        error_reduction: prob(
-            ctx,
-            "error_reduction",
-            w.error_reduction,
-            base.error_reduction,
-        )?,
-        error_before_prediction: w
-            .error_before_prediction
-            .unwrap_or(base.error_before_prediction),
-    };
-    let config = XcsConfig {
-        task,
-        params,
-        reward: ctx.positive(&key("reward"), w.reward, 1.0)?,
-        sample_every: ctx.at_least_one(&key("sample_every"), w.sample_every, sample_default)?,
-        early_stop: w.early_stop.unwrap_or(false),
-        save_populations: w.save_populations.unwrap_or(true),
-    };
-    // The engine's own checks, so that a run can never be refused later.
-    let (bits, actions) = config.shape();
-    if let Err(e) = Xcs::new(config.params.clone(), bits, actions) {
-        return Err(ctx.invalid(
-            &key("n"),
-            Violation::XcsMustFit {
-                expected: "settings XCS accepts".into(),
-                got: e.to_string(),
-            },
-        ));
-    }
-    Ok(config)
-}
+impl FamilySpec for XcsConfig {
+    type Wire = XcsWire;
 
-/// The resolved form of the settings.
-pub(crate) fn resolve(c: &XcsConfig) -> XcsWire {
-    let p = &c.params;
-    let (mut w, tau, selection) = match p.selection {
-        GaSelection::Roulette => (XcsWire::default(), None, "roulette"),
-        GaSelection::Tournament { tau } => (XcsWire::default(), Some(tau), "tournament"),
-    };
-    match &c.task {
-        XcsTask::Multiplexer { bits, stop_after } => {
-            w.task = Some("multiplexer".into());
-            w.bits = Some(*bits as i64);
-            w.stop_after = Some(*stop_after as i64);
-        }
-        XcsTask::Woods {
-            map,
-            max_steps,
-            window,
-            tolerance,
-        } => {
-            w.task = Some("woods".into());
-            w.map = Some(map.clone());
-            w.max_steps = Some(*max_steps as i64);
-            w.window = Some(*window as i64);
-            w.tolerance = Some(*tolerance);
-        }
-    }
-    XcsWire {
-        reward: Some(c.reward),
-        sample_every: Some(c.sample_every as i64),
-        early_stop: Some(c.early_stop),
-        save_populations: Some(c.save_populations),
-        n: Some(p.n as i64),
-        beta: Some(p.beta),
-        alpha: Some(p.alpha),
-        epsilon_0: Some(p.epsilon_0),
-        nu: Some(p.nu),
-        gamma: Some(p.gamma),
-        theta_ga: Some(p.theta_ga as i64),
-        chi: Some(p.chi),
-        mu: Some(p.mu),
-        theta_del: Some(p.theta_del as i64),
-        delta: Some(p.delta),
-        theta_sub: Some(p.theta_sub as i64),
-        p_hash: Some(p.p_hash),
-        p_i: Some(p.p_i),
-        epsilon_i: Some(p.epsilon_i),
-        f_i: Some(p.f_i),
-        theta_mna: Some(p.theta_mna as i64),
-        ga_subsumption: Some(p.do_ga_subsumption),
-        action_set_subsumption: Some(p.do_action_set_subsumption),
-        selection: Some(selection.into()),
-        tau,
-        crossover: Some(
-            match p.crossover {
-                Crossover::TwoPoint => "two_point",
-                Crossover::Uniform => "uniform",
+    /// Validates the `[xcs]` table.
+    fn validate(
+        w: &XcsWire,
+        _scenario: &ScenarioWire,
+        ctx: &Ctx<'_>,
+    ) -> Result<XcsConfig, ScenarioError> {
+        let task_name = w.task.as_deref().unwrap_or("multiplexer");
+        let (task, base, actions, sample_default) = match task_name {
+            "multiplexer" => {
+                not_for(ctx, w.map.is_some(), "map", task_name)?;
+                not_for(ctx, w.max_steps.is_some(), "max_steps", task_name)?;
+                not_for(ctx, w.window.is_some(), "window", task_name)?;
+                not_for(ctx, w.tolerance.is_some(), "tolerance", task_name)?;
+                let bits = w.bits.unwrap_or(6);
+                if !MUX_SIZES.iter().any(|(b, _)| *b as i64 == bits) {
+                    return Err(ctx.invalid(
+                        &key("bits"),
+                        Violation::MustFit {
+                            expected: "a multiplexer length k + 2^k: 6, 11, 20, 37, 70 or 135"
+                                .into(),
+                            got: bits.to_string(),
+                        },
+                    ));
+                }
+                let bits = bits as usize;
+                let stop_after = ctx.non_negative(&key("stop_after"), w.stop_after, 1000)?;
+                (
+                    XcsTask::Multiplexer { bits, stop_after },
+                    mux_defaults(bits),
+                    2,
+                    1000,
+                )
             }
-            .into(),
-        ),
-        fitness_reduction: Some(p.fitness_reduction),
-        error_reduction: Some(p.error_reduction),
-        error_before_prediction: Some(p.error_before_prediction),
-        ..w
+            "woods" => {
+                not_for(ctx, w.bits.is_some(), "bits", task_name)?;
+                not_for(ctx, w.stop_after.is_some(), "stop_after", task_name)?;
+                let map = w.map.clone().unwrap_or_else(|| "woods2".into());
+                if map != "woods1" && map != "woods2" {
+                    return Err(ctx.invalid(
+                        &key("map"),
+                        Violation::UnknownMap {
+                            got: map,
+                            expected: "woods1, woods2".into(),
+                        },
+                    ));
+                }
+                let task = XcsTask::Woods {
+                    map,
+                    max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, 50)?,
+                    window: ctx.at_least_one(&key("window"), w.window, 500)?,
+                    tolerance: ctx.non_negative_real(&key("tolerance"), w.tolerance, 0.05)?,
+                };
+                (task, woods_defaults(), 8, 50)
+            }
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("task"),
+                    "xcs task",
+                    other.to_string(),
+                    "multiplexer, woods",
+                ));
+            }
+        };
+        let n = ctx.at_least_one(&key("n"), w.n, base.n)?;
+        if n < actions {
+            return Err(ctx.invalid(
+                &key("n"),
+                Violation::MustFit {
+                    expected: format!("at least the number of actions ({actions})"),
+                    got: n.to_string(),
+                },
+            ));
+        }
+        let theta_mna = ctx.non_negative(&key("theta_mna"), w.theta_mna, base.theta_mna)?;
+        if theta_mna > actions {
+            return Err(ctx.invalid(
+                &key("theta_mna"),
+                Violation::MustFit {
+                    expected: format!("at most the number of actions ({actions}); 0 means all"),
+                    got: theta_mna.to_string(),
+                },
+            ));
+        }
+        let selection = match w.selection.as_deref().unwrap_or("roulette") {
+            "roulette" => {
+                not_for(ctx, w.tau.is_some(), "tau", "roulette selection")?;
+                GaSelection::Roulette
+            }
+            "tournament" => {
+                let tau = ctx.positive(&key("tau"), w.tau, 0.4)?;
+                GaSelection::Tournament {
+                    tau: ctx.probability(&key("tau"), tau)?,
+                }
+            }
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("selection"),
+                    "GA selection",
+                    other.to_string(),
+                    "roulette, tournament",
+                ));
+            }
+        };
+        let crossover = match w.crossover.as_deref().unwrap_or("two_point") {
+            "two_point" => Crossover::TwoPoint,
+            "uniform" => Crossover::Uniform,
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("crossover"),
+                    "crossover",
+                    other.to_string(),
+                    "two_point, uniform",
+                ));
+            }
+        };
+        let beta = ctx.positive(&key("beta"), w.beta, base.beta)?;
+        let alpha = ctx.positive(&key("alpha"), w.alpha, base.alpha)?;
+        let params = XcsParams {
+            n,
+            beta: ctx.probability(&key("beta"), beta)?,
+            alpha: ctx.probability(&key("alpha"), alpha)?,
+            epsilon_0: ctx.positive(&key("epsilon_0"), w.epsilon_0, base.epsilon_0)?,
+            nu: ctx.positive(&key("nu"), w.nu, base.nu)?,
+            gamma: prob(ctx, "gamma", w.gamma, base.gamma)?,
+            theta_ga: ctx.non_negative(&key("theta_ga"), w.theta_ga, base.theta_ga as usize)?
+                as u64,
+            chi: prob(ctx, "chi", w.chi, base.chi)?,
+            mu: prob(ctx, "mu", w.mu, base.mu)?,
+            theta_del: ctx.non_negative(&key("theta_del"), w.theta_del, base.theta_del as usize)?
+                as u64,
+            delta: prob(ctx, "delta", w.delta, base.delta)?,
+            theta_sub: ctx.non_negative(&key("theta_sub"), w.theta_sub, base.theta_sub as usize)?
+                as u64,
+            p_hash: prob(ctx, "p_hash", w.p_hash, base.p_hash)?,
+            p_i: ctx.finite(&key("p_i"), w.p_i, base.p_i)?,
+            epsilon_i: ctx.non_negative_real(&key("epsilon_i"), w.epsilon_i, base.epsilon_i)?,
+            f_i: ctx.positive(&key("f_i"), w.f_i, base.f_i)?,
+            theta_mna,
+            do_ga_subsumption: w.ga_subsumption.unwrap_or(base.do_ga_subsumption),
+            do_action_set_subsumption: w
+                .action_set_subsumption
+                .unwrap_or(base.do_action_set_subsumption),
+            selection,
+            crossover,
+            fitness_reduction: prob(
+                ctx,
+                "fitness_reduction",
+                w.fitness_reduction,
+                base.fitness_reduction,
+            )?,
+            error_reduction: prob(
+                ctx,
+                "error_reduction",
+                w.error_reduction,
+                base.error_reduction,
+            )?,
+            error_before_prediction: w
+                .error_before_prediction
+                .unwrap_or(base.error_before_prediction),
+        };
+        let config = XcsConfig {
+            task,
+            params,
+            reward: ctx.positive(&key("reward"), w.reward, 1.0)?,
+            sample_every: ctx.at_least_one(&key("sample_every"), w.sample_every, sample_default)?,
+            early_stop: w.early_stop.unwrap_or(false),
+            save_populations: w.save_populations.unwrap_or(true),
+        };
+        // The engine's own checks, so that a run can never be refused later.
+        let (bits, actions) = config.shape();
+        if let Err(e) = Xcs::new(config.params.clone(), bits, actions) {
+            return Err(ctx.invalid(
+                &key("n"),
+                Violation::MustFit {
+                    expected: "settings XCS accepts".into(),
+                    got: e.to_string(),
+                },
+            ));
+        }
+        Ok(config)
+    }
+
+    /// The resolved form of the settings.
+    fn resolve(&self) -> XcsWire {
+        let c = self;
+        let p = &c.params;
+        let (mut w, tau, selection) = match p.selection {
+            GaSelection::Roulette => (XcsWire::default(), None, "roulette"),
+            GaSelection::Tournament { tau } => (XcsWire::default(), Some(tau), "tournament"),
+        };
+        match &c.task {
+            XcsTask::Multiplexer { bits, stop_after } => {
+                w.task = Some("multiplexer".into());
+                w.bits = Some(*bits as i64);
+                w.stop_after = Some(*stop_after as i64);
+            }
+            XcsTask::Woods {
+                map,
+                max_steps,
+                window,
+                tolerance,
+            } => {
+                w.task = Some("woods".into());
+                w.map = Some(map.clone());
+                w.max_steps = Some(*max_steps as i64);
+                w.window = Some(*window as i64);
+                w.tolerance = Some(*tolerance);
+            }
+        }
+        XcsWire {
+            reward: Some(c.reward),
+            sample_every: Some(c.sample_every as i64),
+            early_stop: Some(c.early_stop),
+            save_populations: Some(c.save_populations),
+            n: Some(p.n as i64),
+            beta: Some(p.beta),
+            alpha: Some(p.alpha),
+            epsilon_0: Some(p.epsilon_0),
+            nu: Some(p.nu),
+            gamma: Some(p.gamma),
+            theta_ga: Some(p.theta_ga as i64),
+            chi: Some(p.chi),
+            mu: Some(p.mu),
+            theta_del: Some(p.theta_del as i64),
+            delta: Some(p.delta),
+            theta_sub: Some(p.theta_sub as i64),
+            p_hash: Some(p.p_hash),
+            p_i: Some(p.p_i),
+            epsilon_i: Some(p.epsilon_i),
+            f_i: Some(p.f_i),
+            theta_mna: Some(p.theta_mna as i64),
+            ga_subsumption: Some(p.do_ga_subsumption),
+            action_set_subsumption: Some(p.do_action_set_subsumption),
+            selection: Some(selection.into()),
+            tau,
+            crossover: Some(
+                match p.crossover {
+                    Crossover::TwoPoint => "two_point",
+                    Crossover::Uniform => "uniform",
+                }
+                .into(),
+            ),
+            fitness_reduction: Some(p.fitness_reduction),
+            error_reduction: Some(p.error_reduction),
+            error_before_prediction: Some(p.error_before_prediction),
+            ..w
+        }
     }
 }
 
@@ -534,7 +547,7 @@ mod tests {
             "task = \"woods\"\nmap = \"woods1\"\ngamma = 0.8\n",
         ] {
             let c = load(t).unwrap();
-            let text = toml::to_string(&resolve(&c)).unwrap();
+            let text = toml::to_string(&FamilySpec::resolve(&c)).unwrap();
             assert_eq!(load(&text).unwrap(), c, "{text}");
         }
     }
@@ -555,7 +568,7 @@ mod tests {
     fn bad_values_name_key_line_and_expectation() {
         let (k, v, line) = violation("bits = 7\n");
         assert_eq!((k.as_str(), line), ("xcs.bits", 9));
-        assert!(matches!(v, Violation::XcsMustFit { .. }), "{v}");
+        assert!(matches!(v, Violation::MustFit { .. }), "{v}");
         let (k, v, _) = violation("task = \"maze\"\n");
         assert_eq!(k, "xcs.task");
         assert!(v.to_string().contains("multiplexer, woods"), "{v}");

@@ -44,7 +44,7 @@ fn heartbeat_settings_must_fit_the_number_of_oscillators() {
     );
     let err = load(&text).unwrap_err();
     assert!(
-        matches!(err.violation(), Some(Violation::HeartbeatMustFit { .. })),
+        matches!(err.violation(), Some(Violation::MustFit { .. })),
         "{err}"
     );
     let msg = err.to_string();
@@ -52,7 +52,7 @@ fn heartbeat_settings_must_fit_the_number_of_oscillators() {
     let leader = SWEEP.replace("form = \"diffusive\"", "form = \"diffusive\"\nleader = 4");
     assert!(matches!(
         load(&leader).unwrap_err().violation(),
-        Some(Violation::HeartbeatMustFit { .. })
+        Some(Violation::MustFit { .. })
     ));
 }
 

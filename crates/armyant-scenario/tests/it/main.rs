@@ -1,6 +1,6 @@
 //! Scenario loading: every validation rule has a test named as the rule.
 
-use armyant_scenario::{ControllerKind, Override, ScenarioError, Violation, load_str};
+use armyant_scenario::{ControllerKind, Family, Override, ScenarioError, Violation, load_str};
 use std::path::Path;
 
 mod dcs;
@@ -366,9 +366,15 @@ fn a_scenario_holds_exactly_one_family() {
     assert_eq!(
         v,
         Violation::ExactlyOneFamily {
-            found: "none".into()
+            found: "none".into(),
+            expected: Family::tables_listed(),
         }
     );
+    // The message names every family's table, from the one list.
+    let message = v.to_string();
+    for table in Family::TABLES {
+        assert!(message.contains(&format!("[{table}]")), "{message}");
+    }
     let two = good_with(
         "[controllers.baseline]",
         "[heartbeat]\n\n[controllers.baseline]",

@@ -17,9 +17,9 @@
 //! `cartpole/ase` and `cartpole/dcs` (the learners' draws; the dynamics are
 //! deterministic).
 
-use crate::record::median;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::median;
 use armyant_core::{Environment, Real, Rng, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, AseAce, AseAceParams, DcsParams, FuzzyRule};
 use armyant_envs::cartpole::{

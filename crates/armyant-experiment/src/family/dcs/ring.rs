@@ -8,9 +8,9 @@
 //! Randomness: `SeedStreams::new(seed).child("rep-<r>")`, streams
 //! `ring/data`, `ring/kmeans`, `blobs/data`.
 
-use crate::record::mean;
-use crate::result::Recorded;
+use crate::recorded::Recorded;
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
 use armyant_dcs::Forgetting;
 use armyant_dcs::quality::{

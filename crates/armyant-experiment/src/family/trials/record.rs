@@ -1,8 +1,15 @@
-//! What a run produced, and the summary metrics computed from it.
+//! What a trials run recorded: a row per trial, the recorded paths and the
+//! final rule bases, its summary metrics and its data files.
 
+use crate::recorded::Recorded;
+use crate::stats::{Spread, mean_sd};
 use armyant_core::Real;
 use armyant_lcs::RuleBase;
+use armyant_plot::PlotError;
+use armyant_scenario::{Family, Scenario};
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 
 /// One trial of one controller in one repetition: a row of `metrics.csv`.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,7 +61,7 @@ pub struct FinalRules {
 /// Everything a run recorded, in a deterministic order (controller in
 /// scenario order, then repetition, then trial).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct RunRecord {
+pub struct TrialsRecord {
     /// Controller names in scenario order.
     pub controllers: Vec<String>,
     /// Trials per repetition.
@@ -101,42 +108,7 @@ pub const METRIC_DOCS: [(&str, &str); 9] = [
     ),
 ];
 
-/// Mean and sample standard deviation (0 for fewer than two values).
-pub fn mean_sd(values: &[Real]) -> (Real, Real) {
-    if values.is_empty() {
-        return (Real::NAN, Real::NAN);
-    }
-    let n = values.len() as Real;
-    let mean = values.iter().sum::<Real>() / n;
-    if values.len() < 2 {
-        return (mean, 0.0);
-    }
-    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<Real>() / (n - 1.0);
-    (mean, var.sqrt())
-}
-
-/// The mean of `xs` (NaN when empty).
-pub fn mean(xs: impl Iterator<Item = Real>) -> Real {
-    let (s, n) = xs.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
-    if n == 0 { Real::NAN } else { s / n as Real }
-}
-
-/// The median of `xs`, the mean of the middle two for an even count (NaN
-/// when empty).
-pub fn median(mut xs: Vec<Real>) -> Real {
-    if xs.is_empty() {
-        return Real::NAN;
-    }
-    xs.sort_by(|a, b| a.total_cmp(b));
-    let n = xs.len();
-    if n % 2 == 1 {
-        xs[n / 2]
-    } else {
-        0.5 * (xs[n / 2 - 1] + xs[n / 2])
-    }
-}
-
-impl RunRecord {
+impl TrialsRecord {
     /// The rows of one controller.
     pub fn rows_of<'a>(&'a self, controller: &'a str) -> impl Iterator<Item = &'a TrialRow> + 'a {
         self.rows.iter().filter(move |r| r.controller == controller)
@@ -151,7 +123,7 @@ impl RunRecord {
                     .filter(|r| r.trial == t)
                     .map(|r| Real::from(r.steps))
                     .collect();
-                mean_sd(&v)
+                mean_sd(&v, Spread::Sample)
             })
             .collect()
     }
@@ -170,7 +142,11 @@ impl RunRecord {
                 rs.iter().filter(|r| r.reached_goal).count() as Real / rs.len().max(1) as Real
             };
             let steps = |rs: &[&TrialRow]| {
-                mean_sd(&rs.iter().map(|r| Real::from(r.steps)).collect::<Vec<_>>()).0
+                mean_sd(
+                    &rs.iter().map(|r| Real::from(r.steps)).collect::<Vec<_>>(),
+                    Spread::Sample,
+                )
+                .0
             };
             let last: Vec<&TrialRow> = rows
                 .iter()
@@ -200,12 +176,17 @@ impl RunRecord {
                         .iter()
                         .map(|r| Real::from(r.crashes))
                         .collect::<Vec<_>>(),
+                    Spread::Sample,
                 )
                 .0,
             );
             put(
                 "mean_payoff",
-                mean_sd(&rows.iter().map(|r| r.payoff).collect::<Vec<_>>()).0,
+                mean_sd(
+                    &rows.iter().map(|r| r.payoff).collect::<Vec<_>>(),
+                    Spread::Sample,
+                )
+                .0,
             );
             let finals: Vec<Real> = self
                 .rules
@@ -214,11 +195,92 @@ impl RunRecord {
                 .map(|f| f.distinct as Real)
                 .collect();
             if !finals.is_empty() {
-                put("final_rules", mean_sd(&finals).0);
+                put("final_rules", mean_sd(&finals, Spread::Sample).0);
             }
         }
         out
     }
+}
+
+impl Recorded for TrialsRecord {
+    fn summary(&self) -> BTreeMap<String, Real> {
+        TrialsRecord::summary(self)
+    }
+
+    fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
+        METRIC_DOCS.to_vec()
+    }
+
+    fn info(&self) -> serde_json::Value {
+        serde_json::json!({
+            "controllers": self.controllers,
+            "trials_per_rep": self.trials,
+            "reps": self.rows.iter().map(|r| r.rep + 1).max().unwrap_or(0),
+        })
+    }
+
+    fn files(&self) -> Vec<(String, Vec<u8>)> {
+        let mut files = vec![
+            ("metrics.csv".to_string(), metrics_csv(self).into_bytes()),
+            (
+                "trajectories.csv".to_string(),
+                trajectories_csv(self).into_bytes(),
+            ),
+        ];
+        for f in &self.rules {
+            files.push((
+                format!("rules/{}/rep-{:03}.rules", f.controller, f.rep),
+                f.rules.to_text().into_bytes(),
+            ));
+        }
+        files
+    }
+
+    fn render(&self, scenario: &Scenario, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
+        match &scenario.family {
+            Family::Trials(t) => super::figures::render(self, scenario, t, dir),
+            _ => Ok(Vec::new()),
+        }
+    }
+}
+
+/// `metrics.csv`: a row per trial.
+pub fn metrics_csv(record: &TrialsRecord) -> String {
+    let mut s = String::from("controller,rep,trial,steps,reached_goal,crashes,payoff\n");
+    for r in &record.rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{}",
+            r.controller,
+            r.rep,
+            r.trial + 1,
+            r.steps,
+            u8::from(r.reached_goal),
+            r.crashes,
+            r.payoff
+        );
+    }
+    s
+}
+
+/// `trajectories.csv`: the recorded paths.
+pub fn trajectories_csv(record: &TrialsRecord) -> String {
+    let mut s = String::from("controller,rep,trial,step,x,y\n");
+    for t in &record.trajectories {
+        for (i, (x, y)) in t.points.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{}",
+                t.controller,
+                t.rep,
+                t.trial + 1,
+                i,
+                x,
+                y
+            );
+        }
+    }
+    s
 }
 
 #[cfg(test)]
@@ -238,15 +300,8 @@ mod tests {
     }
 
     #[test]
-    fn mean_sd_matches_hand_numbers() {
-        let (m, s) = mean_sd(&[2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0]);
-        assert_eq!(m, 5.0);
-        assert!((s - 2.138_089_935).abs() < 1e-6);
-    }
-
-    #[test]
     fn summary_counts_successes_and_quarters() {
-        let rec = RunRecord {
+        let rec = TrialsRecord {
             controllers: vec!["a".into()],
             trials: 4,
             rows: vec![
@@ -269,7 +324,7 @@ mod tests {
 
     #[test]
     fn steps_curve_averages_over_repetitions() {
-        let rec = RunRecord {
+        let rec = TrialsRecord {
             controllers: vec!["a".into()],
             trials: 1,
             rows: vec![row("a", 0, 0, 10, true), row("a", 1, 0, 20, true)],

@@ -1,0 +1,140 @@
+//! The trials family (`[environment]` + `[controllers.*]`): every
+//! controller over every repetition's trials in the animat, each job seeded
+//! from its own named streams.
+
+pub mod figures;
+pub mod record;
+
+pub use record::{FinalRules, TrajectoryRecord, TrialRow, TrialsRecord};
+
+use crate::controllers::AnimatController;
+use crate::family::FamilyRun;
+use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use armyant_core::{Controller, Environment, SeedStreams};
+use armyant_envs::animat::Animat;
+use armyant_scenario::{EnvironmentConfig, Scenario, TrialsConfig};
+
+impl FamilyRun for TrialsConfig {
+    type Record = TrialsRecord;
+
+    fn run(
+        &self,
+        scenario: &Scenario,
+        opts: &RunOptions,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<TrialsRecord, ExperimentError> {
+        run_trials(scenario, self, opts, progress)
+    }
+
+    fn jobs(&self, scenario: &Scenario) -> usize {
+        self.controllers.len() * scenario.seeds
+    }
+}
+
+/// One job's output.
+struct JobOutput {
+    rows: Vec<TrialRow>,
+    paths: Vec<TrajectoryRecord>,
+    rules: Option<FinalRules>,
+}
+
+/// Runs every controller for every repetition of a trial-based scenario. `progress(done, total)` is
+/// called after each finished job, from worker threads.
+///
+/// Repetition `r` draws from `SeedStreams::new(seed).child("rep-r")`:
+/// stream `env` (start poses: the same for every controller, so they face
+/// the same trials), `init/<controller>` (random initial rules) and
+/// `controller/<controller>` (stochastic choices).
+pub fn run_trials(
+    scenario: &Scenario,
+    trials: &TrialsConfig,
+    opts: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<TrialsRecord, ExperimentError> {
+    let seed = run_seed(scenario, opts);
+    let jobs: Vec<(usize, usize)> = (0..trials.controllers.len())
+        .flat_map(|c| (0..scenario.seeds).map(move |r| (c, r)))
+        .collect();
+    let outputs = par_map(opts.threads, &jobs, progress, |&(c, r)| {
+        run_job(scenario, trials, seed, c, r)
+    })?;
+    let mut record = TrialsRecord {
+        controllers: trials.controllers.iter().map(|c| c.name.clone()).collect(),
+        trials: scenario.trials,
+        ..Default::default()
+    };
+    for o in outputs {
+        record.rows.extend(o.rows);
+        record.trajectories.extend(o.paths);
+        record.rules.extend(o.rules);
+    }
+    Ok(record)
+}
+
+fn run_job(
+    scenario: &Scenario,
+    trials: &TrialsConfig,
+    seed: u64,
+    c: usize,
+    rep: usize,
+) -> Result<JobOutput, ExperimentError> {
+    let cfg = &trials.controllers[c];
+    let streams = SeedStreams::new(seed).child(&format!("rep-{rep}"));
+    let mut env_rng = streams.stream("env");
+    let mut init_rng = streams.stream(&format!("init/{}", cfg.name));
+    let mut rng = streams.stream(&format!("controller/{}", cfg.name));
+    let EnvironmentConfig::Animat { map, params } = &trials.environment;
+    let mut env = Animat::new(params.clone(), map.clone())?;
+    let mut controller = AnimatController::build(&cfg.name, &cfg.kind, &mut init_rng)?;
+    let record_paths = rep < scenario.trajectory_reps;
+    let mut rows = Vec::with_capacity(scenario.trials);
+    let mut paths = Vec::new();
+    for trial in 0..scenario.trials {
+        let mut obs = env.reset(&mut env_rng);
+        let keep = record_paths && (trial == 0 || trial + 1 == scenario.trials);
+        let mut points = Vec::new();
+        if keep {
+            points.push((env.pose().x, env.pose().y));
+        }
+        let mut payoff = 0.0;
+        loop {
+            let action = controller.act(&obs, &mut rng);
+            let out = env.step(&action, &mut env_rng);
+            controller.reinforce(out.payoff, &mut rng);
+            payoff += out.payoff;
+            if keep {
+                points.push((env.pose().x, env.pose().y));
+            }
+            obs = out.observation;
+            if out.done {
+                break;
+            }
+        }
+        controller.end_trial();
+        rows.push(TrialRow {
+            controller: cfg.name.clone(),
+            rep,
+            trial,
+            steps: env.steps(),
+            reached_goal: env.reached_goal(),
+            crashes: env.crashes(),
+            payoff,
+        });
+        if keep {
+            paths.push(TrajectoryRecord {
+                controller: cfg.name.clone(),
+                rep,
+                trial,
+                reached_goal: env.reached_goal(),
+                points,
+            });
+        }
+    }
+    let rules = controller.rules().map(|rules| FinalRules {
+        controller: cfg.name.clone(),
+        rep,
+        distinct: controller.distinct_rules().unwrap_or(0),
+        rules,
+    });
+    Ok(JobOutput { rows, paths, rules })
+}

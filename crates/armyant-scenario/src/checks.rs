@@ -1,0 +1,212 @@
+//! The checks every family's validation uses: each turns a value that
+//! breaks a rule into a [`ScenarioError`] naming the file, line, column and
+//! key (or the `--set` that wrote it) through [`Ctx::invalid`].
+
+use crate::error::{ScenarioError, Violation};
+use crate::load::{Override, Spans, line_col};
+use std::path::Path;
+
+/// What validation knows about where values came from; family validators
+/// use its checks so every error names file, line, column and key.
+pub(crate) struct Ctx<'a> {
+    pub(crate) file: &'a str,
+    pub(crate) text: &'a str,
+    pub(crate) spans: &'a Spans,
+    pub(crate) overrides: &'a [Override],
+    /// Where relative paths in the file (rule files) start.
+    pub(crate) base_dir: &'a Path,
+}
+
+impl Ctx<'_> {
+    /// The error for `violation` at `key`, blaming the last `--set` that
+    /// touched the key, else the key's place in the file.
+    pub(crate) fn invalid(&self, key: &str, violation: Violation) -> ScenarioError {
+        if let Some(o) = self.overrides.iter().rev().find(|o| o.touches(key)) {
+            return ScenarioError::Override {
+                assignment: o.assignment.clone(),
+                message: format!("key `{key}` {violation}"),
+            };
+        }
+        // A default value has no place in the file: point at the nearest
+        // enclosing key that is written there.
+        let mut probe = key.to_string();
+        let span = loop {
+            if let Some(s) = self.spans.key_span(&probe) {
+                break Some(s);
+            }
+            match probe.rsplit_once('.') {
+                Some((p, _)) => probe = p.to_string(),
+                None => break None,
+            }
+        };
+        let (line, column) = span.map_or((0, 0), |s| line_col(self.text, s.start));
+        ScenarioError::Invalid {
+            file: self.file.to_string(),
+            line,
+            column,
+            key: key.to_string(),
+            violation: Box::new(violation),
+        }
+    }
+
+    pub(crate) fn at_least_one(
+        &self,
+        key: &str,
+        v: Option<i64>,
+        default: usize,
+    ) -> Result<usize, ScenarioError> {
+        match v {
+            None => Ok(default),
+            Some(n) if n >= 1 => Ok(n as usize),
+            Some(n) => Err(self.invalid(key, Violation::MustBeAtLeastOne { got: n })),
+        }
+    }
+
+    pub(crate) fn non_negative(
+        &self,
+        key: &str,
+        v: Option<i64>,
+        default: usize,
+    ) -> Result<usize, ScenarioError> {
+        match v {
+            None => Ok(default),
+            Some(n) if n >= 0 => Ok(n as usize),
+            Some(n) => Err(self.invalid(key, Violation::MustNotBeNegative { got: n as f64 })),
+        }
+    }
+
+    /// A finite real that may be zero but not negative (`default` when absent).
+    pub(crate) fn non_negative_real(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
+        let x = self.finite(key, v, default)?;
+        if x < 0.0 {
+            return Err(self.invalid(key, Violation::MustNotBeNegative { got: x }));
+        }
+        Ok(x)
+    }
+
+    pub(crate) fn positive(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, Violation::MustBePositive { got: x }))
+        }
+    }
+
+    pub(crate) fn finite(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, Violation::MustBeFinite { got: x }))
+        }
+    }
+
+    pub(crate) fn probability(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
+        if (0.0..=1.0).contains(&x) {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, Violation::MustBeAProbability { got: x }))
+        }
+    }
+
+    pub(crate) fn angle(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, ScenarioError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() && x > 0.0 && x <= 180.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, Violation::AngleMustBeWithinHalfCircle { got: x }))
+        }
+    }
+
+    /// The [`Violation::UnknownType`] error at `key`: `got` is not one of the
+    /// `family` values listed in `expected`.
+    pub(crate) fn unknown_type(
+        &self,
+        key: &str,
+        family: &'static str,
+        got: impl Into<String>,
+        expected: impl Into<String>,
+    ) -> ScenarioError {
+        self.invalid(
+            key,
+            Violation::UnknownType {
+                family,
+                got: got.into(),
+                expected: expected.into(),
+            },
+        )
+    }
+
+    /// A [`Violation::KeyDoesNotApply`] error at `{section}.{key}` for the
+    /// first of `keys` that is written (`true`) although `kind` of `family`
+    /// ignores it; `Ok` when none is.
+    pub(crate) fn reject_given(
+        &self,
+        section: &str,
+        keys: &[(&str, bool)],
+        family: &'static str,
+        kind: &str,
+    ) -> Result<(), ScenarioError> {
+        match keys.iter().find(|(_, given)| *given) {
+            Some((key, _)) => Err(self.invalid(
+                &format!("{section}.{key}"),
+                Violation::KeyDoesNotApply {
+                    family,
+                    kind: kind.to_string(),
+                },
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// The value `got` names in `table` of `(name, value)` pairs; else an
+    /// [`Violation::UnknownType`] for `family` at `key` listing the names.
+    pub(crate) fn one_of<T: Copy>(
+        &self,
+        key: &str,
+        got: &str,
+        table: &[(&str, T)],
+        family: &'static str,
+    ) -> Result<T, ScenarioError> {
+        table
+            .iter()
+            .find(|(n, _)| *n == got)
+            .map(|(_, v)| *v)
+            .ok_or_else(|| {
+                let names: Vec<&str> = table.iter().map(|(n, _)| *n).collect();
+                self.unknown_type(key, family, got, names.join(", "))
+            })
+    }
+
+    pub(crate) fn name(&self, key: &str, s: &str) -> Result<String, ScenarioError> {
+        let mut chars = s.chars();
+        let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic())
+            && chars.all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+        if ok {
+            Ok(s.to_string())
+        } else {
+            Err(self.invalid(key, Violation::MustBeAName { got: s.to_string() }))
+        }
+    }
+}
