@@ -10,11 +10,12 @@
 use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
+use crate::family::classifier::{self, CheckedLcs, LcsDefaults, LcsKeys, Strengths};
 use crate::wire::ScenarioWire;
 use armyant_dlcs::{DlcsParams, Threshold};
 use armyant_envs::animat::{AnimatMap, AnimatParams};
 use armyant_envs::multi_animat;
-use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams};
+use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, Selection};
 use armyant_transport::FaultModel;
 use serde::{Deserialize, Serialize};
 
@@ -284,55 +285,31 @@ impl FamilySpec for DlcsConfig {
             goal_radius: ctx.positive(&key("goal_radius"), w.goal_radius, d.goal_radius)?,
             ..d
         };
-        let base = LcsParams::default();
-        let lcs = armyant_envs::animat::interface::fit_params(LcsParams {
-            population: ctx.at_least_one(&key("population"), w.population, 32)?,
-            bid_coefficient: ctx.positive(&key("bid_coefficient"), w.bid_coefficient, 0.1)?,
-            initial_strength: ctx.finite(&key("initial_strength"), w.initial_strength, 10.0)?,
-            strength_floor: ctx.finite(&key("strength_floor"), w.strength_floor, 0.1)?,
-            dont_care_probability: {
-                let p = ctx.finite(
-                    &key("dont_care_probability"),
-                    w.dont_care_probability,
-                    1.0 / 3.0,
-                )?;
-                ctx.probability(&key("dont_care_probability"), p)?
+        let CheckedLcs {
+            params: lcs,
+            credit,
+            discovery,
+        } = classifier::check(
+            ctx,
+            "dlcs",
+            &LcsKeys {
+                population: w.population,
+                bid_coefficient: w.bid_coefficient,
+                initial_strength: w.initial_strength,
+                strength_floor: w.strength_floor,
+                dont_care_probability: w.dont_care_probability,
+                credit: w.credit.as_ref(),
+                discovery: w.discovery.as_ref(),
+                ..LcsKeys::default()
             },
-            ..base
-        });
-        if lcs.bid_coefficient > 1.0 {
-            return Err(ctx.invalid(
-                &key("bid_coefficient"),
-                Violation::BidCoefficientMustBeInUnitInterval {
-                    got: lcs.bid_coefficient,
-                },
-            ));
-        }
-        if lcs.initial_strength < lcs.strength_floor {
-            return Err(ctx.invalid(
-                &key("initial_strength"),
-                Violation::InitialStrengthMustExceedFloor {
-                    initial: lcs.initial_strength,
-                    floor: lcs.strength_floor,
-                },
-            ));
-        }
-        let rejected = |k: &str, e: armyant_lcs::LcsError| {
-            ctx.invalid(
-                &key(k),
-                Violation::LcsRejected {
-                    reason: e.to_string(),
-                },
-            )
-        };
-        lcs.validate().map_err(|e| rejected("population", e))?;
-        let credit = w
-            .credit
-            .clone()
-            .unwrap_or(CreditParams::RewardDistribution { w_pen: 0.0 });
-        credit.validate().map_err(|e| rejected("credit", e))?;
-        let discovery = w.discovery.clone().unwrap_or(DiscoveryParams::None);
-        discovery.validate().map_err(|e| rejected("discovery", e))?;
+            &LcsDefaults {
+                strengths: Strengths::Positive,
+                population: 32,
+                selection: Selection::Roulette,
+                credit: CreditParams::RewardDistribution { w_pen: 0.0 },
+                discovery: DiscoveryParams::None,
+            },
+        )?;
         let count = |k: &str, v: Option<i64>| ctx.at_least_one(&key(k), v, 1);
         let net = DlcsParams {
             action_passing: w.action_passing.unwrap_or(false),

@@ -326,6 +326,70 @@ fn pick<T: Copy>(
     }
 }
 
+/// The keys only some experiments read, with the experiments that read
+/// them; every other key (`experiment`, `form`, `omega2`, `mu`, `dt`,
+/// `duration`, `window`, `channel`) applies to all. A key given for an
+/// experiment that ignores it is an error, and the resolved form writes
+/// only the keys that apply.
+const EXPERIMENT_KEYS: [(&str, &[Experiment]); 27] = {
+    use Experiment::*;
+    [
+        (
+            "topology",
+            &[Entrainment, CouplingSweep, SpeedControl, Pallet],
+        ),
+        ("coupling", &[Entrainment, SpeedControl, Pallet]),
+        (
+            "x0",
+            &[Entrainment, CouplingSweep, SpeedControl, LoadError, Pallet],
+        ),
+        ("leader", &[Entrainment]),
+        ("leader_at", &[Entrainment]),
+        ("leave_agent", &[Entrainment]),
+        ("leave_at", &[Entrainment]),
+        ("join_at", &[Entrainment]),
+        ("couple_at", &[Entrainment, SpeedControl, Pallet]),
+        ("lock_tolerance", &[Entrainment, CouplingSweep, LoadError]),
+        ("sweep", &[CouplingSweep]),
+        ("compare_forms", &[CouplingSweep]),
+        ("starts", &[CouplingSweep]),
+        ("random_starts", &[CouplingSweep]),
+        ("trip_margin", &[SpeedControl, Pallet]),
+        ("speed_gain", &[SpeedControl, Pallet]),
+        ("slow_agent", &[SpeedControl]),
+        ("slow_listening", &[SpeedControl, Pallet]),
+        ("slow_at", &[SpeedControl]),
+        ("forces", &[LoadError]),
+        ("fault_agent", &[LoadError]),
+        ("fault_force", &[LoadError]),
+        ("ring_coupling", &[LoadError]),
+        ("full_coupling", &[LoadError]),
+        ("margin", &[LoadError]),
+        ("obstacle_distance", &[Pallet]),
+        ("sight", &[Pallet]),
+    ]
+};
+
+/// Whether `experiment` reads `key` of `[heartbeat]`.
+fn applies(key: &str, experiment: Experiment) -> bool {
+    EXPERIMENT_KEYS
+        .iter()
+        .find(|(k, _)| *k == key)
+        .is_none_or(|(_, es)| es.contains(&experiment))
+}
+
+/// The keys written in `w`, by name.
+fn written(w: &HeartbeatWire) -> toml::Table {
+    toml::Table::try_from(w).unwrap_or_default()
+}
+
+fn experiment_name(e: Experiment) -> &'static str {
+    EXPERIMENTS
+        .iter()
+        .find(|(_, x)| *x == e)
+        .map_or("entrainment", |(n, _)| n)
+}
+
 fn fit(ctx: &Ctx<'_>, key: &str, expected: String, got: String) -> ScenarioError {
     ctx.invalid(key, Violation::MustFit { expected, got })
 }
@@ -375,6 +439,17 @@ impl FamilySpec for HeartbeatConfig {
             &EXPERIMENTS,
             Experiment::Entrainment,
             "heartbeat experiment",
+        )?;
+        let given = written(w);
+        let ignored: Vec<(&str, bool)> = given
+            .keys()
+            .map(|k| (k.as_str(), !applies(k, experiment)))
+            .collect();
+        ctx.reject_given(
+            "heartbeat",
+            &ignored,
+            "heartbeat experiment",
+            experiment_name(experiment),
         )?;
         let form = pick(
             ctx,
@@ -612,7 +687,7 @@ impl FamilySpec for HeartbeatConfig {
                 .find(|(_, e)| *e == c.experiment)
                 .map(|(n, _)| n.to_string())
         };
-        HeartbeatWire {
+        let full = HeartbeatWire {
             experiment: name(&EXPERIMENTS),
             form: Some(form_name(c.form).to_string()),
             topology: Some(if c.ring { "ring" } else { "full" }.to_string()),
@@ -658,6 +733,11 @@ impl FamilySpec for HeartbeatConfig {
             margin: Some(c.margin),
             obstacle_distance: Some(c.obstacle_distance),
             sight: Some(c.sight),
-        }
+        };
+        let mut table = written(&full);
+        table.retain(|k, _| applies(k, c.experiment));
+        table
+            .try_into()
+            .expect("a subset of a serialised HeartbeatWire deserialises")
     }
 }

@@ -16,6 +16,7 @@ use crate::checks::Ctx;
 use crate::error::ScenarioError;
 use crate::wire::ScenarioWire;
 
+mod classifier;
 pub mod dcs;
 pub mod dlcs;
 pub mod docking;

@@ -6,6 +6,7 @@
 use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
+use crate::family::classifier::{self, CheckedLcs, LcsDefaults, LcsKeys, Strengths};
 use crate::wire::ScenarioWire;
 use armyant_envs::animat::{self, AnimatMap, AnimatParams, BUILTIN_MAPS};
 use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, QConvention, RuleBase, Selection};
@@ -435,7 +436,7 @@ fn validate_controller(
                 )
             })?;
             let (source, rules) = rules(ctx, &format!("{key}.rules"), source)?;
-            let mut params = lcs_params(c, key, ctx)?;
+            let mut params = classifier(c, key, ctx, LcsKind::Rules)?.params;
             params.population = rules.rules.len().max(1);
             Ok(ControllerKind::Rules {
                 source,
@@ -444,36 +445,11 @@ fn validate_controller(
             })
         }
         "lcs" => {
-            let params = lcs_params(c, key, ctx)?;
-            let credit = c.credit.clone().unwrap_or_else(default_credit);
-            match &credit {
-                CreditParams::RewardDistribution { w_pen } => {
-                    ctx.probability(&format!("{key}.credit.w_pen"), *w_pen)?;
-                }
-                CreditParams::BucketBrigade {
-                    head_tax, bid_tax, ..
-                } => {
-                    ctx.probability(&format!("{key}.credit.head_tax"), *head_tax)?;
-                    ctx.probability(&format!("{key}.credit.bid_tax"), *bid_tax)?;
-                }
-                _ => {}
-            }
-            let discovery = c.discovery.clone().unwrap_or_else(default_discovery);
-            if let DiscoveryParams::Ga {
-                period,
-                crossover,
-                mutation,
-            } = &discovery
-            {
-                if *period == 0 {
-                    return Err(ctx.invalid(
-                        &format!("{key}.discovery.period"),
-                        Violation::MustBeAtLeastOne { got: 0 },
-                    ));
-                }
-                ctx.probability(&format!("{key}.discovery.crossover"), *crossover)?;
-                ctx.probability(&format!("{key}.discovery.mutation"), *mutation)?;
-            }
+            let CheckedLcs {
+                params,
+                credit,
+                discovery,
+            } = classifier(c, key, ctx, LcsKind::Lcs)?;
             let initial = match &c.rules {
                 Some(src) => Some(rules(ctx, &format!("{key}.rules"), src)?),
                 None => None,
@@ -545,97 +521,23 @@ fn qlcs_controller(
             "qlcs table",
         )?;
     }
-    let credit = c.credit.clone().unwrap_or(CreditParams::Qlcs {
-        alpha: 0.2,
-        gamma: 0.9,
-        convention: QConvention::Cost,
-    });
-    match &credit {
-        CreditParams::Qlcs { alpha, gamma, .. } => {
-            ctx.positive(&k("credit.alpha"), Some(*alpha), 1.0)?;
-            ctx.probability(&k("credit.alpha"), *alpha)?;
-            ctx.probability(&k("credit.gamma"), *gamma)?;
-        }
-        other => {
-            return Err(ctx.unknown_type(
-                &k("credit.type"),
-                "qlcs credit",
-                other.build().name().to_string(),
-                "qlcs",
-            ));
-        }
-    }
-    let selection = c
-        .selection
-        .clone()
-        .unwrap_or(Selection::EpsilonGreedy { epsilon: 0.1 });
-    match selection {
-        Selection::Roulette => {
-            return Err(ctx.unknown_type(
-                &k("selection.type"),
-                "qlcs selection",
-                "roulette",
-                "epsilon_greedy, boltzmann (Q-values may be negative)",
-            ));
-        }
-        Selection::Boltzmann { temperature } => {
-            ctx.positive(&k("selection.temperature"), Some(temperature), 1.0)?;
-        }
-        Selection::EpsilonGreedy { epsilon } => {
-            ctx.probability(&k("selection.epsilon"), epsilon)?;
-        }
-    }
-    let discovery = c.discovery.clone().unwrap_or(DiscoveryParams::None);
-    if let DiscoveryParams::Ga {
-        period,
-        crossover,
-        mutation,
-    } = &discovery
-    {
-        if *period == 0 {
-            return Err(ctx.invalid(
-                &k("discovery.period"),
-                Violation::MustBeAtLeastOne { got: 0 },
-            ));
-        }
-        ctx.probability(&k("discovery.crossover"), *crossover)?;
-        ctx.probability(&k("discovery.mutation"), *mutation)?;
-    }
-    let initial_q = ctx.finite(&k("initial_strength"), c.initial_strength, 0.0)?;
-    let population = if table {
-        // 2^4 detector states × 2^2 tread commands.
-        (1 << 4) * (1 << 2)
-    } else {
-        ctx.at_least_one(&k("population"), c.population, 32)?
-    };
-    let params = animat::interface::fit_params(LcsParams {
-        population,
-        board_capacity: ctx.at_least_one(&k("board_capacity"), c.board_capacity, 1)?,
-        initial_strength: initial_q,
-        strength_floor: initial_q.min(0.0),
-        dont_care_probability: ctx.probability(
-            &k("dont_care_probability"),
-            c.dont_care_probability.unwrap_or(1.0 / 3.0),
-        )?,
-        selection,
-        ..LcsParams::default()
-    });
-    let rejected = |e: armyant_lcs::LcsError| {
-        ctx.invalid(
-            key,
-            Violation::LcsRejected {
-                reason: e.to_string(),
+    let CheckedLcs {
+        params,
+        credit,
+        discovery,
+    } = classifier(
+        c,
+        key,
+        ctx,
+        LcsKind::Qlcs {
+            population: if table {
+                // 2^4 detector states × 2^2 tread commands.
+                (1 << 4) * (1 << 2)
+            } else {
+                32
             },
-        )
-    };
-    params.validate().map_err(rejected)?;
-    armyant_lcs::ClassifierSystem::random(
-        params.clone(),
-        credit.clone(),
-        discovery.clone(),
-        &mut armyant_core::SeedStreams::new(0).stream("validate"),
-    )
-    .map_err(rejected)?;
+        },
+    )?;
     Ok(ControllerKind::Qlcs {
         params,
         credit,
@@ -644,60 +546,72 @@ fn qlcs_controller(
     })
 }
 
-/// Engine defaults of a learning controller on the animat (SPIE §3):
-/// `n = 32` random rules, `m = 1`, bids `B = 0.1·S`, initial strength 10.
-fn lcs_params(c: &ControllerWire, key: &str, ctx: &Ctx<'_>) -> Result<LcsParams, ScenarioError> {
-    let d = LcsParams::default();
-    let k = |f: &str| format!("{key}.{f}");
-    let population = ctx.at_least_one(&k("population"), c.population, 32)?;
-    let board_capacity = ctx.at_least_one(&k("board_capacity"), c.board_capacity, 1)?;
-    let bid = c.bid_coefficient.unwrap_or(0.1);
-    if !(bid > 0.0 && bid <= 1.0) {
-        return Err(ctx.invalid(
-            &k("bid_coefficient"),
-            Violation::BidCoefficientMustBeInUnitInterval { got: bid },
-        ));
-    }
-    let initial_strength = ctx.positive(&k("initial_strength"), c.initial_strength, 10.0)?;
-    let strength_floor = ctx.positive(&k("strength_floor"), c.strength_floor, 0.1)?;
-    if initial_strength <= strength_floor {
-        return Err(ctx.invalid(
-            &k("initial_strength"),
-            Violation::InitialStrengthMustExceedFloor {
-                initial: initial_strength,
-                floor: strength_floor,
+/// What a controller's classifier-system keys configure.
+#[derive(Debug, Clone, Copy)]
+enum LcsKind {
+    /// Fixed rules: no credit, no discovery.
+    Rules,
+    /// A learning strength-based LCS.
+    Lcs,
+    /// A QLCS with `population` rules by default.
+    Qlcs {
+        /// Default rule count.
+        population: usize,
+    },
+}
+
+/// The controller's classifier-system settings, by the one checker shared
+/// with `[dlcs]` ([`super::classifier`]). Defaults on the animat (SPIE §3):
+/// `n = 32` random rules, `m = 1`, bids `B = 0.1·S`, initial strength 10
+/// over a floor of 0.1, roulette; a QLCS: α = 0.2, γ = 0.9, cost convention
+/// (Chapman & Bay's), ε-greedy with ε = 0.1, initial Q = 0.
+fn classifier(
+    c: &ControllerWire,
+    key: &str,
+    ctx: &Ctx<'_>,
+    kind: LcsKind,
+) -> Result<CheckedLcs, ScenarioError> {
+    let keys = LcsKeys {
+        population: c.population,
+        board_capacity: c.board_capacity,
+        bid_coefficient: c.bid_coefficient,
+        specificity_bid: c.specificity_bid,
+        initial_strength: c.initial_strength,
+        strength_floor: c.strength_floor,
+        dont_care_probability: c.dont_care_probability,
+        selection: c.selection.as_ref(),
+        echo_effectors: c.echo_effectors,
+        credit: c.credit.as_ref(),
+        discovery: c.discovery.as_ref(),
+    };
+    let defaults = match kind {
+        LcsKind::Rules => LcsDefaults {
+            strengths: Strengths::Positive,
+            population: 32,
+            selection: Selection::Roulette,
+            credit: CreditParams::None,
+            discovery: DiscoveryParams::None,
+        },
+        LcsKind::Lcs => LcsDefaults {
+            strengths: Strengths::Positive,
+            population: 32,
+            selection: Selection::Roulette,
+            credit: default_credit(),
+            discovery: default_discovery(),
+        },
+        LcsKind::Qlcs { population } => LcsDefaults {
+            strengths: Strengths::QValues,
+            population,
+            selection: Selection::EpsilonGreedy { epsilon: 0.1 },
+            credit: CreditParams::Qlcs {
+                alpha: 0.2,
+                gamma: 0.9,
+                convention: QConvention::Cost,
             },
-        ));
-    }
-    let p_hash = ctx.probability(
-        &k("dont_care_probability"),
-        c.dont_care_probability.unwrap_or(1.0 / 3.0),
-    )?;
-    let selection = c.selection.clone().unwrap_or(Selection::Roulette);
-    if let Selection::Boltzmann { temperature } = selection {
-        ctx.positive(&k("selection.temperature"), Some(temperature), 1.0)?;
-    }
-    let params = animat::interface::fit_params(LcsParams {
-        population,
-        board_capacity,
-        bid_coefficient: bid,
-        specificity_bid: c.specificity_bid.unwrap_or(false),
-        initial_strength,
-        strength_floor,
-        dont_care_probability: p_hash,
-        selection,
-        echo_effectors: c.echo_effectors.unwrap_or(false),
-        ..d
-    });
-    params.validate().map_err(|e| {
-        ctx.invalid(
-            key,
-            Violation::LcsRejected {
-                reason: e.to_string(),
-            },
-        )
-    })?;
-    Ok(params)
+            discovery: DiscoveryParams::None,
+        },
+    };
+    classifier::check(ctx, key, &keys, &defaults)
 }
 
 /// Reads the rule base `source` names (`builtin:animat-boolean` or a file

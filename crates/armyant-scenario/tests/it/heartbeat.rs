@@ -39,8 +39,8 @@ fn loading_the_resolved_heartbeat_text_gives_the_same_config() {
 #[test]
 fn heartbeat_settings_must_fit_the_number_of_oscillators() {
     let text = SWEEP.replace(
-        "experiment = \"coupling-sweep\"",
-        "experiment = \"entrainment\"\nx0 = [1.0, 0.0]",
+        "form = \"diffusive\"",
+        "form = \"diffusive\"\nx0 = [1.0, 0.0]",
     );
     let err = load(&text).unwrap_err();
     assert!(
@@ -48,8 +48,13 @@ fn heartbeat_settings_must_fit_the_number_of_oscillators() {
         "{err}"
     );
     let msg = err.to_string();
-    assert!(msg.contains("heartbeat.x0") && msg.contains(":7:"), "{msg}");
-    let leader = SWEEP.replace("form = \"diffusive\"", "form = \"diffusive\"\nleader = 4");
+    assert!(msg.contains("heartbeat.x0") && msg.contains(":8:"), "{msg}");
+    let leader = SWEEP
+        .replace(
+            "experiment = \"coupling-sweep\"",
+            "experiment = \"entrainment\"",
+        )
+        .replace("compare_forms = [\"literal\"]", "leader = 4");
     assert!(matches!(
         load(&leader).unwrap_err().violation(),
         Some(Violation::MustFit { .. })
@@ -64,5 +69,30 @@ fn an_unknown_coupling_form_is_named_with_the_forms_there_are() {
         err.to_string()
             .contains("literal, normalised, diffusive, subtractive"),
         "{err}"
+    );
+}
+
+#[test]
+fn a_key_the_experiment_ignores_is_rejected_and_the_resolved_form_omits_it() {
+    // `sweep` is read by the coupling sweep only.
+    let text = SWEEP.replace(
+        "experiment = \"coupling-sweep\"",
+        "experiment = \"entrainment\"",
+    );
+    let err = load(&text).unwrap_err();
+    assert!(
+        matches!(err.violation(), Some(Violation::KeyDoesNotApply { .. })),
+        "{err}"
+    );
+    assert!(err.to_string().contains("heartbeat.compare_forms"), "{err}");
+    // The resolved form of each experiment writes only the keys it reads.
+    let resolved = load(SWEEP).unwrap().resolved_toml;
+    assert!(resolved.contains("sweep = [") && !resolved.contains("leader"));
+    let entrain = text.replace("compare_forms = [\"literal\"]\n", "");
+    let resolved = load(&entrain).unwrap().resolved_toml;
+    assert!(resolved.contains("leader") && !resolved.contains("sweep"));
+    assert_eq!(
+        load(&resolved).unwrap().scenario,
+        load(&entrain).unwrap().scenario
     );
 }

@@ -1,0 +1,148 @@
+//! `experiment = "coupling-sweep"`: entrained/natural frequency and
+//! amplitude against coupling, from several starts and in several coupling
+//! forms (the seed's Figs. 5–8 and the multistability).
+
+use super::*;
+
+/// Span of a random sweep start: positions drawn uniformly in [−2, 2], the
+/// range of the μ = 1 limit cycle.
+const RANDOM_START_SPAN: Real = 2.0;
+
+pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
+    let n = c.omega2.len();
+    let free = natural(c);
+    let natural_mean = mean(free.iter().copied());
+    let mut starts: Vec<(String, Vec<Real>)> = c
+        .starts
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            (
+                if k == 0 {
+                    "x0".to_string()
+                } else {
+                    format!("start-{}", k + 1)
+                },
+                s.clone(),
+            )
+        })
+        .collect();
+    let child = streams.child("sweep");
+    for k in 0..c.random_starts {
+        let mut rng = child.stream(&format!("start-{k}"));
+        let s: Vec<Real> = (0..n)
+            .map(|_| rng.random_range(-RANDOM_START_SPAN..=RANDOM_START_SPAN))
+            .collect();
+        starts.push((format!("random-{}", k + 1), s));
+    }
+    let jobs: Vec<(CouplingForm, usize, Real)> = c
+        .forms
+        .iter()
+        .flat_map(|&f| (0..starts.len()).flat_map(move |s| c.sweep.iter().map(move |&l| (f, s, l))))
+        .collect();
+    let rows: Vec<SweepRow> = jobs
+        .par_iter()
+        .map(|&(form, s, lambda)| {
+            let mut net = network(c, form, lambda, &starts[s].1);
+            with_channel(
+                &mut net,
+                c,
+                streams,
+                &format!("{}/{}/{lambda}", form_name(form), starts[s].0),
+            );
+            let m = measure(&mut net, c.dt, c.duration, c.window, &mut |_| {});
+            let locked = m.locked(c.lock_tolerance);
+            SweepRow {
+                form,
+                start: starts[s].0.clone(),
+                coupling: lambda,
+                measurement: m,
+                locked,
+            }
+        })
+        .collect();
+    let mut metrics = BTreeMap::new();
+    let mut table = Vec::new();
+    for r in &rows {
+        let w = r.measurement.mean_omega();
+        table.push(format!(
+            "{},{},{},{},{},{},{},{}",
+            form_name(r.form),
+            r.start,
+            r.coupling,
+            u8::from(r.locked),
+            u8::from(r.measurement.diverged),
+            w,
+            w / natural_mean,
+            r.measurement.amplitude
+        ));
+    }
+    // The headline: the first start (x0) with the scenario's form.
+    let first: Vec<&SweepRow> = rows
+        .iter()
+        .filter(|r| r.form == c.form && r.start == "x0")
+        .collect();
+    let locked_ratios: Vec<(Real, Real)> = first
+        .iter()
+        .filter(|r| r.locked)
+        .map(|r| (r.coupling, r.measurement.mean_omega() / natural_mean))
+        .collect();
+    metrics.insert(
+        "sweep.locked_fraction".into(),
+        first.iter().filter(|r| r.locked).count() as Real / first.len().max(1) as Real,
+    );
+    metrics.insert(
+        "sweep.diverged".into(),
+        first.iter().filter(|r| r.measurement.diverged).count() as Real,
+    );
+    if let (Some(lo), Some(hi)) = (locked_ratios.first(), locked_ratios.last()) {
+        metrics.insert("sweep.ratio_at_lowest_lock".into(), lo.1);
+        metrics.insert("sweep.ratio_at_highest_lock".into(), hi.1);
+        if locked_ratios.len() >= 2 {
+            let (sx, sy) = locked_ratios
+                .iter()
+                .fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+            let k = locked_ratios.len() as Real;
+            let (mx, my) = (sx / k, sy / k);
+            let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+            for p in &locked_ratios {
+                sxy += (p.0 - mx) * (p.1 - my);
+                sxx += (p.0 - mx) * (p.0 - mx);
+                syy += (p.1 - my) * (p.1 - my);
+            }
+            metrics.insert("sweep.ratio_slope".into(), sxy / sxx);
+            if syy > 0.0 {
+                metrics.insert("sweep.ratio_linearity_r2".into(), sxy * sxy / (sxx * syy));
+            }
+        }
+    }
+    // Distinct locked branches over all starts at each coupling: 2+ = multistable.
+    let mut branches = 0usize;
+    for &l in &c.sweep {
+        let mut ws: Vec<Real> = rows
+            .iter()
+            .filter(|r| r.form == c.form && r.coupling == l && r.locked)
+            .map(|r| r.measurement.mean_omega())
+            .collect();
+        ws.sort_by(Real::total_cmp);
+        ws.dedup_by(|a, b| (*a - *b).abs() < 1e-3 * b.abs());
+        branches = branches.max(ws.len());
+    }
+    metrics.insert("sweep.max_branches".into(), branches as Real);
+    metrics.insert("network.natural_omega".into(), natural_mean);
+    HeartbeatRecord {
+        metrics,
+        table: (
+            "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude".into(),
+            table,
+        ),
+        waves: Vec::new(),
+        sweep: rows,
+        natural_mean,
+        info: serde_json::json!({
+            "experiment": "coupling-sweep",
+            "forms": c.forms.iter().map(|f| form_name(*f)).collect::<Vec<_>>(),
+            "starts": starts.iter().map(|s| serde_json::json!({"name": s.0, "x0": s.1})).collect::<Vec<_>>(),
+        }),
+    }
+}
