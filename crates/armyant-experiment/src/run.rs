@@ -29,6 +29,22 @@ pub enum ExperimentError {
     /// engine and tasks).
     #[error("xcs: {0}")]
     Xcs(String),
+    /// A component refused settings the scenario loader let through: a
+    /// bug in the loader's checks, reported instead of a panic.
+    #[error("the heartbeat network refused its settings: {0}")]
+    Heartbeat(#[from] armyant_heartbeat::HeartbeatError),
+    /// See [`ExperimentError::Heartbeat`].
+    #[error("the DCS actor-critic refused its settings: {0}")]
+    Dcs(#[from] armyant_dcs::DcsError),
+    /// See [`ExperimentError::Heartbeat`].
+    #[error("the classifier system refused its settings: {0}")]
+    Lcs(#[from] armyant_lcs::LcsError),
+    /// See [`ExperimentError::Heartbeat`].
+    #[error("the docking task refused its settings: {0}")]
+    Docking(#[from] armyant_envs::docking::DockingError),
+    /// See [`ExperimentError::Heartbeat`].
+    #[error("the QPRS grid refused its settings: {0}")]
+    Qprs(#[from] armyant_lcs::qprs::QprsError),
     /// A distributed module composition lost its transport.
     #[error("module composition failed: {0}")]
     Composition(String),

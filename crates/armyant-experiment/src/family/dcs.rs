@@ -123,7 +123,7 @@ fn labmate(config: &DcsConfig, map: &str) -> Labmate {
         .expect("the default Labmate settings are valid")
 }
 
-fn controller(config: &DcsConfig) -> ActorCritic {
+fn controller(config: &DcsConfig) -> Result<ActorCritic, ExperimentError> {
     let mut net = DcsParams::new(8, 0);
     net.eps_bmu = config.eps_bmu;
     net.eps_neighbour = config.eps_neighbour;
@@ -150,13 +150,16 @@ fn controller(config: &DcsConfig) -> ActorCritic {
         action: vec![config.prior_speed, 0.0],
         sigma: vec![config.prior_sigma; 2],
     };
-    // Every setting was range-checked by armyant-scenario.
-    ActorCritic::new(net, ac, &[prior]).expect("validated DCS settings")
+    Ok(ActorCritic::new(net, ac, &[prior])?)
 }
 
-fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecord {
+fn run_rep(
+    config: &DcsConfig,
+    trials: usize,
+    streams: &SeedStreams,
+) -> Result<RepRecord, ExperimentError> {
     let mut env = labmate(config, "training");
-    let mut ac = controller(config);
+    let mut ac = controller(config)?;
     let mut env_rng = streams.stream("labmate/train");
     let mut rng = streams.stream("dcs/actor");
     let mut rows = Vec::with_capacity(trials);
@@ -252,7 +255,7 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
     let mut rules = ac.rules();
     rules.inputs = (1..=8).map(|i| format!("sonar{i}")).collect();
     rules.actions = vec!["v".into(), "omega".into()];
-    RepRecord {
+    Ok(RepRecord {
         trials: rows,
         test_collisions,
         test_trials: config.test_trials,
@@ -261,7 +264,7 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
         trials_to_criterion,
         rules,
         test_paths,
-    }
+    })
 }
 
 family_run!(DcsConfig => DcsRecord);
@@ -334,7 +337,7 @@ pub fn run_labmate(
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
     let reps = par_map(opts.threads, &reps, progress, |&r| {
-        let mut rec = run_rep(config, scenario.trials, &streams.child(&format!("rep-{r}")));
+        let mut rec = run_rep(config, scenario.trials, &streams.child(&format!("rep-{r}")))?;
         rec.trials.iter_mut().for_each(|t| t.rep = r);
         Ok(rec)
     })?;

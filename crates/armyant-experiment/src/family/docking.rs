@@ -113,7 +113,11 @@ pub struct ModuleSpec {
 
 /// The classifier system of one module: a complete table of fully specific
 /// classifiers (`2^(input + action bits)` rules) under `credit`.
-fn learner(config: &DockingConfig, spec: ModuleSpec, credit: &CreditParams) -> Box<dyn Learner> {
+fn learner(
+    config: &DockingConfig,
+    spec: ModuleSpec,
+    credit: &CreditParams,
+) -> Result<Box<dyn Learner>, ExperimentError> {
     armyant_lcs::LcsLearner::table(
         spec.input_bits,
         spec.action_bits,
@@ -122,13 +126,11 @@ fn learner(config: &DockingConfig, spec: ModuleSpec, credit: &CreditParams) -> B
         config.initial_strength,
     )
     .map(|l| Box::new(l) as Box<dyn Learner>)
-    // Every setting was validated by armyant-scenario.
-    .expect("validated classifier system settings")
+    .map_err(ExperimentError::from)
 }
 
-fn env(config: &DockingConfig, task: DockingTask) -> Docking {
-    // Validated by armyant-scenario (the same rules as DockingParams::validate).
-    Docking::new(config.env.clone(), task).expect("validated docking settings")
+fn env(config: &DockingConfig, task: DockingTask) -> Result<Docking, ExperimentError> {
+    Ok(Docking::new(config.env.clone(), task)?)
 }
 
 /// The input bits a module composition sees for `task`.
@@ -207,19 +209,19 @@ pub fn dol_modules(
     streams: &SeedStreams,
     thinker_variant: (&str, &str),
     combiner_variant: &str,
-) -> (Module, Module, Module) {
+) -> Result<(Module, Module, Module), ExperimentError> {
     let t = ModuleSpec {
         input_bits: 3,
         action_bits: 2,
     };
     let range = Module::new(
         "range",
-        learner(config, t, &config.thinker_credit),
+        learner(config, t, &config.thinker_credit)?,
         streams.stream(&format!("module/{}/range", thinker_variant.0)),
     );
     let beacon = Module::new(
         "beacon",
-        learner(config, t, &config.thinker_credit),
+        learner(config, t, &config.thinker_credit)?,
         streams.stream(&format!("module/{}/beacon", thinker_variant.1)),
     );
     let combiner = Module::new(
@@ -231,10 +233,10 @@ pub fn dol_modules(
                 action_bits: 4,
             },
             &config.combiner_credit,
-        ),
+        )?,
         streams.stream(&format!("module/{combiner_variant}/combiner")),
     );
-    (range, beacon, combiner)
+    Ok((range, beacon, combiner))
 }
 
 /// The mediator of the docking DOL: the range thinker reads the range
@@ -263,17 +265,17 @@ fn run_rep(
                     action_bits: 4,
                 },
                 &config.credit,
-            ),
+            )?,
             streams.stream("module/monolithic/monolithic"),
         );
-        let mut e = env(config, DockingTask::Seek);
+        let mut e = env(config, DockingTask::Seek)?;
         let run = learn(&mut m, &mut e, &mut streams.stream("env/seek"), trials);
         out.variants.insert(DockingVariant::Monolithic, run);
     }
     if wants(DockingVariant::Holistic) {
-        let (r, b, c) = dol_modules(config, streams, ("holistic", "holistic"), "holistic");
+        let (r, b, c) = dol_modules(config, streams, ("holistic", "holistic"), "holistic")?;
         let mut dol = compose(config, streams, vec![r, b], c, Shaping::Holistic);
-        let mut e = env(config, DockingTask::Seek);
+        let mut e = env(config, DockingTask::Seek)?;
         let run = learn(
             dol.as_mut(),
             &mut e,
@@ -287,7 +289,7 @@ fn run_rep(
     if modular || wants(DockingVariant::Approach) || wants(DockingVariant::Locate) {
         // Each thinker trains on its own streams, so training one alone
         // gives what training both does.
-        let (mut r, mut b, approach, locate, c) = trained_thinkers(config, streams);
+        let (mut r, mut b, approach, locate, c) = trained_thinkers(config, streams)?;
         if modular || wants(DockingVariant::Approach) {
             out.variants.insert(DockingVariant::Approach, approach);
         }
@@ -299,7 +301,7 @@ fn run_rep(
             r.set_learning(false);
             b.set_learning(false);
             let mut dol = compose(config, streams, vec![r, b], c, Shaping::Modular);
-            let mut e = env(config, DockingTask::Seek);
+            let mut e = env(config, DockingTask::Seek)?;
             let run = learn(
                 dol.as_mut(),
                 &mut e,
@@ -311,8 +313,8 @@ fn run_rep(
             if let (_, Some(k)) = checkpoint(DockingVariant::Modular, config.combiner_trials) {
                 // Fresh copies of the same thinkers (the originals are in
                 // the composition), on a stream of their own.
-                let (r, b, ..) = trained_thinkers(config, streams);
-                let mut e = env(config, DockingTask::Seek);
+                let (r, b, ..) = trained_thinkers(config, streams)?;
+                let mut e = env(config, DockingTask::Seek)?;
                 let mut rng = streams.stream("env/pass-through");
                 let row = trial(&mut PassThrough::new(r, b), &mut e, &mut rng, k - 1, false);
                 out.pass_through = Some(row);
@@ -376,23 +378,23 @@ impl Composition for PassThrough {
 fn trained_thinkers(
     config: &DockingConfig,
     streams: &SeedStreams,
-) -> (Module, Module, VariantRun, VariantRun, Module) {
-    let (mut r, mut b, c) = dol_modules(config, streams, ("approach", "locate"), "modular");
-    let mut e = env(config, DockingTask::Approach);
+) -> Result<(Module, Module, VariantRun, VariantRun, Module), ExperimentError> {
+    let (mut r, mut b, c) = dol_modules(config, streams, ("approach", "locate"), "modular")?;
+    let mut e = env(config, DockingTask::Approach)?;
     let approach = learn(
         &mut r,
         &mut e,
         &mut streams.stream("env/approach"),
         config.approach_trials,
     );
-    let mut e = env(config, DockingTask::Locate);
+    let mut e = env(config, DockingTask::Locate)?;
     let locate = learn(
         &mut b,
         &mut e,
         &mut streams.stream("env/locate"),
         config.locate_trials,
     );
-    (r, b, approach, locate, c)
+    Ok((r, b, approach, locate, c))
 }
 
 /// A distributed composition that met a transport error fails the run
@@ -445,7 +447,7 @@ fn compose(
     }
 }
 
-fn scheme_name(config: &DockingConfig, c: &CreditParams) -> String {
+fn scheme_name(config: &DockingConfig, c: &CreditParams) -> Result<String, ExperimentError> {
     let l = learner(
         config,
         ModuleSpec {
@@ -453,8 +455,8 @@ fn scheme_name(config: &DockingConfig, c: &CreditParams) -> String {
             action_bits: 1,
         },
         c,
-    );
-    l.name().to_string()
+    )?;
+    Ok(l.name().to_string())
 }
 
 family_run!(DockingConfig => DockingRecord);
@@ -481,9 +483,9 @@ pub fn run(
         variants,
         max_steps: config.env.max_steps,
         schemes: [
-            scheme_name(config, &config.credit),
-            scheme_name(config, &config.thinker_credit),
-            scheme_name(config, &config.combiner_credit),
+            scheme_name(config, &config.credit)?,
+            scheme_name(config, &config.thinker_credit)?,
+            scheme_name(config, &config.combiner_credit)?,
         ],
     })
 }

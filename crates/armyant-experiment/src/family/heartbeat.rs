@@ -109,11 +109,11 @@ pub fn run(
     let seed = run_seed(scenario, opts);
     let streams = SeedStreams::new(seed);
     let record = match config.experiment {
-        Experiment::Entrainment => entrainment(config, &streams),
-        Experiment::CouplingSweep => in_pool(opts.threads, || Ok(sweep(config, &streams)))?,
-        Experiment::SpeedControl => speed_control(config, &streams),
-        Experiment::LoadError => load_error(config, &streams),
-        Experiment::Pallet => pallet(config, &streams),
+        Experiment::Entrainment => entrainment(config, &streams)?,
+        Experiment::CouplingSweep => in_pool(opts.threads, || sweep(config, &streams))?,
+        Experiment::SpeedControl => speed_control(config, &streams)?,
+        Experiment::LoadError => load_error(config, &streams)?,
+        Experiment::Pallet => pallet(config, &streams)?,
     };
     progress(scenario.seeds, scenario.seeds);
     Ok(record)
@@ -127,10 +127,15 @@ fn topology(ring: bool, lambda: Real) -> Topology {
     }
 }
 
-fn network(c: &HeartbeatConfig, form: CouplingForm, lambda: Real, x0: &[Real]) -> Network {
+fn network(
+    c: &HeartbeatConfig,
+    form: CouplingForm,
+    lambda: Real,
+    x0: &[Real],
+) -> Result<Network, ExperimentError> {
     let mut p = NetworkParams::new(c.omega2.clone(), topology(c.ring, lambda), form);
     p.mu = vec![c.mu; c.omega2.len()];
-    Network::new(p, x0).expect("validated: one x0 per oscillator")
+    Ok(Network::new(p, x0)?)
 }
 
 fn with_channel(net: &mut Network, c: &HeartbeatConfig, streams: &SeedStreams, run: &str) {

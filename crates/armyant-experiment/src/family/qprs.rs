@@ -154,7 +154,7 @@ pub fn run_learner(
     episodes: usize,
     streams: &SeedStreams,
     name: &str,
-) -> LearnerRun {
+) -> Result<LearnerRun, ExperimentError> {
     let axes = config
         .nodes
         .iter()
@@ -165,9 +165,7 @@ pub fn run_learner(
             nodes,
         })
         .collect();
-    // Validated by the scenario loader: grid size, rates and exploration.
-    let mut q = GridQ::new(axes, 2, params(config, representation))
-        .expect("[qprs] settings are validated on load");
+    let mut q = GridQ::new(axes, 2, params(config, representation))?;
     let mut env = CartPole::new(CartPoleParams {
         // Saturates rather than wraps (a wrapped 2^32 would be refused as 0).
         max_steps: Some(u32::try_from(config.max_steps).unwrap_or(u32::MAX)),
@@ -195,13 +193,13 @@ pub fn run_learner(
     let test_steps = (0..config.test_episodes)
         .map(|_| episode(config, &mut env, &mut q, false, &mut env_rng, &mut rng))
         .collect();
-    LearnerRun {
+    Ok(LearnerRun {
         episode_steps,
         episodes_to_criterion: reached,
         test_steps,
         rules: q.rules(),
         pairs: q.nodes() * q.action_count(),
-    }
+    })
 }
 
 family_run!(QprsConfig => QprsRecord);
@@ -219,13 +217,13 @@ pub fn run(
         .collect();
     let runs = par_map(opts.threads, &jobs, progress, |&(r, l)| {
         let (name, rep) = LEARNERS[l];
-        Ok(run_learner(
+        run_learner(
             config,
             rep,
             scenario.trials,
             &streams.child(&format!("rep-{r}")),
             name,
-        ))
+        )
     })?;
     let mut it = runs.into_iter();
     let mut reps = Vec::with_capacity(scenario.seeds);

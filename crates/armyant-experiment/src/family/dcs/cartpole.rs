@@ -164,7 +164,7 @@ pub fn box_centres() -> Vec<Vec<Real>> {
     out
 }
 
-fn controller(config: &DcsConfig, prior_boxes: bool) -> ActorCritic {
+fn controller(config: &DcsConfig, prior_boxes: bool) -> Result<ActorCritic, ExperimentError> {
     let mut net = DcsParams::new(4, 0);
     net.eps_bmu = config.eps_bmu;
     net.eps_neighbour = config.eps_neighbour;
@@ -194,17 +194,16 @@ fn controller(config: &DcsConfig, prior_boxes: bool) -> ActorCritic {
     } else {
         vec![rule(vec![0.0; 4])]
     };
-    // Every setting was range-checked by armyant-scenario.
-    ActorCritic::new(net, ac, &priors).expect("validated DCS settings")
+    Ok(ActorCritic::new(net, ac, &priors)?)
 }
 
 fn dcs(
     config: &DcsConfig,
     (max_failures, balance_steps, prior_boxes): (usize, usize, bool),
     rng: &mut Rng,
-) -> (Learning, usize) {
+) -> Result<(Learning, usize), ExperimentError> {
     let mut env = ContinuousCartPole::new(params(balance_steps)).expect("default settings");
-    let mut ac = controller(config, prior_boxes);
+    let mut ac = controller(config, prior_boxes)?;
     let mut out = Learning::default();
     while out.trial_steps.len() <= max_failures {
         let mut s = env.reset(rng);
@@ -225,7 +224,7 @@ fn dcs(
             break;
         }
     }
-    (out, ac.net().len())
+    Ok((out, ac.net().len()))
 }
 
 /// Runs both learners on every seed.
@@ -245,7 +244,7 @@ pub fn run(
             config,
             (max_failures, balance_steps, prior_boxes),
             &mut s.stream("cartpole/dcs"),
-        );
+        )?;
         Ok(CartPoleRep { dcs, ase, units })
     })?;
     Ok(CartPoleRecord {

@@ -4,11 +4,14 @@
 
 use super::*;
 
-pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
+pub(super) fn entrainment(
+    c: &HeartbeatConfig,
+    streams: &SeedStreams,
+) -> Result<HeartbeatRecord, ExperimentError> {
     let n = c.omega2.len();
     let free = natural(c);
     let start_lambda = if c.couple_at > 0.0 { 0.0 } else { c.coupling };
-    let mut net = network(c, c.form, start_lambda, &c.x0);
+    let mut net = network(c, c.form, start_lambda, &c.x0)?;
     with_channel(&mut net, c, streams, "entrainment");
     let mut coupled = c.couple_at <= 0.0;
     let mut led = false;
@@ -121,7 +124,7 @@ pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Heartbe
             let _ = write!(title, ", back at {j}");
         }
     }
-    HeartbeatRecord {
+    Ok(HeartbeatRecord {
         metrics,
         table: ("agent,omega,natural_omega,network_amplitude".into(), rows),
         waves: vec![
@@ -145,5 +148,5 @@ pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Heartbe
         sweep: Vec::new(),
         natural_mean,
         info: serde_json::json!({ "experiment": "entrainment", "form": form_name(c.form) }),
-    }
+    })
 }

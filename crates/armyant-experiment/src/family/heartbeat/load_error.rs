@@ -13,13 +13,18 @@ struct LoadRun {
     wave: Wave,
 }
 
-fn load_run(c: &HeartbeatConfig, ring: bool, lambda: Real, streams: &SeedStreams) -> LoadRun {
+fn load_run(
+    c: &HeartbeatConfig,
+    ring: bool,
+    lambda: Real,
+    streams: &SeedStreams,
+) -> Result<LoadRun, ExperimentError> {
     let n = c.omega2.len();
     let name = if ring { "ring" } else { "full" };
     let go = |faulty: bool, rec: Option<&mut Recorder>| {
         let mut cc = c.clone();
         cc.ring = ring;
-        let mut net = network(&cc, c.form, lambda, &c.x0);
+        let mut net = network(&cc, c.form, lambda, &c.x0)?;
         with_channel(&mut net, c, streams, &format!("load/{name}/{faulty}"));
         for i in 0..n {
             let f = if faulty && i == c.fault_agent {
@@ -46,11 +51,11 @@ fn load_run(c: &HeartbeatConfig, ring: bool, lambda: Real, streams: &SeedStreams
                 r.push(t, e);
             }
         });
-        (m, peak_e, peak_y)
+        Ok::<_, ExperimentError>((m, peak_e, peak_y))
     };
-    let (_, base_e, base_y) = go(false, None);
+    let (_, base_e, base_y) = go(false, None)?;
     let mut rec = Recorder::new(c, n);
-    let (m, peaks, _) = go(true, Some(&mut rec));
+    let (m, peaks, _) = go(true, Some(&mut rec))?;
     let threshold = base_e.iter().copied().fold(0.0, Real::max) + c.margin * base_y;
     let detectors = peaks.iter().filter(|&&p| p > threshold).count();
     let time_to_lock = entrain::time_to_lock(&m.crossings, c.lock_tolerance).unwrap_or(Real::NAN);
@@ -59,7 +64,7 @@ fn load_run(c: &HeartbeatConfig, ring: bool, lambda: Real, streams: &SeedStreams
         c.fault_agent + 1,
         load::gain_from_force(c.fault_force)
     );
-    LoadRun {
+    Ok(LoadRun {
         detectors,
         threshold,
         error: mean(peaks.iter().copied()),
@@ -71,12 +76,15 @@ fn load_run(c: &HeartbeatConfig, ring: bool, lambda: Real, streams: &SeedStreams
             agent_labels(n, "agent"),
         ),
         peaks,
-    }
+    })
 }
 
-pub(super) fn load_error(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
-    let ring = load_run(c, true, c.ring_coupling, streams);
-    let full = load_run(c, false, c.full_coupling, streams);
+pub(super) fn load_error(
+    c: &HeartbeatConfig,
+    streams: &SeedStreams,
+) -> Result<HeartbeatRecord, ExperimentError> {
+    let ring = load_run(c, true, c.ring_coupling, streams)?;
+    let full = load_run(c, false, c.full_coupling, streams)?;
     let mut metrics = BTreeMap::new();
     let mut rows = Vec::new();
     for (name, r) in [("ring", &ring), ("full", &full)] {
@@ -93,12 +101,12 @@ pub(super) fn load_error(c: &HeartbeatConfig, streams: &SeedStreams) -> Heartbea
             ));
         }
     }
-    HeartbeatRecord {
+    Ok(HeartbeatRecord {
         metrics,
         table: ("topology,agent,peak_error,threshold,flagged".into(), rows),
         waves: vec![ring.wave, full.wave],
         sweep: Vec::new(),
         natural_mean: Real::NAN,
         info: serde_json::json!({ "experiment": "load-error" }),
-    }
+    })
 }

@@ -320,13 +320,16 @@ impl<'a> Carry<'a> {
     }
 }
 
-pub(super) fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
+pub(super) fn pallet(
+    c: &HeartbeatConfig,
+    streams: &SeedStreams,
+) -> Result<HeartbeatRecord, ExperimentError> {
     let free = natural(c);
-    let mut net = network(c, c.form, 0.0, &c.x0);
+    let mut net = network(c, c.form, 0.0, &c.x0)?;
     with_channel(&mut net, c, streams, "pallet");
     let mut carry = Carry::new(c, &free, &net);
     let _ = measure(&mut net, c.dt, c.duration, c.window, &mut |net| {
         carry.step(net)
     });
-    carry.finish(&free)
+    Ok(carry.finish(&free))
 }

@@ -4,7 +4,10 @@
 
 use super::*;
 
-pub(super) fn speed_control(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
+pub(super) fn speed_control(
+    c: &HeartbeatConfig,
+    streams: &SeedStreams,
+) -> Result<HeartbeatRecord, ExperimentError> {
     let n = c.omega2.len();
     let free = natural(c);
     let conv = SpeedConverter::above_free(&free, c.trip_margin, c.speed_gain);
@@ -14,7 +17,7 @@ pub(super) fn speed_control(c: &HeartbeatConfig, streams: &SeedStreams) -> Heart
     } else {
         c.duration / 3.0
     };
-    let mut net = network(c, c.form, 0.0, &c.x0);
+    let mut net = network(c, c.form, 0.0, &c.x0)?;
     with_channel(&mut net, c, streams, "speed-control");
     let mut live = LiveFrequency::new(net.x());
     let mut rec = Recorder::new(c, n);
@@ -82,12 +85,12 @@ pub(super) fn speed_control(c: &HeartbeatConfig, streams: &SeedStreams) -> Heart
             c.slow_at
         ))
     );
-    HeartbeatRecord {
+    Ok(HeartbeatRecord {
         metrics,
         table: ("agent,natural_omega,final_speed".into(), rows),
         waves: vec![rec.wave("speed", title, "speed command", agent_labels(n, "agent"))],
         sweep: Vec::new(),
         natural_mean: mean(free.iter().copied()),
         info: serde_json::json!({ "experiment": "speed-control", "trip": conv.trip, "gain": conv.gain }),
-    }
+    })
 }

@@ -8,7 +8,10 @@ use super::*;
 /// range of the μ = 1 limit cycle.
 const RANDOM_START_SPAN: Real = 2.0;
 
-pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
+pub(super) fn sweep(
+    c: &HeartbeatConfig,
+    streams: &SeedStreams,
+) -> Result<HeartbeatRecord, ExperimentError> {
     let n = c.omega2.len();
     let free = natural(c);
     let natural_mean = mean(free.iter().copied());
@@ -43,7 +46,7 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatReco
     let rows: Vec<SweepRow> = jobs
         .par_iter()
         .map(|&(form, s, lambda)| {
-            let mut net = network(c, form, lambda, &starts[s].1);
+            let mut net = network(c, form, lambda, &starts[s].1)?;
             with_channel(
                 &mut net,
                 c,
@@ -52,15 +55,15 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatReco
             );
             let m = measure(&mut net, c.dt, c.duration, c.window, &mut |_| {});
             let locked = m.locked(c.lock_tolerance);
-            SweepRow {
+            Ok(SweepRow {
                 form,
                 start: starts[s].0.clone(),
                 coupling: lambda,
                 measurement: m,
                 locked,
-            }
+            })
         })
-        .collect();
+        .collect::<Result<_, ExperimentError>>()?;
     let mut metrics = BTreeMap::new();
     let mut table = Vec::new();
     for r in &rows {
@@ -130,7 +133,7 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatReco
     }
     metrics.insert("sweep.max_branches".into(), branches as Real);
     metrics.insert("network.natural_omega".into(), natural_mean);
-    HeartbeatRecord {
+    Ok(HeartbeatRecord {
         metrics,
         table: (
             "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude".into(),
@@ -144,5 +147,5 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatReco
             "forms": c.forms.iter().map(|f| form_name(*f)).collect::<Vec<_>>(),
             "starts": starts.iter().map(|s| serde_json::json!({"name": s.0, "x0": s.1})).collect::<Vec<_>>(),
         }),
-    }
+    })
 }
