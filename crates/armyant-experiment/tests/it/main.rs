@@ -1,4 +1,6 @@
-//! The run loop end to end: determinism across thread counts, learning beats random.
+//! The run loop end to end: seeds matter, learning beats random, every trial
+//! is recorded, a staged run appears only when committed. (Thread-count
+//! independence of every shipped scenario: `crates/armyant/tests/family_suite.rs`.)
 
 use armyant_experiment::{RunOptions, RunRecord, output};
 use armyant_scenario::{Override, load_str};
@@ -40,38 +42,6 @@ fn run(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RunRecord, armyant_experiment::ExperimentError> {
     armyant_experiment::run_trials(s, s.trials_config().unwrap(), opts, progress)
-}
-
-#[test]
-fn the_same_seed_gives_identical_metrics_and_rules_with_one_or_several_threads() {
-    let s = scenario(&[]).scenario;
-    let one = run(
-        &s,
-        &RunOptions {
-            seed: Some(3),
-            threads: Some(1),
-        },
-        &no_progress,
-    )
-    .unwrap();
-    let four = run(
-        &s,
-        &RunOptions {
-            seed: Some(3),
-            threads: Some(4),
-        },
-        &no_progress,
-    )
-    .unwrap();
-    assert_eq!(output::metrics_csv(&one), output::metrics_csv(&four));
-    assert_eq!(
-        output::trajectories_csv(&one),
-        output::trajectories_csv(&four)
-    );
-    let texts = |r: &armyant_experiment::RunRecord| -> Vec<String> {
-        r.rules.iter().map(|f| f.rules.to_text()).collect()
-    };
-    assert_eq!(texts(&one), texts(&four));
 }
 
 #[test]

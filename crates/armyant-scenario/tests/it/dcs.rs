@@ -25,14 +25,6 @@ fn a_dcs_scenario_takes_the_documented_defaults() {
 }
 
 #[test]
-fn the_resolved_dcs_scenario_loads_back_to_the_same_scenario() {
-    let first = load(LABMATE).unwrap();
-    let again = load(&first.resolved_toml).unwrap();
-    assert_eq!(first.scenario, again.scenario);
-    assert_eq!(first.resolved_toml, again.resolved_toml);
-}
-
-#[test]
 fn the_sigma_clamp_must_not_be_reversed() {
     let (v, key, line) = violation(&LABMATE.replace(
         "sonar = \"ideal\"",

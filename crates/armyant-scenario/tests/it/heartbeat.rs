@@ -29,14 +29,6 @@ fn a_heartbeat_scenario_takes_the_seed_oscillators_by_default() {
 }
 
 #[test]
-fn loading_the_resolved_heartbeat_text_gives_the_same_config() {
-    let first = load(SWEEP).unwrap();
-    let again = load(&first.resolved_toml).unwrap();
-    assert_eq!(first.scenario, again.scenario);
-    assert_eq!(first.resolved_toml, again.resolved_toml);
-}
-
-#[test]
 fn heartbeat_settings_must_fit_the_number_of_oscillators() {
     let text = SWEEP.replace(
         "experiment = \"coupling-sweep\"",

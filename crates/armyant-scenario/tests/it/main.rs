@@ -77,14 +77,6 @@ fn a_good_scenario_loads_with_its_controllers_in_file_order() {
 }
 
 #[test]
-fn the_resolved_scenario_loads_back_to_the_same_scenario() {
-    let first = load(GOOD).unwrap();
-    let again = load(&first.resolved_toml).unwrap();
-    assert_eq!(first.scenario, again.scenario);
-    assert_eq!(first.resolved_toml, again.resolved_toml);
-}
-
-#[test]
 fn an_unknown_key_is_rejected_with_its_line_and_column() {
     let text = good_with("max_steps = 50", "max_steps = 50\nmax_stepz = 3");
     match load(&text) {

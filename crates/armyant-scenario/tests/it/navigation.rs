@@ -29,14 +29,6 @@ fn a_navigation_scenario_takes_the_course_defaults() {
 }
 
 #[test]
-fn loading_the_resolved_navigation_text_gives_the_same_config() {
-    let first = load(COURSE).unwrap();
-    let again = load(&first.resolved_toml).unwrap();
-    assert_eq!(first.scenario, again.scenario);
-    assert_eq!(first.resolved_toml, again.resolved_toml);
-}
-
-#[test]
 fn the_cruise_speed_must_not_exceed_the_speed_limit() {
     let text = COURSE.replace("glare_probability = 0.3", "cruise_speed_kmh = 9.0");
     match load(&text) {

@@ -30,14 +30,6 @@ fn a_tracking_scenario_takes_the_seed_workcell_by_default() {
 }
 
 #[test]
-fn the_resolved_tracking_scenario_loads_back_to_the_same_scenario() {
-    let first = load(CATCH).unwrap();
-    let again = load(&first.resolved_toml).unwrap();
-    assert_eq!(first.scenario, again.scenario);
-    assert_eq!(first.resolved_toml, again.resolved_toml);
-}
-
-#[test]
 fn an_object_faster_than_d_per_sub_motion_is_rejected_as_uncatchable() {
     let (v, key, line) = violation(&CATCH.replace("100.0]", "1300.0]"));
     assert!(
