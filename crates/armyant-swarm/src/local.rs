@@ -1,0 +1,94 @@
+//! The world and its agents in one process: one thread per agent, over two
+//! in-process [`LocalBus`]es (the DLCS swarm and the control swarm) that a
+//! pump thread advances like a network's clock.
+
+use crate::agent::{AgentOptions, run_agent};
+use crate::protocol::WORLD;
+use crate::report::mode_run;
+use crate::world::{WorldEvent, WorldOptions, run_world};
+use crate::{Repetition, SwarmError};
+use armyant_core::{AgentId, SeedStreams};
+use armyant_experiment::family::dlcs::ModeRun;
+use armyant_scenario::Scenario;
+use armyant_scenario::family::dlcs::DlcsConfig;
+use armyant_transport::{FaultModel, LocalBus};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+/// Runs repetition `at` of a `[dlcs]` scenario as a world and one thread
+/// per agent over perfect in-process buses; returns the `dlcs` mode's run,
+/// as [`mode_run`] makes it. An agent marked gone fails the run.
+pub fn run_local_rep(
+    scenario: &Scenario,
+    config: &DlcsConfig,
+    at: Repetition,
+) -> Result<ModeRun, SwarmError> {
+    let n = config.agents;
+    // The buses draw nothing when perfect; their streams are their own.
+    let streams = SeedStreams::new(at.seed).child("swarm-local");
+    let net_bus = LocalBus::new(FaultModel::perfect(), streams.stream("net"));
+    let ctl_bus = LocalBus::new(FaultModel::perfect(), streams.stream("ctl"));
+    let world_ctl = ctl_bus.endpoint(WORLD);
+    let ends: Vec<_> = (0..n)
+        .map(|i| {
+            let id = AgentId(i as u32);
+            (net_bus.endpoint(id), ctl_bus.endpoint(id))
+        })
+        .collect();
+    // Patient: threads share the cores with whatever else runs.
+    let world_opts = WorldOptions {
+        agent_timeout: Duration::from_secs(20),
+        settle: Duration::ZERO,
+        ..WorldOptions::default()
+    };
+    let agent_opts = AgentOptions::default();
+    let stop = AtomicBool::new(false);
+    let mut gone = Vec::new();
+    let (world, reports) = std::thread::scope(|s| {
+        s.spawn(|| {
+            while !stop.load(Ordering::Relaxed) {
+                net_bus.advance();
+                ctl_bus.advance();
+                std::thread::sleep(Duration::from_micros(50));
+            }
+        });
+        let agents: Vec<_> = ends
+            .into_iter()
+            .enumerate()
+            .map(|(i, (net, ctl))| {
+                let opts = &agent_opts;
+                s.spawn(move || run_agent(config, at, i, 0, net, ctl, opts))
+            })
+            .collect();
+        let world = run_world(scenario, config, at, 0, world_ctl, &world_opts, &mut |e| {
+            if let WorldEvent::Gone(i) = e {
+                gone.push(i);
+            }
+        });
+        let reports: Vec<_> = agents
+            .into_iter()
+            .enumerate()
+            .map(|(i, h)| h.join().unwrap_or(Err(SwarmError::Panicked(i))))
+            .collect();
+        stop.store(true, Ordering::Relaxed);
+        (world, reports)
+    });
+    let world = world?;
+    if let Some(&agent) = gone.first() {
+        return Err(SwarmError::AgentGone { rep: at.rep, agent });
+    }
+    let reports = reports.into_iter().collect::<Result<Vec<_>, _>>()?;
+    mode_run(at.rep, n, scenario.trials, &world, &reports)
+}
+
+/// [`run_local_rep`] for every repetition of the scenario, one after
+/// another: the `dlcs_runs` of `armyant_experiment::family::dlcs::run_with`.
+pub fn run_local(
+    scenario: &Scenario,
+    config: &DlcsConfig,
+    seed: u64,
+) -> Result<Vec<ModeRun>, SwarmError> {
+    (0..scenario.seeds)
+        .map(|rep| run_local_rep(scenario, config, Repetition { seed, rep }))
+        .collect()
+}
