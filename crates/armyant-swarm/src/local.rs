@@ -4,7 +4,7 @@
 
 use crate::agent::{AgentOptions, run_agent};
 use crate::protocol::WORLD;
-use crate::report::mode_run;
+use crate::report::{AgentReport, WorldReport, mode_run};
 use crate::world::{WorldEvent, WorldOptions, run_world};
 use crate::{Repetition, SwarmError};
 use armyant_core::{AgentId, SeedStreams};
@@ -16,13 +16,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 /// Runs repetition `at` of a `[dlcs]` scenario as a world and one thread
-/// per agent over perfect in-process buses; returns the `dlcs` mode's run,
-/// as [`mode_run`] makes it. An agent marked gone fails the run.
-pub fn run_local_rep(
+/// per agent over perfect in-process buses; returns the world's report and
+/// the agents' (in agent order). An agent marked gone fails the run.
+pub fn run_local_reports(
     scenario: &Scenario,
     config: &DlcsConfig,
     at: Repetition,
-) -> Result<ModeRun, SwarmError> {
+) -> Result<(WorldReport, Vec<AgentReport>), SwarmError> {
     let n = config.agents;
     // The buses draw nothing when perfect; their streams are their own.
     let streams = SeedStreams::new(at.seed).child("swarm-local");
@@ -78,7 +78,18 @@ pub fn run_local_rep(
         return Err(SwarmError::AgentGone { rep: at.rep, agent });
     }
     let reports = reports.into_iter().collect::<Result<Vec<_>, _>>()?;
-    mode_run(at.rep, n, scenario.trials, &world, &reports)
+    Ok((world, reports))
+}
+
+/// [`run_local_reports`] made into the `dlcs` mode's run of the
+/// repetition, as [`mode_run`] makes it.
+pub fn run_local_rep(
+    scenario: &Scenario,
+    config: &DlcsConfig,
+    at: Repetition,
+) -> Result<ModeRun, SwarmError> {
+    let (world, reports) = run_local_reports(scenario, config, at)?;
+    mode_run(at.rep, config.agents, scenario.trials, &world, &reports)
 }
 
 /// [`run_local_rep`] for every repetition of the scenario, one after
