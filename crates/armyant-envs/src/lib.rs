@@ -10,7 +10,8 @@
 //!   (the built-in `spie` world and the `cluttered-lab`).
 //! - [`multi_animat`]: several animats in one world (the DLCS task, SPEC §5.2).
 //! - [`labmate`]: the Labmate with eight sonars and bumpers (seed 001, SPEC §5.4).
-//! - [`course`]: the obstacle course and random caves with competition scoring (SPEC §5.5).
+//! - [`course`]: the obstacle course with competition scoring (SPEC §5.5).
+//! - [`cave`]: random unknown caves heard through an imprecise acoustic fan (SPEC §7).
 //! - [`docking`]: IR beacons, an ultrasonic range, rotation and translation (SPEC §4, §5.3).
 //! - [`multiplexer`]: the k-bit multiplexer (SPEC §2.4).
 //! - [`woods`]: Woods1 and Woods2, toroidal food-finding grids (SPEC §2.4).
@@ -33,6 +34,7 @@
 
 pub mod animat;
 pub mod cartpole;
+pub mod cave;
 pub mod course;
 pub mod docking;
 pub mod labmate;

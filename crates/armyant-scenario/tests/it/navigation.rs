@@ -99,7 +99,7 @@ fn a_course_key_in_a_cave_task_is_an_error_naming_key_and_line() {
 
 #[test]
 fn a_cave_may_hold_at_most_max_cave_rocks_rocks() {
-    let max = armyant_envs::course::MAX_CAVE_ROCKS;
+    let max = armyant_envs::cave::MAX_CAVE_ROCKS;
     assert!(load(&(SSX.to_string() + &format!("rocks = {max}\n"))).is_ok());
     // More would make drawing a passable cave take minutes or never end.
     match load(&(SSX.to_string() + "rocks = 1000\n")) {
