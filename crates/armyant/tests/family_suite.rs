@@ -46,7 +46,7 @@ struct Case {
 }
 
 macro_rules! family_suite {
-    ($($test:ident: $name:literal, sets [$($set:literal),* $(,)?], files [$($file:literal),* $(,)?];)*) => {
+    ($($test:ident: $name:literal, sets $sets:expr, files $files:expr;)*) => {
         /// Every scenario the suite covers.
         const CASES: &[&str] = &[$($name),*];
         $(
@@ -54,185 +54,221 @@ macro_rules! family_suite {
             fn $test() {
                 check(&Case {
                     name: $name,
-                    sets: &[$($set),*],
-                    files: &[$($file),*],
+                    sets: $sets,
+                    files: $files,
                 });
             }
         )*
     };
 }
 
+/// The documented files of the families or experiments that several
+/// scenarios share.
+const TRIALS: &[&str] = &[
+    "metrics.csv",
+    "trajectories.csv",
+    "rules/*/rep-*.rules",
+    "plots/learning_curve",
+    "plots/trajectories",
+];
+const ENTRAINMENT: &[&str] = &[
+    "metrics.csv",
+    "waveforms.csv",
+    "waveforms_end.csv",
+    "plots/waveforms",
+    "plots/waveforms_end",
+];
+const SWEEP: &[&str] = &["metrics.csv", "plots/omega_ratio", "plots/amplitude"];
+const LABMATE: &[&str] = &[
+    "metrics.csv",
+    "rules/rep-*.json",
+    "rules/rep-*.txt",
+    "plots/td_error",
+    "plots/reinforcement",
+    "plots/collision_free",
+    "plots/units",
+    "plots/test_trajectory",
+];
+const MUX: &[&str] = &[
+    "curves.csv",
+    "seeds.csv",
+    "populations/rep-*.json",
+    "plots/accuracy",
+    "plots/population",
+];
+const WOODS: &[&str] = &[
+    "curves.csv",
+    "seeds.csv",
+    "populations/rep-*.json",
+    "plots/steps_to_food",
+    "plots/population",
+];
+const COURSE: &[&str] = &["runs.csv", "track.csv", "plots/track-*"];
+
+/// Shortened runs shared by several scenarios.
+const TWO_SHORT_TRIALS: &[&str] = &["scenario.seeds=2", "scenario.trials=2"];
+const SHORT_ENTRAINMENT: &[&str] = &["heartbeat.duration=40.0", "heartbeat.window=[20.0, 40.0]"];
+const SHORT_SWEEP: &[&str] = &[
+    "heartbeat.duration=40.0",
+    "heartbeat.window=[20.0, 40.0]",
+    "heartbeat.sweep=[0.1, 0.5]",
+    "heartbeat.random_starts=1",
+];
+const SHORT_LABMATE: &[&str] = &[
+    "scenario.seeds=1",
+    "scenario.trials=5",
+    "dcs.test_trials=2",
+    "dcs.window=5",
+];
+const SHORT_COURSE: &[&str] = &["scenario.seeds=2", "navigation.course_length_m=10.0"];
+
 family_suite! {
     // trials (`[environment]` + `[controllers.*]`)
     animat: "animat",
-        sets ["scenario.seeds=2", "scenario.trials=2"],
-        files ["metrics.csv", "trajectories.csv", "rules/*/rep-*.rules",
-               "plots/learning_curve", "plots/trajectories"];
+        sets TWO_SHORT_TRIALS,
+        files TRIALS;
     animat_lab: "animat-lab",
-        sets ["scenario.seeds=2", "scenario.trials=2"],
-        files ["metrics.csv", "trajectories.csv", "rules/*/rep-*.rules",
-               "plots/learning_curve", "plots/trajectories"];
+        sets TWO_SHORT_TRIALS,
+        files TRIALS;
     animat_qlcs: "animat-qlcs",
-        sets ["scenario.seeds=2", "scenario.trials=2"],
-        files ["metrics.csv", "trajectories.csv", "rules/*/rep-*.rules",
-               "plots/learning_curve", "plots/trajectories"];
+        sets TWO_SHORT_TRIALS,
+        files TRIALS;
     // dlcs
     dlcs_animat: "dlcs-animat",
-        sets ["scenario.seeds=2", "dlcs.max_steps=40"],
-        files ["metrics.csv", "trajectories.csv", "rules/*/rep-000-agent-*.rules",
+        sets &["scenario.seeds=2", "dlcs.max_steps=40"],
+        files &["metrics.csv", "trajectories.csv", "rules/*/rep-000-agent-*.rules",
                "plots/trajectories_side_by_side", "plots/trajectories_*",
                "plots/success_per_trial", "plots/success_vs_seeds"];
     // heartbeat
     heartbeat: "heartbeat",
-        sets ["heartbeat.duration=40.0", "heartbeat.window=[20.0, 40.0]"],
-        files ["metrics.csv", "waveforms.csv", "waveforms_end.csv",
-               "plots/waveforms", "plots/waveforms_end"];
+        sets SHORT_ENTRAINMENT,
+        files ENTRAINMENT;
     heartbeat_four: "heartbeat-four",
-        sets ["heartbeat.duration=40.0", "heartbeat.window=[20.0, 40.0]"],
-        files ["metrics.csv", "waveforms.csv", "waveforms_end.csv",
-               "plots/waveforms", "plots/waveforms_end"];
+        sets SHORT_ENTRAINMENT,
+        files ENTRAINMENT;
     heartbeat_leader: "heartbeat-leader",
-        sets ["heartbeat.duration=40.0", "heartbeat.window=[20.0, 40.0]"],
-        files ["metrics.csv", "waveforms.csv", "waveforms_end.csv",
-               "plots/waveforms", "plots/waveforms_end"];
+        sets SHORT_ENTRAINMENT,
+        files ENTRAINMENT;
     heartbeat_sweep: "heartbeat-sweep",
-        sets ["heartbeat.duration=40.0", "heartbeat.window=[20.0, 40.0]",
-              "heartbeat.sweep=[0.1, 0.5]", "heartbeat.random_starts=1"],
-        files ["metrics.csv", "plots/omega_ratio", "plots/amplitude"];
+        sets SHORT_SWEEP,
+        files SWEEP;
     heartbeat_sweep_forms: "heartbeat-sweep-forms",
-        sets ["heartbeat.duration=40.0", "heartbeat.window=[20.0, 40.0]",
-              "heartbeat.sweep=[0.1, 0.5]", "heartbeat.random_starts=1"],
-        files ["metrics.csv", "plots/omega_ratio", "plots/amplitude"];
+        sets SHORT_SWEEP,
+        files SWEEP;
     heartbeat_channel: "heartbeat-channel",
-        sets ["heartbeat.duration=80.0", "heartbeat.window=[60.0, 80.0]"],
-        files ["metrics.csv", "waveforms.csv", "waveforms_end.csv",
-               "plots/waveforms", "plots/waveforms_end"];
+        sets &["heartbeat.duration=80.0", "heartbeat.window=[60.0, 80.0]"],
+        files ENTRAINMENT;
     heartbeat_speed: "heartbeat-speed",
-        sets ["heartbeat.duration=80.0", "heartbeat.couple_at=20.0", "heartbeat.slow_at=50.0"],
-        files ["metrics.csv", "speed.csv", "plots/speed"];
+        sets &["heartbeat.duration=80.0", "heartbeat.couple_at=20.0", "heartbeat.slow_at=50.0"],
+        files &["metrics.csv", "speed.csv", "plots/speed"];
     heartbeat_load: "heartbeat-load",
-        sets ["heartbeat.duration=40.0", "heartbeat.window=[20.0, 40.0]"],
-        files ["metrics.csv", "errors_ring.csv", "errors_full.csv",
+        sets SHORT_ENTRAINMENT,
+        files &["metrics.csv", "errors_ring.csv", "errors_full.csv",
                "plots/errors_ring", "plots/errors_full"];
     heartbeat_pallet: "heartbeat-pallet",
-        sets ["heartbeat.duration=60.0"],
-        files ["metrics.csv", "pallet_speed.csv", "pallet_progress.csv",
+        sets &["heartbeat.duration=60.0"],
+        files &["metrics.csv", "pallet_speed.csv", "pallet_progress.csv",
                "plots/pallet_speed", "plots/pallet_progress"];
     heartbeat_leave: "heartbeat-leave",
-        sets ["heartbeat.duration=90.0", "heartbeat.leave_at=30.0", "heartbeat.join_at=60.0",
+        sets &["heartbeat.duration=90.0", "heartbeat.leave_at=30.0", "heartbeat.join_at=60.0",
               "heartbeat.window=[75.0, 90.0]"],
-        files ["metrics.csv", "waveforms.csv", "waveforms_end.csv",
-               "plots/waveforms", "plots/waveforms_end"];
+        files ENTRAINMENT;
     // tracking
     tracking_timeline: "tracking-timeline",
-        sets ["tracking.frames=20"],
-        files ["timeline.csv", "plots/timeline", "plots/lags", "plots/motion_lag"];
+        sets &["tracking.frames=20"],
+        files &["timeline.csv", "plots/timeline", "plots/lags", "plots/motion_lag"];
     catch: "catch",
-        sets ["scenario.seeds=2"],
-        files ["metrics.csv", "catches.csv", "timeline.csv", "plots/catch_rate",
+        sets &["scenario.seeds=2"],
+        files &["metrics.csv", "catches.csv", "timeline.csv", "plots/catch_rate",
                "plots/timeline", "plots/lags", "plots/motion_lag"];
     catch_sweep: "catch-sweep",
-        sets ["scenario.seeds=2",
+        sets &["scenario.seeds=2",
               "tracking.sweep.speed_mm_s=[100.0, 1300.0]",
               "tracking.sweep.extra_lag_ms=[0.0, 100.0]",
               "tracking.sweep.u_jitter_ms=[0.0, 30.0]",
               "tracking.sweep.q_ms=[20.0, 320.0]",
               "tracking.sweep.velocity_sd_mm_s=[0.0, 160.0]"],
-        files ["metrics.csv", "catches.csv", "timeline.csv", "plots/sweep_*",
+        files &["metrics.csv", "catches.csv", "timeline.csv", "plots/sweep_*",
                "plots/timeline", "plots/lags", "plots/motion_lag"];
     // dcs
     labmate_ideal: "labmate-ideal",
-        sets ["scenario.seeds=1", "scenario.trials=5", "dcs.test_trials=2", "dcs.window=5"],
-        files ["metrics.csv", "rules/rep-*.json", "rules/rep-*.txt", "plots/td_error",
-               "plots/reinforcement", "plots/collision_free", "plots/units",
-               "plots/test_trajectory"];
+        sets SHORT_LABMATE,
+        files LABMATE;
     labmate_realistic: "labmate-realistic",
-        sets ["scenario.seeds=1", "scenario.trials=5", "dcs.test_trials=2", "dcs.window=5"],
-        files ["metrics.csv", "rules/rep-*.json", "rules/rep-*.txt", "plots/td_error",
-               "plots/reinforcement", "plots/collision_free", "plots/units",
-               "plots/test_trajectory"];
+        sets SHORT_LABMATE,
+        files LABMATE;
     labmate_smoke: "labmate-smoke",
-        sets ["scenario.seeds=1", "scenario.trials=5", "dcs.test_trials=2", "dcs.window=5"],
-        files ["metrics.csv", "rules/rep-*.json", "rules/rep-*.txt", "plots/td_error",
-               "plots/reinforcement", "plots/collision_free", "plots/units",
-               "plots/test_trajectory"];
+        sets SHORT_LABMATE,
+        files LABMATE;
     labmate_straight: "labmate-straight",
-        sets ["scenario.seeds=1", "scenario.trials=5", "dcs.test_trials=2", "dcs.window=5"],
-        files ["metrics.csv", "rules/rep-*.json", "rules/rep-*.txt", "plots/td_error",
-               "plots/reinforcement", "plots/collision_free", "plots/units",
-               "plots/test_trajectory"];
+        sets SHORT_LABMATE,
+        files LABMATE;
     dcs_ring: "dcs-ring",
-        sets ["scenario.seeds=1", "dcs.points=500"],
-        files ["metrics.csv", "map.csv", "plots/ring_graph"];
+        sets &["scenario.seeds=1", "dcs.points=500"],
+        files &["metrics.csv", "map.csv", "plots/ring_graph"];
     cartpole_dcs: "cartpole-dcs",
-        sets ["scenario.seeds=2", "dcs.max_failures=5", "dcs.balance_steps=200", "dcs.window=5"],
-        files ["metrics.csv", "plots/balanced", "plots/trial_length"];
+        sets &["scenario.seeds=2", "dcs.max_failures=5", "dcs.balance_steps=200", "dcs.window=5"],
+        files &["metrics.csv", "plots/balanced", "plots/trial_length"];
     // qprs
     cartpole_qprs: "cartpole-qprs",
-        sets ["scenario.seeds=2", "scenario.trials=10", "qprs.max_steps=100",
+        sets &["scenario.seeds=2", "scenario.trials=10", "qprs.max_steps=100",
               "qprs.test_episodes=2"],
-        files ["episodes.csv", "criterion.csv", "plots/episodes_to_criterion",
+        files &["episodes.csv", "criterion.csv", "plots/episodes_to_criterion",
                "plots/episode_steps"];
     // xcs
     mux6: "mux6",
-        sets ["scenario.seeds=2", "scenario.trials=400"],
-        files ["curves.csv", "seeds.csv", "populations/rep-*.json", "plots/accuracy",
-               "plots/population"];
+        sets &["scenario.seeds=2", "scenario.trials=400"],
+        files MUX;
     mux11: "mux11",
-        sets ["scenario.seeds=2", "scenario.trials=500"],
-        files ["curves.csv", "seeds.csv", "populations/rep-*.json", "plots/accuracy",
-               "plots/population"];
+        sets &["scenario.seeds=2", "scenario.trials=500"],
+        files MUX;
     mux20: "mux20",
-        sets ["scenario.seeds=2", "scenario.trials=600"],
-        files ["curves.csv", "seeds.csv", "populations/rep-*.json", "plots/accuracy",
-               "plots/population"];
+        sets &["scenario.seeds=2", "scenario.trials=600"],
+        files MUX;
     mux37: "mux37",
-        sets ["scenario.seeds=1", "scenario.trials=1000", "xcs.n=500"],
-        files ["curves.csv", "seeds.csv", "populations/rep-*.json", "plots/accuracy",
-               "plots/population"];
+        sets &["scenario.seeds=1", "scenario.trials=1000", "xcs.n=500"],
+        files MUX;
     woods1: "woods1",
-        sets ["scenario.seeds=2", "scenario.trials=60"],
-        files ["curves.csv", "seeds.csv", "populations/rep-*.json", "plots/steps_to_food",
-               "plots/population"];
+        sets &["scenario.seeds=2", "scenario.trials=60"],
+        files WOODS;
     woods2: "woods2",
-        sets ["scenario.seeds=2", "scenario.trials=60"],
-        files ["curves.csv", "seeds.csv", "populations/rep-*.json", "plots/steps_to_food",
-               "plots/population"];
+        sets &["scenario.seeds=2", "scenario.trials=60"],
+        files WOODS;
     // navigation
     course_bob: "course-bob",
-        sets ["scenario.seeds=2", "navigation.course_length_m=10.0"],
-        files ["runs.csv", "track.csv", "plots/track-*"];
+        sets SHORT_COURSE,
+        files COURSE;
     course_calvin: "course-calvin",
-        sets ["scenario.seeds=2", "navigation.course_length_m=10.0"],
-        files ["runs.csv", "track.csv", "plots/track-*"];
+        sets SHORT_COURSE,
+        files COURSE;
     navigation_compare: "navigation-compare",
-        sets ["scenario.seeds=2", "navigation.lcs_training_caves=2"],
-        files ["table.csv", "caves.csv", "lcs_training.csv", "plots/cave-*"];
+        sets &["scenario.seeds=2", "navigation.lcs_training_caves=2"],
+        files &["table.csv", "caves.csv", "lcs_training.csv", "plots/cave-*"];
     ssx_fuzzy: "ssx-fuzzy",
-        sets ["scenario.seeds=2"],
-        files ["table.csv", "caves.csv", "plots/cave-*"];
+        sets &["scenario.seeds=2"],
+        files &["table.csv", "caves.csv", "plots/cave-*"];
     // docking
     docking: "docking",
-        sets ["scenario.seeds=2", "scenario.trials=3", "docking.approach_trials=3",
+        sets &["scenario.seeds=2", "scenario.trials=3", "docking.approach_trials=3",
               "docking.locate_trials=6", "docking.combiner_trials=3"],
-        files ["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_*"];
+        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_*"];
     docking_monolithic: "docking-monolithic",
-        sets ["scenario.seeds=2", "scenario.trials=3"],
-        files ["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_monolithic"];
+        sets &["scenario.seeds=2", "scenario.trials=3"],
+        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_monolithic"];
     docking_holistic: "docking-holistic",
-        sets ["scenario.seeds=2", "scenario.trials=3"],
-        files ["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_holistic"];
+        sets &["scenario.seeds=2", "scenario.trials=3"],
+        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_holistic"];
     docking_approach: "docking-approach",
-        sets ["scenario.seeds=2", "docking.approach_trials=3"],
-        files ["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_approach"];
+        sets &["scenario.seeds=2", "docking.approach_trials=3"],
+        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_approach"];
     docking_locate: "docking-locate",
-        sets ["scenario.seeds=2", "docking.locate_trials=6", "docking.locate_left_until=2",
+        sets &["scenario.seeds=2", "docking.locate_trials=6", "docking.locate_left_until=2",
               "docking.locate_right_until=4"],
-        files ["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_locate"];
+        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_locate"];
     docking_modular: "docking-modular",
-        sets ["scenario.seeds=2", "docking.approach_trials=3", "docking.locate_trials=6",
+        sets &["scenario.seeds=2", "docking.approach_trials=3", "docking.locate_trials=6",
               "docking.combiner_trials=3"],
-        files ["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_approach",
+        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_approach",
                "plots/steps_locate", "plots/steps_modular"];
 }
 
