@@ -1,6 +1,8 @@
-//! The run loop end to end: determinism across thread counts, learning beats random.
+//! The run loop end to end: seeds matter, learning beats random, every trial
+//! is recorded, a staged run appears only when committed. (Thread-count
+//! independence of every shipped scenario: `crates/armyant/tests/family_suite.rs`.)
 
-use armyant_experiment::family::trials::record::{metrics_csv, trajectories_csv};
+use armyant_experiment::family::trials::record::metrics_csv;
 use armyant_experiment::{RunOptions, TrialsRecord, output};
 use armyant_scenario::{Override, load_str};
 use std::path::Path;
@@ -41,35 +43,6 @@ fn run(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<TrialsRecord, armyant_experiment::ExperimentError> {
     armyant_experiment::run_trials(s, s.trials_config().unwrap(), opts, progress)
-}
-
-#[test]
-fn the_same_seed_gives_identical_metrics_and_rules_with_one_or_several_threads() {
-    let s = scenario(&[]).scenario;
-    let one = run(
-        &s,
-        &RunOptions {
-            seed: Some(3),
-            threads: Some(1),
-        },
-        &no_progress,
-    )
-    .unwrap();
-    let four = run(
-        &s,
-        &RunOptions {
-            seed: Some(3),
-            threads: Some(4),
-        },
-        &no_progress,
-    )
-    .unwrap();
-    assert_eq!(metrics_csv(&one), metrics_csv(&four));
-    assert_eq!(trajectories_csv(&one), trajectories_csv(&four));
-    let texts = |r: &armyant_experiment::TrialsRecord| -> Vec<String> {
-        r.rules.iter().map(|f| f.rules.to_text()).collect()
-    };
-    assert_eq!(texts(&one), texts(&four));
 }
 
 #[test]

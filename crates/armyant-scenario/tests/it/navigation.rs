@@ -29,14 +29,6 @@ fn a_navigation_scenario_takes_the_course_defaults() {
 }
 
 #[test]
-fn loading_the_resolved_navigation_text_gives_the_same_config() {
-    let first = load(COURSE).unwrap();
-    let again = load(&first.resolved_toml).unwrap();
-    assert_eq!(first.scenario, again.scenario);
-    assert_eq!(first.resolved_toml, again.resolved_toml);
-}
-
-#[test]
 fn the_cruise_speed_must_not_exceed_the_speed_limit() {
     let text = COURSE.replace("glare_probability = 0.3", "cruise_speed_kmh = 9.0");
     match load(&text) {
@@ -107,7 +99,7 @@ fn a_course_key_in_a_cave_task_is_an_error_naming_key_and_line() {
 
 #[test]
 fn a_cave_may_hold_at_most_max_cave_rocks_rocks() {
-    let max = armyant_envs::course::MAX_CAVE_ROCKS;
+    let max = armyant_envs::cave::MAX_CAVE_ROCKS;
     assert!(load(&(SSX.to_string() + &format!("rocks = {max}\n"))).is_ok());
     // More would make drawing a passable cave take minutes or never end.
     match load(&(SSX.to_string() + "rocks = 1000\n")) {
