@@ -226,7 +226,13 @@ fn cart(p: &CourseParams) -> AckermannCart {
 }
 
 /// Body: two discs of 0.55 m radius (rear axle and front), a 1.1 m wide cart.
-const BODY_RADIUS: Real = 0.55;
+pub const BODY_RADIUS: Real = 0.55;
+
+/// The course cart's five sonar beams (rad from the heading, + = left, leftmost first).
+pub const SONAR_ANGLES: [Real; 5] = [0.6, 0.3, 0.0, -0.3, -0.6];
+
+/// The course sonar's range (m).
+pub const SONAR_MAX_RANGE: Real = 6.0;
 
 fn front(pose: Pose, wheelbase: Real) -> Pose {
     Pose::new(
@@ -357,8 +363,8 @@ impl Course {
         let world = World::new(bales.clone()).expect("generated bales are valid rectangles");
         let (fwd, sides) = cameras(p.wheelbase);
         let sonar = SonarRing {
-            angles: vec![0.6, 0.3, 0.0, -0.3, -0.6],
-            max_range: 6.0,
+            angles: SONAR_ANGLES.to_vec(),
+            max_range: SONAR_MAX_RANGE,
             min_range: 0.2,
             beam_half_angle: 0.15,
             rays_per_beam: 3,
@@ -416,6 +422,11 @@ impl Course {
     /// The lane.
     pub fn lane(&self) -> &Lane {
         &self.lane
+    }
+
+    /// The cart's pose (rear axle; the heading is the body's).
+    pub fn pose(&self) -> Pose {
+        self.state.pose
     }
 
     /// The forward camera (BOB's) and the two side cameras (CALVIN's, left

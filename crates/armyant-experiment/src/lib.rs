@@ -52,6 +52,8 @@ pub mod output;
 pub mod record;
 pub mod result;
 pub mod run;
+pub mod trace;
+pub mod world;
 
 pub use output::{Meta, StagedRun, stage};
 pub use record::{RunRecord, TrajectoryRecord, TrialRow};

@@ -65,6 +65,8 @@ pub struct RunRecord {
     pub trajectories: Vec<TrajectoryRecord>,
     /// Final rule bases.
     pub rules: Vec<FinalRules>,
+    /// Per-step traces of the recorded trials (`steps.csv`, for the replay).
+    pub steps: Vec<crate::trace::StepTrace>,
 }
 
 /// What each summary metric means (`<controller>.<metric>`).

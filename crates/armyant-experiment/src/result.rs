@@ -59,6 +59,11 @@ impl Recorded for RunRecord {
                 "trajectories.csv".to_string(),
                 output::trajectories_csv(self).into_bytes(),
             ),
+            // Replay (issue 17): per-step poses, sensors, commands, acting rules.
+            (
+                "steps.csv".to_string(),
+                crate::trace::trials_steps_csv(&self.steps).into_bytes(),
+            ),
         ];
         for f in &self.rules {
             files.push((

@@ -49,6 +49,8 @@ struct JobOutput {
     rows: Vec<TrialRow>,
     paths: Vec<TrajectoryRecord>,
     rules: Option<FinalRules>,
+    // Replay (issue 17): per-step traces of the recorded trials.
+    steps: Vec<crate::trace::StepTrace>,
 }
 
 /// The run seed in force.
@@ -166,6 +168,7 @@ pub fn run_trials(
         record.rows.extend(o.rows);
         record.trajectories.extend(o.paths);
         record.rules.extend(o.rules);
+        record.steps.extend(o.steps);
     }
     Ok(record)
 }
@@ -188,12 +191,16 @@ fn run_job(
     let record_paths = rep < scenario.trajectory_reps;
     let mut rows = Vec::with_capacity(scenario.trials);
     let mut paths = Vec::new();
+    let mut traces = Vec::new();
     for trial in 0..scenario.trials {
         let mut obs = env.reset(&mut env_rng);
         let keep = record_paths && (trial == 0 || trial + 1 == scenario.trials);
         let mut points = Vec::new();
+        // Replay (issue 17): the same trials' poses, sensors, commands, payoffs, acting rules.
+        let mut steps = Vec::new();
         if keep {
             points.push((env.pose().x, env.pose().y));
+            steps.push(crate::trace::StepSample::start(env.pose(), obs));
         }
         let mut payoff = 0.0;
         loop {
@@ -203,6 +210,16 @@ fn run_job(
             payoff += out.payoff;
             if keep {
                 points.push((env.pose().x, env.pose().y));
+                let rule = match &controller {
+                    AnimatController::Lcs(a) => crate::trace::acting_rule(a.lcs()),
+                    AnimatController::Random(_) => None,
+                };
+                steps.push(crate::trace::StepSample {
+                    wheels: Some(action),
+                    payoff: Some(out.payoff),
+                    rule,
+                    ..crate::trace::StepSample::start(env.pose(), out.observation)
+                });
             }
             obs = out.observation;
             if out.done {
@@ -227,6 +244,13 @@ fn run_job(
                 reached_goal: env.reached_goal(),
                 points,
             });
+            traces.push(crate::trace::StepTrace {
+                who: cfg.name.clone(),
+                rep,
+                trial,
+                agent: None,
+                steps,
+            });
         }
     }
     let rules = controller.rules().map(|rules| FinalRules {
@@ -235,5 +259,10 @@ fn run_job(
         distinct: controller.distinct_rules().unwrap_or(0),
         rules,
     });
-    Ok(JobOutput { rows, paths, rules })
+    Ok(JobOutput {
+        rows,
+        paths,
+        rules,
+        steps: traces,
+    })
 }

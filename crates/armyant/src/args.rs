@@ -22,6 +22,10 @@ pub enum Command {
     Validate(ValidateArgs),
     /// List the shipped scenarios.
     List,
+    /// Write a self-contained replay page (replay.html) of a run folder.
+    Replay(ReplayArgs),
+    /// Write report.html for a run folder, or index.html for a folder of runs.
+    Report(ReportArgs),
     /// Work with rule-base files.
     #[command(subcommand)]
     Rules(RulesCommand),
@@ -58,6 +62,40 @@ pub struct RunArgs {
     /// and one process per agent, over Zenoh on 127.0.0.1), seed after seed.
     #[arg(long)]
     pub processes: bool,
+    /// Also write report.html and (when the run has trajectories) replay.html
+    /// into the run folder.
+    #[arg(long)]
+    pub report: bool,
+}
+
+/// `armyant replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// A run folder (runs/<scenario>/<run-id>).
+    pub run_dir: PathBuf,
+    /// Repetition, as written in the run's CSV files (default: the first recorded).
+    #[arg(long)]
+    pub rep: Option<usize>,
+    /// Trial, as written in the run's CSV files (default: the first recorded).
+    #[arg(long)]
+    pub trial: Option<usize>,
+    /// Only this controller (trials), mode (`[dlcs]`) or condition (`[navigation]`).
+    #[arg(long)]
+    pub controller: Option<String>,
+    /// Where to write the page (default: RUN_DIR/replay.html).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `armyant report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// A run folder (writes report.html in it), or a folder of runs (writes
+    /// index.html there, with every run's key metrics side by side).
+    pub dir: PathBuf,
+    /// Where to write the page instead.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// `armyant validate`.

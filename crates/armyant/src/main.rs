@@ -42,6 +42,8 @@ fn main() -> ExitCode {
         args::Command::Run(a) => commands::run::run(a),
         args::Command::Validate(a) => commands::validate::validate(a),
         args::Command::List => commands::list::list(),
+        args::Command::Replay(a) => commands::replay::replay(a),
+        args::Command::Report(a) => commands::report::report(a),
         args::Command::Rules(args::RulesCommand::Show(a)) => commands::rules::show(a),
         args::Command::Dcs(args::DcsCommand::Rules(a)) => commands::dcs::rules(a),
         args::Command::Agent(a) => agent::agent(a),

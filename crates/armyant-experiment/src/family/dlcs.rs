@@ -100,6 +100,9 @@ pub struct ModeRun {
     pub bus: BusStats,
     /// Every agent's final rules (repetition 0 only), in agent order.
     pub rules: Vec<RuleBase>,
+    /// Per-step traces of the recorded paths (`steps.csv`, for the replay;
+    /// empty when the mode ran as separate processes).
+    pub steps: Vec<crate::trace::StepTrace>,
 }
 
 /// What a `[dlcs]` run produced.
@@ -128,6 +131,8 @@ pub struct DlcsRecord {
     pub rules: Vec<(&'static str, usize, RuleBase)>,
     /// The map drawn on the trajectory plots.
     pub map: Option<armyant_envs::animat::AnimatMap>,
+    /// Per-step traces of the recorded paths (`steps.csv`, for the replay).
+    pub steps: Vec<crate::trace::StepTrace>,
     /// The goal radius.
     pub goal_radius: Real,
 }
@@ -275,14 +280,25 @@ fn run_mode(
             })
             .collect();
         let mut payoff = vec![0.0; config.agents];
+        // Replay (issue 17): per-step poses, sensors, commands, rules, rule exchanges.
+        let mut steps: Vec<Vec<crate::trace::StepSample>> = (0..config.agents)
+            .map(|i| {
+                let start = crate::trace::StepSample::start(env.agent(i).pose(), obs[i]);
+                if keep_path { vec![start] } else { Vec::new() }
+            })
+            .collect();
         while !env.all_done() {
             for (i, agent) in agents.iter_mut().enumerate() {
                 if env.is_done(i) {
                     continue;
                 }
                 interface::encode(&obs[i], &mut msg);
+                let before = *agent.stats();
                 let outputs = agent.step(std::slice::from_ref(&msg), &mut rngs[i]);
                 let wheels = outputs.first().map(interface::decode).unwrap_or_default();
+                let rule = keep_path
+                    .then(|| crate::trace::acting_rule(agent.lcs()))
+                    .flatten();
                 if let Some(o) = env.step(i, &wheels, &mut env_rng) {
                     agent.reinforce(o.payoff, &mut rngs[i]);
                     payoff[i] += o.payoff;
@@ -290,6 +306,17 @@ fn run_mode(
                     if keep_path {
                         let p = env.agent(i).pose();
                         paths[i].push((p.x, p.y));
+                        let after = agent.stats();
+                        steps[i].push(crate::trace::StepSample {
+                            wheels: Some(wheels),
+                            payoff: Some(o.payoff),
+                            rule,
+                            exchange: Some((
+                                after.sent_classifiers - before.sent_classifiers,
+                                after.accepted_classifiers - before.accepted_classifiers,
+                            )),
+                            ..crate::trace::StepSample::start(p, o.observation)
+                        });
                     }
                 }
             }
@@ -323,6 +350,13 @@ fn run_mode(
                     agent: i,
                     points: std::mem::take(&mut paths[i]),
                     reached: a.reached_goal(),
+                });
+                out.steps.push(crate::trace::StepTrace {
+                    who: mode.to_string(),
+                    rep,
+                    trial,
+                    agent: Some(i),
+                    steps: std::mem::take(&mut steps[i]),
                 });
             }
         }
@@ -394,6 +428,7 @@ pub fn run_with(
         for (m, run) in modes.iter().zip(runs) {
             record.rows.extend(run.trials);
             record.paths.extend(run.paths);
+            record.steps.extend(run.steps);
             record.stats.entry(m).or_default().merge(&run.stats);
             record.drops.entry(m).or_default().merge(&run.drops);
             let b = record.bus.entry(m).or_default();
@@ -660,6 +695,11 @@ impl Recorded for DlcsRecord {
             (
                 "trajectories.csv".to_string(),
                 self.trajectories_csv().into_bytes(),
+            ),
+            // Replay (issue 17): per-step poses, sensors, commands, rule exchanges.
+            (
+                "steps.csv".to_string(),
+                crate::trace::dlcs_steps_csv(&self.steps).into_bytes(),
             ),
         ];
         for (mode, agent, rules) in &self.rules {

@@ -145,6 +145,7 @@ pub fn run(
         );
         if k > 0 {
             out.track = Vec::new();
+            out.steps = Vec::new();
         }
         Ok(out)
     })?;
@@ -447,6 +448,10 @@ impl Recorded for NavigationRecord {
             "condition,seed,completed,out_of_bounds,distance_m,time_s,collisions,obstacles_moved,switches,steps_path,steps_avoid,steps_emergency_path,steps_bump\n",
         );
         let mut track = String::from("condition,step,x,y,layer\n");
+        // Replay (issue 17): beside track.csv, row for row.
+        let mut course_steps = String::from(
+            "condition,step,theta,range_0,range_1,range_2,range_3,range_4,bump_left,bump_centre,bump_right,line_left,line_right,speed,steer\n",
+        );
         for c in &self.conditions {
             for (k, o) in c.runs.iter().enumerate() {
                 let s = o.control_steps;
@@ -470,10 +475,40 @@ impl Recorded for NavigationRecord {
                     let layer = p.control.map(|l| LAYER_NAMES[l]).unwrap_or("none");
                     let _ = writeln!(track, "{},{i},{:.3},{:.3},{layer}", c.label, p.x, p.y);
                 }
+                for (i, q) in o.steps.iter().enumerate() {
+                    let r = q.ranges;
+                    let b = |x: bool| u8::from(x);
+                    let _ = writeln!(
+                        course_steps,
+                        "{},{i},{:.4},{:.3},{:.3},{:.3},{:.3},{:.3},{},{},{},{},{},{:.3},{:.4}",
+                        c.label,
+                        q.theta,
+                        r[0],
+                        r[1],
+                        r[2],
+                        r[3],
+                        r[4],
+                        b(q.bumpers[0]),
+                        b(q.bumpers[1]),
+                        b(q.bumpers[2]),
+                        b(q.line[0]),
+                        b(q.line[1]),
+                        q.speed,
+                        q.steer
+                    );
+                }
             }
         }
         let mut caves = String::from("condition,map,reached,time_s,collisions\n");
+        // Replay (issue 17): the recorded cave paths (map 0), one row per step.
+        let mut cave_paths = String::from("condition,map,step,x,y,dominant\n");
         for (label, r) in &self.caves {
+            for (k, o) in r.iter().enumerate() {
+                for (i, &(x, y)) in o.score.path.iter().enumerate() {
+                    let d = o.dominant.get(i).map(ToString::to_string).unwrap_or_default();
+                    let _ = writeln!(cave_paths, "{label},{k},{i},{x:.3},{y:.3},{d}");
+                }
+            }
             for (k, o) in r.iter().enumerate() {
                 let _ = writeln!(
                     caves,
@@ -504,17 +539,20 @@ impl Recorded for NavigationRecord {
                 ("caves.csv".into(), caves.into_bytes()),
                 ("table.csv".into(), table.into_bytes()),
                 ("lcs_training.csv".into(), t.into_bytes()),
+                ("cave_paths.csv".into(), cave_paths.into_bytes()),
             ];
         }
         if self.caves.is_empty() {
             vec![
                 ("runs.csv".into(), runs.into_bytes()),
                 ("track.csv".into(), track.into_bytes()),
+                ("course_steps.csv".into(), course_steps.into_bytes()),
             ]
         } else {
             vec![
                 ("caves.csv".into(), caves.into_bytes()),
                 ("table.csv".into(), table.into_bytes()),
+                ("cave_paths.csv".into(), cave_paths.into_bytes()),
             ]
         }
     }

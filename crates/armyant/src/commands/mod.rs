@@ -2,6 +2,8 @@
 
 pub mod dcs;
 pub mod list;
+pub mod replay;
+pub mod report;
 pub mod rules;
 pub mod run;
 pub mod validate;

@@ -87,12 +87,25 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
     };
     let staged = output::stage(record.recorded(), &meta, &loaded.resolved_toml, &dest)
         .map_err(|e| CliError::Failed(e.into()))?;
+    // The world's geometry (issue 17), for the replay and anything else that draws it.
+    if let Some(world) = armyant_experiment::world::world_json(scenario, &record)
+        && let Err(e) = std::fs::write(staged.path().join("world.json"), world)
+    {
+        staged.abandon();
+        return Err(CliError::Failed(anyhow!("cannot write world.json: {e}")));
+    }
     if let Err(e) = record
         .recorded()
         .render(scenario, &staged.path().join("plots"))
     {
         staged.abandon();
         return Err(CliError::Failed(anyhow!("cannot draw the plots: {e}")));
+    }
+    if a.report
+        && let Err(e) = super::report::write_run_pages(staged.path())
+    {
+        staged.abandon();
+        return Err(CliError::Failed(anyhow!("cannot write the report: {e}")));
     }
     let done = staged
         .commit()

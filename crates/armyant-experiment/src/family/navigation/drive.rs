@@ -51,6 +51,27 @@ pub struct CourseOutcome {
     pub control_steps: [usize; 4],
     /// The path, one point per control step.
     pub track: Vec<TrackPoint>,
+    /// What was sensed and commanded at each point of `track` (`course_steps.csv`, for the replay).
+    pub steps: Vec<CourseStep>,
+}
+
+/// One control step of a course run beside its [`TrackPoint`]: the
+/// heading, the five sonar ranges, bumpers and line detectors read at that
+/// point, and the command the network gave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CourseStep {
+    /// Heading (rad).
+    pub theta: Real,
+    /// Sonar ranges (m), leftmost beam first.
+    pub ranges: [Real; 5],
+    /// Bumper banks: left, centre, right.
+    pub bumpers: [bool; 3],
+    /// Line detectors: left, right.
+    pub line: [bool; 2],
+    /// Commanded speed (m/s).
+    pub speed: Real,
+    /// Commanded steering angle (rad, + = left).
+    pub steer: Real,
 }
 
 /// Runs `driver` down the course `p` with the network settings `vp` (its
@@ -84,6 +105,7 @@ pub fn run_course(
     let mut senses = VehicleSenses::default();
     let mut control_steps = [0; 4];
     let mut track = Vec::new();
+    let mut steps = Vec::new();
     while let Some((x, y)) = course.begin_step() {
         match &switch {
             None => course.forward_image(&mut senses.forward),
@@ -100,6 +122,15 @@ pub fn run_course(
             control_steps[c] += 1;
         }
         track.push(TrackPoint { x, y, control });
+        // Replay (issue 17): heading, sensors and command of this step.
+        steps.push(CourseStep {
+            theta: course.pose().theta,
+            ranges: senses.ranges,
+            bumpers: senses.bumpers,
+            line: senses.line,
+            speed: cmd.speed,
+            steer: cmd.steer,
+        });
         course.apply(cmd.speed, cmd.steer);
     }
     CourseOutcome {
@@ -107,6 +138,7 @@ pub fn run_course(
         switches: switch.map(|s| s.switches()).unwrap_or(0),
         control_steps,
         track,
+        steps,
     }
 }
 
