@@ -250,10 +250,10 @@ fn animat(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
     let mut tracks: BTreeMap<(usize, usize), Track> = BTreeMap::new();
     let fields: &[&str] = if full {
         &[
-            "observation s3 s2 s1 s0 (obstacle L R, goal L R)",
-            "action (left, right tread)",
+            "sensed s3 s2 s1 s0",
+            "treads L R",
             "payoff",
-            "acting rule",
+            "rule that acted",
         ]
     } else {
         &[]
@@ -369,11 +369,11 @@ fn course(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
     let fields: &[&str] = if steps.is_some() {
         &[
             "layer in control",
-            "sonar ranges (m, left to right)",
-            "bumpers (left, centre, right)",
-            "line detectors (left, right)",
-            "command speed (m/s)",
-            "command steer (rad)",
+            "sonar (m), left first",
+            "bumpers L C R",
+            "line L R",
+            "speed (m/s)",
+            "steer (rad)",
         ]
     } else {
         &["layer in control"]

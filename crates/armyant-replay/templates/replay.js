@@ -39,6 +39,8 @@
   if (!D.world_json) notes.push("This run folder has no world.json: no obstacles drawn.");
   if (D.sensors.some(function (s) { return s.kind === "sector" && s.range > 500; }))
     notes.push("Long-range goal sectors are drawn shortened.");
+  if (D.family === "trials" || D.family === "dlcs")
+    notes.push("Step k: the pose after step k and what the detectors sense there; the treads commanded at step k, its payoff and the rule that posted the command (steps.csv).");
   document.getElementById("note").textContent = notes.join(" ");
   var bar = document.getElementById("marks-bar");
   (D.marks || []).forEach(function (m) {
@@ -134,7 +136,7 @@
         ox += 0.5 * D.body.wheelbase * Math.cos(th); oy += 0.5 * D.body.wheelbase * Math.sin(th);
       }
       if (s.kind === "sector") {
-        var rr = s.range > 500 ? Math.min(s.range, 2.5 * shortest) : s.range;
+        var rr = s.range > 500 ? Math.min(s.range, 1.5 * shortest) : s.range;
         var lit = val > 0.5;
         var a0 = th + s.center - s.half_width, a1 = th + s.center + s.half_width;
         ctx.beginPath(); ctx.moveTo(px(ox), py(oy));
