@@ -54,32 +54,41 @@ def rows(path, **match):
 
 
 @contextmanager
-def browser(tmp_path):
-    """A chromium page (fresh user-data-dir) collecting console errors."""
+def chromium(user_data_dir):
+    """Debian's chromium, headless, on a fresh user-data-dir."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
         ctx = p.chromium.launch_persistent_context(
-            str(tmp_path / "user-data"),
+            str(user_data_dir),
             executable_path=CHROMIUM,
             headless=True,
             args=FLAGS,
             viewport={"width": 1400, "height": 900},
         )
         try:
-            page = ctx.new_page()
-            page.errors = []
-            page.on(
-                "console",
-                lambda m: page.errors.append(m.text) if m.type == "error" else None,
-            )
-            page.on("pageerror", lambda e: page.errors.append(str(e)))
-            # No network: any request that is not the file itself fails the test.
-            page.requests = []
-            page.on("request", lambda r: page.requests.append(r.url))
-            yield page
+            yield ctx
         finally:
             ctx.close()
+
+
+@contextmanager
+def new_page(ctx):
+    """A page that collects console errors and every request it makes."""
+    page = ctx.new_page()
+    page.errors = []
+    page.on(
+        "console",
+        lambda m: page.errors.append(m.text) if m.type == "error" else None,
+    )
+    page.on("pageerror", lambda e: page.errors.append(str(e)))
+    # No network: any request that is not a file fails the test.
+    page.requests = []
+    page.on("request", lambda r: page.requests.append(r.url))
+    try:
+        yield page
+    finally:
+        page.close()
 
 
 def open_replay(page, html):

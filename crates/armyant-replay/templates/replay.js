@@ -258,5 +258,7 @@
     toPixel: function (x, y) { return [px(x), py(y)]; }
   };
   if (N > 0) go(0);
+  // Milliseconds from the start of navigation to the first frame drawn.
+  window.armyantReplay.readyAt = performance.now();
   document.body.setAttribute("data-ready", "1");
 })();
