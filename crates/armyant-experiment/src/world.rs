@@ -274,3 +274,38 @@ fn navigation_world(n: &NavigationConfig, r: &NavigationRecord) -> Value {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::family::test_support::{opts, scenario};
+
+    #[test]
+    fn the_animat_world_has_the_map_sensors_and_one_robot_per_controller() {
+        let s = scenario(
+            "[scenario]\nname = \"w\"\nseeds = 1\ntrials = 1\n[environment]\ntype = \"animat\"\nmap = \"spie\"\nmax_steps = 5\n[controllers.a]\ntype = \"random\"\n[controllers.b]\ntype = \"random\"\n",
+        );
+        let r = crate::run(&s, &opts(1), &|_, _| {}).unwrap();
+        let w: Value = serde_json::from_str(&world_json(&s, &r).unwrap()).unwrap();
+        assert_eq!(w["format"], FORMAT);
+        assert_eq!(w["bounds"], json!([-500.0, -500.0, 500.0, 500.0]));
+        let map = AnimatMap::builtin("spie").unwrap();
+        let back: Vec<Shape> = serde_json::from_value(w["shapes"].clone()).unwrap();
+        assert_eq!(back, map.obstacles);
+        assert_eq!(w["robots"].as_array().unwrap().len(), 2);
+        let s3 = &w["sensors"][0];
+        assert_eq!(s3["bit"], "s3");
+        // Left obstacle sector: 60° outward plus 10° past dead ahead.
+        let (c, h) = (s3["center"].as_f64().unwrap(), s3["half_width"].as_f64().unwrap());
+        assert!((c - 25f64.to_radians()).abs() < 1e-12 && (h - 35f64.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn families_without_a_spatial_world_here_have_none() {
+        let s = scenario(
+            "[scenario]\nname = \"w\"\n[heartbeat]\n",
+        );
+        let r = crate::run(&s, &opts(1), &|_, _| {}).unwrap();
+        assert!(world_json(&s, &r).is_none());
+    }
+}

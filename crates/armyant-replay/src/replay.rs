@@ -729,3 +729,126 @@ pub fn replay_html(r: &Replay) -> String {
         .replace("{{SCRIPT}}", SCRIPT)
         .replace("{{DATA}}", &script_json(&r.data))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::fmt::Write as _;
+
+    /// A minimal trials run folder: `rows` recorded steps for each controller.
+    fn run_folder(dir: &Path, controllers: &[&str], rows: usize) -> RunDir {
+        std::fs::write(dir.join("meta.json"), r#"{"scenario": "t", "seed": 1}"#).unwrap();
+        std::fs::write(dir.join("summary.json"), r#"{"metrics": {}}"#).unwrap();
+        std::fs::write(
+            dir.join("world.json"),
+            r#"{"family": "trials", "task": "animat", "view": [0, 0, 10, 10],
+                "shapes": [{"type": "circle", "x": 5, "y": 5, "radius": 1}],
+                "robots": [{"name": "a", "body": {"kind": "disc", "radius": 0.5}}]}"#,
+        )
+        .unwrap();
+        let mut s = String::from(
+            "controller,rep,trial,step,x,y,theta,s3,s2,s1,s0,left,right,payoff,rule_index,rule\n",
+        );
+        for c in controllers {
+            for k in 0..rows {
+                let (x, y) = (k as f64 * 0.001, 1.0);
+                if k == 0 {
+                    let _ = writeln!(s, "{c},0,1,0,{x},{y},0,0,0,0,0,,,,,");
+                } else {
+                    let _ = writeln!(s, "{c},0,1,{k},{x},{y},0,1,0,0,1,1,1,0.5,2,01#### : 11##11");
+                }
+            }
+        }
+        std::fs::write(dir.join("steps.csv"), s).unwrap();
+        RunDir::open(dir).unwrap()
+    }
+
+    #[test]
+    fn one_frame_per_recorded_row_and_robot_per_controller() {
+        let d = tempfile::tempdir().unwrap();
+        let run = run_folder(d.path(), &["a", "b"], 7);
+        let r = build_replay(&run, &Selection::default()).unwrap();
+        assert_eq!((r.frames, r.stride, r.robots), (7, 1, 2));
+        assert_eq!(r.data["robots"][1]["name"], "b");
+        assert_eq!(r.data["robots"][0]["x"][3], json!(0.003));
+        assert_eq!(r.data["legend"][0]["label"], "01#### : 11##11");
+        assert_eq!(r.data["robots"][0]["key"][0], json!(-1));
+        assert_eq!(r.data["robots"][0]["key"][1], json!(0));
+        let one = Selection {
+            controller: Some("b".into()),
+            ..Selection::default()
+        };
+        assert_eq!(build_replay(&run, &one).unwrap().robots, 1);
+        let html = replay_html(&r);
+        assert!(html.contains("armyant-replay v1") && !html.contains("{{"));
+    }
+
+    #[test]
+    fn large_runs_are_decimated_keeping_the_last_step() {
+        let d = tempfile::tempdir().unwrap();
+        let n = MAX_ROBOT_FRAMES + 10;
+        let run = run_folder(d.path(), &["a"], n);
+        let r = build_replay(&run, &Selection::default()).unwrap();
+        assert_eq!(r.stride, 2);
+        let steps = r.data["steps"].as_array().unwrap();
+        assert_eq!(steps.len(), r.frames);
+        assert_eq!(steps.last().unwrap(), &json!(n - 1));
+        assert!(r.frames * r.robots <= MAX_ROBOT_FRAMES + 1);
+    }
+
+    #[test]
+    fn selections_that_were_not_recorded_are_refused() {
+        let d = tempfile::tempdir().unwrap();
+        let run = run_folder(d.path(), &["a"], 3);
+        for sel in [
+            Selection {
+                controller: Some("zz".into()),
+                ..Selection::default()
+            },
+            Selection {
+                rep: Some(4),
+                ..Selection::default()
+            },
+            Selection {
+                trial: Some(9),
+                ..Selection::default()
+            },
+        ] {
+            let e = build_replay(&run, &sel).unwrap_err();
+            assert!(matches!(e, ReplayError::NoSuchSelection { .. }), "{e}");
+            assert!(e.is_bad_input());
+        }
+    }
+
+    #[test]
+    fn a_folder_without_recorded_steps_has_no_trajectories() {
+        let d = tempfile::tempdir().unwrap();
+        assert!(matches!(
+            RunDir::open(d.path()).unwrap_err(),
+            ReplayError::NotARun(_)
+        ));
+        let run = run_folder(d.path(), &["a"], 0);
+        assert!(matches!(
+            build_replay(&run, &Selection::default()).unwrap_err(),
+            ReplayError::NoTrajectories { .. }
+        ));
+        std::fs::remove_file(d.path().join("steps.csv")).unwrap();
+        assert!(matches!(
+            build_replay(&run, &Selection::default()).unwrap_err(),
+            ReplayError::NoTrajectories { .. }
+        ));
+    }
+
+    #[test]
+    fn steps_out_of_order_are_a_bad_file() {
+        let d = tempfile::tempdir().unwrap();
+        let run = run_folder(d.path(), &["a"], 3);
+        let text = std::fs::read_to_string(d.path().join("steps.csv")).unwrap();
+        let broken: Vec<&str> = text.lines().filter(|l| !l.starts_with("a,0,1,1,")).collect();
+        std::fs::write(d.path().join("steps.csv"), broken.join("\n")).unwrap();
+        assert!(matches!(
+            build_replay(&run, &Selection::default()).unwrap_err(),
+            ReplayError::BadFile { .. }
+        ));
+    }
+}
