@@ -21,6 +21,10 @@
 //!   "sensors": [ {"name", "kind": "sector"|"sonar"|"bumper"|"line", "bit"?, "center"?, "half_width"?, "range"?, "rays"?} ],
 //!   "lane":   {"centre": [[x, y], …], "half_width", "dashed": [[s_from, s_to, side], …]}   (course)
 //!   "episodes": [ {"key", "shapes", "goals"?, "starts"?} ]   per-episode geometry (course seed 0, cave map 0)
+//!   "arena":  {"kind": "circle", "x", "y", "radius"}      a round arena wall (docking)
+//!   "beacons": [ {"x", "y", "name"} ]                       (docking: the dock's IR beacon)
+//!   "trace":  {"file", "who", "sense": [column, …]}        the per-step file the replay reads,
+//!             its robot column and the columns that light `sensors` in order (docking)
 //! }
 //! ```
 //!
@@ -70,6 +74,7 @@ pub fn world(scenario: &Scenario, result: &RunResult) -> Option<Value> {
             Some(w)
         }
         (Family::Navigation(n), RunResult::Navigation(r)) => Some(navigation_world(n, r)),
+        (Family::Docking(d), RunResult::Docking(_)) => Some(docking_world(&d.env)),
         _ => None,
     }
 }
@@ -167,6 +172,45 @@ fn view_of(map: &AnimatMap, robots: &[(String, Real)], jitter: Real) -> [Real; 4
     }
     let m = 0.15 * (b[2] - b[0]).max(b[3] - b[1]);
     [b[0] - m, b[1] - m, b[2] + m, b[3] + m]
+}
+
+fn docking_world(p: &armyant_envs::docking::DockingParams) -> Value {
+    use std::f64::consts::FRAC_PI_2;
+    let half = p.ir_half_angle_deg.to_radians();
+    let side = |name: &str, sign: Real| {
+        json!({"name": name, "kind": "sector", "detects": "beacon", "bit": name,
+               "center": sign * 0.5 * (half + FRAC_PI_2), "half_width": 0.5 * (FRAC_PI_2 - half),
+               "range": p.arena_radius * 2.0, "draw_range": 1.5 * p.range_unit})
+    };
+    let r = p.arena_radius;
+    json!({
+        "format": FORMAT,
+        "family": "docking",
+        "task": "docking",
+        "units": "range units",
+        "angles": "rad, counter-clockwise from +x; sensor angles from the robot's heading",
+        "bounds": Value::Null,
+        "view": [-r, -r, r, r],
+        "arena": {"kind": "circle", "x": 0.0, "y": 0.0, "radius": r},
+        "shapes": [],
+        "beacons": [{"name": "dock beacon", "x": 0.0, "y": 0.0}],
+        "goals": [{"x": 0.0, "y": 0.0, "radius": p.contact}],
+        "start_distance": p.start_distance,
+        "start_bearing_deg": p.start_bearing_deg,
+        "robots": [{"name": "robot", "body": {"kind": "point", "radius": 0.0}}],
+        "sensors": [
+            side("left", 1.0),
+            {"name": "middle", "kind": "sector", "detects": "beacon", "bit": "middle",
+             "center": 0.0, "half_width": half, "range": p.arena_radius * 2.0,
+             "draw_range": 1.5 * p.range_unit},
+            side("right", -1.0),
+            {"name": "range", "kind": "sonar", "center": 0.0, "half_width": half,
+             "range": Real::from(armyant_envs::docking::RANGE_MAX) * p.range_unit,
+             "scale": p.range_unit,
+             "reads": "the dock's distance when the middle detector sees it, else the wall's, rounded to range units"},
+        ],
+        "trace": {"file": "docking_steps.csv", "who": "variant", "sense": ["left", "middle", "right", "range"]},
+    })
 }
 
 fn navigation_world(n: &NavigationConfig, r: &NavigationRecord) -> Value {

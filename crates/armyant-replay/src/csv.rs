@@ -41,6 +41,11 @@ impl Table {
         Ok(Table { cols, rows })
     }
 
+    /// `(index, name)` of every column.
+    pub(crate) fn names(&self) -> Vec<(usize, String)> {
+        self.cols.iter().map(|(k, &i)| (i, k.clone())).collect()
+    }
+
     pub(crate) fn has(&self, col: &str) -> bool {
         self.cols.contains_key(col)
     }

@@ -102,7 +102,16 @@ impl Track {
 pub fn build_replay(run: &RunDir, sel: &Selection) -> Result<Replay, ReplayError> {
     let world = run.world.clone().unwrap_or_else(|| json!({}));
     let task = world["task"].as_str().unwrap_or("").to_string();
-    let (tracks, legend_title, fixed_legend, episode) = if run.path.join("track.csv").is_file() {
+    let trace_file = world["trace"]["file"].as_str().map(str::to_string);
+    let (tracks, legend_title, fixed_legend, episode) = if let Some(f) = trace_file {
+        if !run.path.join(&f).is_file() {
+            return Err(ReplayError::NoTrajectories {
+                path: run.path.clone(),
+                why: format!("world.json names {f}, which is missing"),
+            });
+        }
+        traced(run, sel, &world, &f)?
+    } else if run.path.join("track.csv").is_file() {
         course(run, sel, &world)?
     } else if run.path.join("cave_paths.csv").is_file() {
         cave(run, sel, &world)?
@@ -335,6 +344,100 @@ fn animat(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
         "acting rule",
         Vec::new(),
         Some(episode),
+    ))
+}
+
+/// A family whose `world.json` names its per-step file (`trace`): columns
+/// `<who>,rep,trial,step,x,y,theta` and any others, shown in the panel;
+/// `trace.sense` names the columns that light `sensors`, in order.
+fn traced(run: &RunDir, sel: &Selection, world: &Value, file: &str) -> Result<Built, ReplayError> {
+    let Some((p, t)) = run.table(file)? else {
+        unreachable!("checked by the caller")
+    };
+    if t.rows.is_empty() {
+        return Err(no_rows(run, file));
+    }
+    let who_col = world["trace"]["who"].as_str().unwrap_or("who");
+    let (iw, ir, it, is) = (
+        t.idx(&p, who_col)?,
+        t.idx(&p, "rep")?,
+        t.idx(&p, "trial")?,
+        t.idx(&p, "step")?,
+    );
+    let (ix, iy, ith) = (t.idx(&p, "x")?, t.idx(&p, "y")?, t.idx(&p, "theta")?);
+    let sense: Vec<usize> = world["trace"]["sense"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+        .map(|c| t.idx(&p, c))
+        .collect::<Result<_, _>>()?;
+    let mut names: Vec<(usize, String)> = t
+        .names()
+        .into_iter()
+        .filter(|(i, _)| ![iw, ir, it, is, ix, iy, ith].contains(i))
+        .collect();
+    names.sort();
+    let whos = uniq(t.rows.iter().map(|r| cell(r, iw).to_string()));
+    let chosen = pick(run, who_col, sel.controller.clone(), &whos)?;
+    let reps = uniq(t.rows.iter().map(|r| cell(r, ir).to_string()));
+    let rep = pick(run, "repetition", sel.rep.map(|r| r.to_string()), &reps)?[0].clone();
+    let trials = uniq(
+        t.rows
+            .iter()
+            .filter(|r| cell(r, ir) == rep)
+            .map(|r| cell(r, it).to_string()),
+    );
+    let trial = pick(run, "trial", sel.trial.map(|r| r.to_string()), &trials)?[0].clone();
+    let radius = world["robots"][0]["body"]["radius"].as_f64().unwrap_or(0.0);
+    let fields: Vec<&str> = names.iter().map(|(_, n)| n.as_str()).collect();
+    let mut tracks: Vec<Track> = chosen
+        .iter()
+        .map(|c| Track::new(c, radius, &fields))
+        .collect();
+    for r in t
+        .rows
+        .iter()
+        .filter(|r| cell(r, ir) == rep && cell(r, it) == trial)
+    {
+        let Some(k) = chosen.iter().position(|c| c == cell(r, iw)) else {
+            continue;
+        };
+        let tr = &mut tracks[k];
+        let step = usize_of(&p, cell(r, is))?;
+        if step != tr.len() {
+            return Err(ReplayError::BadFile {
+                path: p.clone(),
+                why: format!("{}: step {step} follows {} steps", tr.name, tr.len()),
+            });
+        }
+        tr.x.push(num(&p, cell(r, ix))?.unwrap_or(f64::NAN));
+        tr.y.push(num(&p, cell(r, iy))?.unwrap_or(f64::NAN));
+        tr.th.push(num(&p, cell(r, ith))?);
+        for (f, (i, _)) in tr.fields.iter_mut().zip(&names) {
+            f.1.push(cell(r, *i).to_string());
+        }
+        if !sense.is_empty() {
+            tr.sense.push(
+                sense
+                    .iter()
+                    .map(|&i| num(&p, cell(r, i)).map(|v| v.unwrap_or(f64::NAN)))
+                    .collect::<Result<_, _>>()?,
+            );
+        }
+    }
+    tracks.retain(|t| t.len() > 0);
+    if tracks.is_empty() {
+        return Err(no_rows(run, file));
+    }
+    Ok((
+        tracks,
+        "",
+        Vec::new(),
+        Some(format!(
+            "{who_col} {}, repetition {rep}, trial {trial}",
+            chosen.join(", ")
+        )),
     ))
 }
 
@@ -697,6 +800,8 @@ fn assemble(
         "goals": goals,
         "starts": starts,
         "lane": world["lane"],
+        "arena": world["arena"],
+        "beacons": world["beacons"].as_array().cloned().unwrap_or_default(),
         "sensors": world["sensors"].as_array().cloned().unwrap_or_default(),
         "body": world["robots"][0]["body"],
         "frames": kept.len(),

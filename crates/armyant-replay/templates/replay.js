@@ -80,6 +80,14 @@
       ctx.strokeStyle = "#b0b0a0"; ctx.lineWidth = 1; ctx.setLineDash([4, 4]);
       ctx.stroke(); ctx.setLineDash([]);
     }
+    if (D.arena && D.arena.kind === "circle") {
+      ctx.beginPath(); ctx.arc(px(D.arena.x), py(D.arena.y), D.arena.radius * S, 0, 2 * Math.PI);
+      ctx.strokeStyle = "#333"; ctx.lineWidth = 2; ctx.stroke();
+    }
+    (D.beacons || []).forEach(function (b) {
+      ctx.beginPath(); ctx.moveTo(px(b.x), py(b.y) - 9); ctx.lineTo(px(b.x) + 8, py(b.y) + 6); ctx.lineTo(px(b.x) - 8, py(b.y) + 6); ctx.closePath();
+      ctx.fillStyle = "#ff5722"; ctx.fill();
+    });
     if (D.bounds) {
       var b = D.bounds;
       ctx.strokeStyle = "#333"; ctx.lineWidth = 2;
@@ -136,18 +144,18 @@
         ox += 0.5 * D.body.wheelbase * Math.cos(th); oy += 0.5 * D.body.wheelbase * Math.sin(th);
       }
       if (s.kind === "sector") {
-        var rr = s.range > 500 ? Math.min(s.range, 1.5 * shortest) : s.range;
+        var rr = s.draw_range || (s.range > 500 ? Math.min(s.range, 1.5 * shortest) : s.range);
         var lit = val > 0.5;
         var a0 = th + s.center - s.half_width, a1 = th + s.center + s.half_width;
         ctx.beginPath(); ctx.moveTo(px(ox), py(oy));
         ctx.arc(px(ox), py(oy), rr * S, -a0, -a1, true); ctx.closePath();
-        var goal = s.detects === "goal";
+        var goal = s.detects === "goal" || s.detects === "beacon";
         ctx.fillStyle = lit ? (goal ? "rgba(255, 170, 0, 0.35)" : "rgba(220, 0, 0, 0.35)") : "rgba(0, 0, 0, 0.03)";
         ctx.fill();
         ctx.strokeStyle = lit ? (goal ? "rgba(200, 120, 0, 0.8)" : "rgba(200, 0, 0, 0.8)") : "rgba(0, 0, 0, 0.12)";
         ctx.lineWidth = 1; ctx.stroke();
       } else if (s.kind === "sonar") {
-        var d = Math.min(val, s.range), hit = val < s.range - 1e-9;
+        var d = Math.min(val * (s.scale || 1), s.range), hit = val * (s.scale || 1) < s.range - 1e-9;
         var a = th + s.center;
         ctx.beginPath(); ctx.moveTo(px(ox), py(oy));
         ctx.lineTo(px(ox + d * Math.cos(a)), py(oy + d * Math.sin(a)));

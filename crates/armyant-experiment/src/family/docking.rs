@@ -74,6 +74,23 @@ pub struct VariantRun {
     pub trials: Vec<TrialRow>,
     /// A trial after learning, every module taking its best action.
     pub greedy: TrialRow,
+    /// That greedy trial step by step (`docking_steps.csv`, for the replay).
+    pub greedy_steps: Vec<DockStep>,
+}
+
+/// One recorded step of a docking trial: the pose after it (after reset
+/// for step 0), the readings there, and the command and cost of the step
+/// (`None` for step 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DockStep {
+    /// Position `(x, y)` (range units, the dock at the origin) and heading (rad).
+    pub pose: (Real, Real, Real),
+    /// The readings at that pose.
+    pub sensors: DockingSensors,
+    /// The command of the step.
+    pub command: Option<DockingCommand>,
+    /// Its cost (the negated payoff).
+    pub cost: Option<Real>,
 }
 
 /// One repetition: the variants it ran.
@@ -163,12 +180,40 @@ pub fn trial(
     k: usize,
     explore: bool,
 ) -> TrialRow {
+    trial_traced(c, env, env_rng, k, explore, None)
+}
+
+/// [`trial`], recording every step into `trace` when given (replay, issue 17).
+pub fn trial_traced(
+    c: &mut dyn Composition,
+    env: &mut Docking,
+    env_rng: &mut armyant_core::Rng,
+    k: usize,
+    explore: bool,
+    mut trace: Option<&mut Vec<DockStep>>,
+) -> TrialRow {
     let task = env.task();
     let mut s = env.reset_trial(k, env_rng);
+    if let Some(t) = trace.as_deref_mut() {
+        t.push(DockStep {
+            pose: env.pose(),
+            sensors: s,
+            command: None,
+            cost: None,
+        });
+    }
     let mut cost = 0.0;
     loop {
         let a = c.act(&bits(task, &s), explore);
         let out = env.step(&command(task, a), env_rng);
+        if let Some(t) = trace.as_deref_mut() {
+            t.push(DockStep {
+                pose: env.pose(),
+                sensors: env.sense(),
+                command: Some(command(task, a)),
+                cost: Some(-out.payoff),
+            });
+        }
         cost -= out.payoff;
         c.reward(out.payoff);
         if out.done {
@@ -194,10 +239,19 @@ fn learn(
         .map(|k| trial(c, env, env_rng, k, true))
         .collect();
     // The greedy trial faces the last learning trial's start kind.
-    let greedy = trial(c, env, env_rng, trials.saturating_sub(1), false);
+    let mut greedy_steps = Vec::new();
+    let greedy = trial_traced(
+        c,
+        env,
+        env_rng,
+        trials.saturating_sub(1),
+        false,
+        Some(&mut greedy_steps),
+    );
     VariantRun {
         trials: rows,
         greedy,
+        greedy_steps,
     }
 }
 
@@ -727,9 +781,41 @@ impl Recorded for DockingRecord {
                 }
             }
         }
+        // Replay (issue 17): repetition 0's greedy trials, step by step.
+        let mut steps = String::from(
+            "variant,rep,trial,step,x,y,theta,left,middle,right,range,rotation,translation,cost\n",
+        );
+        for &v in &self.variants {
+            let Some(run) = self.reps.first().and_then(|r| r.variants.get(&v)) else {
+                continue;
+            };
+            for (k, d) in run.greedy_steps.iter().enumerate() {
+                let s = d.sensors;
+                let (rot, tr) = d.command.map_or((String::new(), String::new()), |c| {
+                    (
+                        format!("{:?}", c.rotation).to_lowercase(),
+                        format!("{:?}", c.translation).to_lowercase(),
+                    )
+                });
+                let _ = writeln!(
+                    steps,
+                    "{},0,greedy,{k},{},{},{},{},{},{},{},{rot},{tr},{}",
+                    v.name(),
+                    d.pose.0,
+                    d.pose.1,
+                    d.pose.2,
+                    u8::from(s.left),
+                    u8::from(s.middle),
+                    u8::from(s.right),
+                    s.range,
+                    d.cost.map(|c| c.to_string()).unwrap_or_default()
+                );
+            }
+        }
         vec![
             ("metrics.csv".to_string(), csv.into_bytes()),
             ("summary_table.md".to_string(), self.table().into_bytes()),
+            ("docking_steps.csv".to_string(), steps.into_bytes()),
         ]
     }
 
