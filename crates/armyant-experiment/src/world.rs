@@ -75,6 +75,9 @@ pub fn world(scenario: &Scenario, result: &RunResult) -> Option<Value> {
         }
         (Family::Navigation(n), RunResult::Navigation(r)) => Some(navigation_world(n, r)),
         (Family::Docking(d), RunResult::Docking(_)) => Some(docking_world(&d.env)),
+        (Family::Dcs(d), RunResult::Dcs(_)) if d.task == armyant_scenario::family::dcs::DcsTask::Labmate => {
+            Some(labmate_world(d))
+        }
         _ => None,
     }
 }
@@ -172,6 +175,49 @@ fn view_of(map: &AnimatMap, robots: &[(String, Real)], jitter: Real) -> [Real; 4
     }
     let m = 0.15 * (b[2] - b[0]).max(b[3] - b[1]);
     [b[0] - m, b[1] - m, b[2] + m, b[3] + m]
+}
+
+fn labmate_world(d: &armyant_scenario::family::dcs::DcsConfig) -> Value {
+    use armyant_envs::labmate::{LabmateMap, LabmateParams, SONAR_ANGLES, SonarModel};
+    use armyant_scenario::family::dcs::Sonar;
+    let p = LabmateParams::default();
+    let model = match d.sonar {
+        Sonar::Ideal => SonarModel::ideal(),
+        Sonar::Realistic => SonarModel::realistic(),
+    };
+    // The replay shows the test trials, on the unseen test map.
+    let map = LabmateMap::builtin("test").ok();
+    let (w, h) = map.as_ref().map_or((0.0, 0.0), |m| m.size);
+    let obstacles = map.as_ref().map_or(Value::Null, |m| shapes(&m.obstacles));
+    let sonar: Vec<Value> = SONAR_ANGLES
+        .iter()
+        .enumerate()
+        .map(|(k, a)| {
+            json!({"name": format!("sonar{}", k + 1), "kind": "sonar", "center": a,
+                   "half_width": 0.5 * model.beam_deg.to_radians(),
+                   "range": p.max_range - p.radius, "offset": p.radius,
+                   "reads": "m from the rim"})
+        })
+        .collect();
+    json!({
+        "format": FORMAT,
+        "family": "dcs",
+        "task": "labmate",
+        "map": "test",
+        "maps": {"training": LabmateMap::builtin("training").ok().map(|m| json!({"size": [m.size.0, m.size.1], "shapes": shapes(&m.obstacles)})),
+                 "test": {"size": [w, h]}},
+        "units": "m",
+        "angles": "rad, counter-clockwise from +x; sensor angles from the robot's heading",
+        "bounds": [0.0, 0.0, w, h],
+        "view": [0.0, 0.0, w, h],
+        "shapes": obstacles,
+        "goals": [],
+        "robots": [{"name": "labmate", "body": {"kind": "disc", "radius": p.radius},
+                    "drive": {"kind": "differential", "half_track": p.half_track}}],
+        "sensors": sonar,
+        "trace": {"file": "labmate_steps.csv", "who": null,
+                  "sense": ["sonar1", "sonar2", "sonar3", "sonar4", "sonar5", "sonar6", "sonar7", "sonar8"]},
+    })
 }
 
 fn docking_world(p: &armyant_envs::docking::DockingParams) -> Value {

@@ -357,9 +357,16 @@ fn traced(run: &RunDir, sel: &Selection, world: &Value, file: &str) -> Result<Bu
     if t.rows.is_empty() {
         return Err(no_rows(run, file));
     }
-    let who_col = world["trace"]["who"].as_str().unwrap_or("who");
-    let (iw, ir, it, is) = (
-        t.idx(&p, who_col)?,
+    // No robot column: one robot, named by world.json.
+    let who_col = world["trace"]["who"].as_str();
+    let robot = world["robots"][0]["name"].as_str().unwrap_or("robot").to_string();
+    let iw = who_col.map(|c| t.idx(&p, c)).transpose()?;
+    let who_of = |r: &[String]| match iw {
+        Some(i) => cell(r, i).to_string(),
+        None => robot.clone(),
+    };
+    let who_col = who_col.unwrap_or("robot");
+    let (ir, it, is) = (
         t.idx(&p, "rep")?,
         t.idx(&p, "trial")?,
         t.idx(&p, "step")?,
@@ -375,10 +382,10 @@ fn traced(run: &RunDir, sel: &Selection, world: &Value, file: &str) -> Result<Bu
     let mut names: Vec<(usize, String)> = t
         .names()
         .into_iter()
-        .filter(|(i, _)| ![iw, ir, it, is, ix, iy, ith].contains(i))
+        .filter(|(i, _)| ![iw, Some(ir), Some(it), Some(is), Some(ix), Some(iy), Some(ith)].contains(&Some(*i)))
         .collect();
     names.sort();
-    let whos = uniq(t.rows.iter().map(|r| cell(r, iw).to_string()));
+    let whos = uniq(t.rows.iter().map(|r| who_of(r)));
     let chosen = pick(run, who_col, sel.controller.clone(), &whos)?;
     let reps = uniq(t.rows.iter().map(|r| cell(r, ir).to_string()));
     let rep = pick(run, "repetition", sel.rep.map(|r| r.to_string()), &reps)?[0].clone();
@@ -400,7 +407,7 @@ fn traced(run: &RunDir, sel: &Selection, world: &Value, file: &str) -> Result<Bu
         .iter()
         .filter(|r| cell(r, ir) == rep && cell(r, it) == trial)
     {
-        let Some(k) = chosen.iter().position(|c| c == cell(r, iw)) else {
+        let Some(k) = chosen.iter().position(|c| *c == who_of(r)) else {
             continue;
         };
         let tr = &mut tracks[k];

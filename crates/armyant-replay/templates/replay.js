@@ -155,6 +155,7 @@
         ctx.strokeStyle = lit ? (goal ? "rgba(200, 120, 0, 0.8)" : "rgba(200, 0, 0, 0.8)") : "rgba(0, 0, 0, 0.12)";
         ctx.lineWidth = 1; ctx.stroke();
       } else if (s.kind === "sonar") {
+        if (s.offset) { ox += s.offset * Math.cos(th + s.center); oy += s.offset * Math.sin(th + s.center); }
         var d = Math.min(val * (s.scale || 1), s.range), hit = val * (s.scale || 1) < s.range - 1e-9;
         var a = th + s.center;
         ctx.beginPath(); ctx.moveTo(px(ox), py(oy));

@@ -80,6 +80,22 @@ pub struct RepRecord {
     pub rules: RuleSet,
     /// The first test trials' paths.
     pub test_paths: Vec<(Vec<(Real, Real)>, bool)>,
+    /// The same test trials step by step (`labmate_steps.csv`, for the replay).
+    pub test_steps: Vec<LabStep>,
+}
+
+/// One recorded step of a Labmate test trial: the pose, the sonar readings
+/// the controller saw there, and the command it gave from there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LabStep {
+    /// Test trial (0-based).
+    pub trial: usize,
+    /// The pose.
+    pub pose: armyant_sim::Pose,
+    /// The eight sonar readings (m from the rim).
+    pub sonar: Vec<Real>,
+    /// The command: speed (m/s) and turn rate (rad/s).
+    pub command: (Real, Real),
 }
 
 /// What a `[dcs]` run recorded, by task.
@@ -214,6 +230,7 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
     let mut test_rng = streams.stream("labmate/test");
     let mut test_collisions = 0;
     let mut test_paths = Vec::new();
+    let mut test_trace = Vec::new();
     let (mut driven, mut test_steps, mut reach) = (0.0, 0usize, 0.0);
     for k in 0..config.test_trials {
         let mut s = match config.test_starts {
@@ -228,6 +245,15 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
                 path.push((p.x, p.y));
             }
             let (_, mu, _) = ac.evaluate(&s).expect("8 inputs");
+            // Replay (issue 17): the drawn test trials step by step.
+            if let (true, Some(p)) = (k < DRAWN_TEST_TRIALS, test.pose()) {
+                test_trace.push(LabStep {
+                    trial: k,
+                    pose: p,
+                    sonar: s.clone(),
+                    command: (mu[0], mu[1]),
+                });
+            }
             let before = test.pose().unwrap_or_default();
             let out = test.step(&[mu[0], mu[1]], &mut test_rng);
             driven += test.pose().unwrap_or_default().distance_to(&before);
@@ -261,6 +287,7 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
         trials_to_criterion,
         rules,
         test_paths,
+        test_steps: test_trace,
     }
 }
 
@@ -511,6 +538,28 @@ impl Recorded for LabmateRecord {
             }
         }
         let mut files = vec![("metrics.csv".to_string(), csv.into_bytes())];
+        // Replay (issue 17): repetition 0's drawn test trials, step by step.
+        let mut steps = String::from(
+            "rep,trial,step,x,y,theta,sonar1,sonar2,sonar3,sonar4,sonar5,sonar6,sonar7,sonar8,v,omega\n",
+        );
+        let mut last = (usize::MAX, 0usize);
+        for d in self.reps.first().map_or(&[][..], |r| &r.test_steps[..]) {
+            let k = if last.0 == d.trial { last.1 + 1 } else { 0 };
+            last = (d.trial, k);
+            let sonar: Vec<String> = d.sonar.iter().map(ToString::to_string).collect();
+            let _ = writeln!(
+                steps,
+                "0,{},{k},{},{},{},{},{},{}",
+                d.trial,
+                d.pose.x,
+                d.pose.y,
+                d.pose.theta,
+                sonar.join(","),
+                d.command.0,
+                d.command.1
+            );
+        }
+        files.push(("labmate_steps.csv".to_string(), steps.into_bytes()));
         for (i, r) in self.reps.iter().enumerate() {
             files.push((
                 format!("rules/rep-{i:03}.json"),
