@@ -75,6 +75,11 @@ pub fn world(scenario: &Scenario, result: &RunResult) -> Option<Value> {
         }
         (Family::Navigation(n), RunResult::Navigation(r)) => Some(navigation_world(n, r)),
         (Family::Docking(d), RunResult::Docking(_)) => Some(docking_world(&d.env)),
+        (Family::Heartbeat(h), RunResult::Heartbeat(_))
+            if h.experiment == armyant_scenario::family::heartbeat::Experiment::Pallet =>
+        {
+            Some(pallet_world(h))
+        }
         (Family::Dcs(d), RunResult::Dcs(_)) if d.task == armyant_scenario::family::dcs::DcsTask::Labmate => {
             Some(labmate_world(d))
         }
@@ -175,6 +180,29 @@ fn view_of(map: &AnimatMap, robots: &[(String, Real)], jitter: Real) -> [Real; 4
     }
     let m = 0.15 * (b[2] - b[0]).max(b[3] - b[1]);
     [b[0] - m, b[1] - m, b[2] + m, b[3] + m]
+}
+
+fn pallet_world(c: &armyant_scenario::family::heartbeat::HeartbeatConfig) -> Value {
+    use crate::family::heartbeat::{ROBOT_RADIUS, pallet_wall};
+    let n = c.omega2.len();
+    let wall = pallet_wall(c);
+    let back = 0.4 * (n.saturating_sub(1) / 2) as Real;
+    json!({
+        "format": FORMAT,
+        "family": "heartbeat",
+        "task": "pallet",
+        "units": "m",
+        "angles": "rad, counter-clockwise from +x; sensor angles from the robot's heading",
+        "bounds": Value::Null,
+        "view": [-back - 1.0, -3.5, c.obstacle_distance + 1.5, 3.5],
+        "shapes": shapes(std::slice::from_ref(&wall)),
+        "goals": [],
+        "robots": (1..=n).map(|i| json!({"name": format!("robot-{i}"),
+            "body": {"kind": "disc", "radius": ROBOT_RADIUS}})).collect::<Vec<_>>(),
+        "sensors": [{"name": "forward sight", "kind": "sonar", "center": 0.0, "half_width": 0.0,
+                     "range": c.sight, "robots": "robot-1 and robot-2 (the front row)"}],
+        "trace": {"file": "pallet_steps.csv", "who": "robot", "sense": ["sight_m"]},
+    })
 }
 
 fn labmate_world(d: &armyant_scenario::family::dcs::DcsConfig) -> Value {

@@ -138,7 +138,7 @@
     D.sensors.forEach(function (s) { if (s.range < shortest) shortest = s.range; });
     D.sensors.forEach(function (s, k) {
       var val = vals[k];
-      if (val === undefined) return;
+      if (val === undefined || val === null) return;
       var ox = x, oy = y;
       if (s.mount === "front" && D.body && D.body.wheelbase) {
         ox += 0.5 * D.body.wheelbase * Math.cos(th); oy += 0.5 * D.body.wheelbase * Math.sin(th);

@@ -82,6 +82,9 @@ pub struct HeartbeatRecord {
     pub natural_mean: Real,
     /// The scenario's form and the info to print.
     pub info: serde_json::Value,
+    /// More data files, `(name, contents)`: the pallet's `pallet_steps.csv`
+    /// (for the replay).
+    pub extra_files: Vec<(String, Vec<u8>)>,
 }
 
 /// Runs a `[heartbeat]` scenario.
@@ -303,6 +306,7 @@ fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
         }
     }
     HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: ("agent,omega,natural_omega,network_amplitude".into(), rows),
         waves: vec![
@@ -452,6 +456,7 @@ fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
     metrics.insert("sweep.max_branches".into(), branches as Real);
     metrics.insert("network.natural_omega".into(), natural_mean);
     HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: (
             "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude".into(),
@@ -581,6 +586,7 @@ fn speed_control(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord 
         ))
     );
     HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: ("agent,natural_omega,final_speed".into(), rows),
         waves: vec![rec.wave("speed", title, "speed command", agent_labels(n, "agent"))],
@@ -681,6 +687,7 @@ fn load_error(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
         }
     }
     HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: ("topology,agent,peak_error,threshold,flagged".into(), rows),
         waves: vec![ring.wave, full.wave],
@@ -694,7 +701,7 @@ fn load_error(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
 /// entrained command (≈ 16) at ≈ 0.16 m/s, a small robot's carrying pace.
 const METRES_PER_COMMAND: Real = 0.01;
 /// Robot radius and half track (m), a small Army Ant.
-const ROBOT_RADIUS: Real = 0.1;
+pub const ROBOT_RADIUS: Real = 0.1;
 /// See [`ROBOT_RADIUS`].
 const HALF_TRACK: Real = 0.08;
 /// Spacing of the robots under the pallet (m), rows of two abreast.
@@ -707,8 +714,20 @@ const START_CYCLES: usize = 1;
 /// A robot counts as slowed once below this fraction of the cruise speed.
 const SLOWED: Real = 0.97;
 
+/// The pallet's obstacle: a wall 1 m thick and 6 m long whose face is
+/// `obstacle_distance` ahead of the front robots' start.
+pub fn pallet_wall(c: &HeartbeatConfig) -> armyant_sim::Shape {
+    armyant_sim::Shape::Rect {
+        x: c.obstacle_distance + 0.5,
+        y: 0.0,
+        half_width: 0.5,
+        half_height: 3.0,
+        angle: 0.0,
+    }
+}
+
 fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
-    use armyant_sim::{Pose, Shape, Swarm, World};
+    use armyant_sim::{Pose, Swarm, World};
     let n = c.omega2.len();
     let free = natural(c);
     let conv = SpeedConverter::above_free(&free, c.trip_margin, c.speed_gain);
@@ -728,13 +747,7 @@ fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
         .collect();
     let mut swarm = Swarm::new(&poses, ROBOT_RADIUS, HALF_TRACK).expect("valid robots");
     let wall_x = c.obstacle_distance + 0.5;
-    let wall = Shape::Rect {
-        x: wall_x,
-        y: 0.0,
-        half_width: 0.5,
-        half_height: 3.0,
-        angle: 0.0,
-    };
+    let wall = pallet_wall(c);
     let world = World::new(vec![wall]).expect("one wall");
     // The front row sees ahead.
     let front_x = |sw: &Swarm| sw.xs().iter().copied().fold(Real::NEG_INFINITY, Real::max);
@@ -750,6 +763,8 @@ fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
     let (mut moving, mut above, mut seen) = (vec![false; n], vec![0usize; n], vec![0usize; n]);
     let mut sum_prev: Real = 0.0;
     let half = 0.5 * c.dt;
+    // Replay (issue 17): every robot's pose and speed at the waves' times.
+    let mut steps = String::from("robot,rep,trial,step,t,x,y,theta,v,sight_m\n");
     let _ = measure(&mut net, c.dt, c.duration, c.window, &mut |net| {
         let t = net.time();
         live.update(t, c.dt, net.x());
@@ -832,6 +847,26 @@ fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
         let spread = dx.iter().copied().fold(Real::NEG_INFINITY, Real::max)
             - dx.iter().copied().fold(Real::INFINITY, Real::min);
         max_spread = max_spread.max(spread);
+        if rec.k.is_multiple_of(rec.stride) {
+            let k = rec.k / rec.stride;
+            for (i, vi) in v.iter().enumerate() {
+                let p = swarm.pose(i).expect("robot exists");
+                // The front robots' forward sight: the wall's distance when within `sight`.
+                let sight = (i < 2)
+                    .then(|| world.cast_ray(p.x, p.y, p.theta, c.sight))
+                    .flatten()
+                    .map(|d| d.to_string())
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    steps,
+                    "robot-{},0,0,{k},{t},{},{},{},{vi},{sight}",
+                    i + 1,
+                    p.x,
+                    p.y,
+                    p.theta
+                );
+            }
+        }
         rec.push(t, v.iter().copied().chain(dx.iter().copied()));
     });
     let cruise_v = if cruise.1 > 0 {
@@ -910,6 +945,7 @@ fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> HeartbeatRecord {
         lines: progress_lines,
     };
     HeartbeatRecord {
+        extra_files: vec![("pallet_steps.csv".into(), steps.into_bytes())],
         metrics,
         table: ("robot,start_time,slowed_time,final_x".into(), rows),
         waves: vec![wave, progress_wave],
@@ -1096,6 +1132,7 @@ impl Recorded for HeartbeatRecord {
         for w in &self.waves {
             files.push((format!("{}.csv", w.name), wave_csv(w).into_bytes()));
         }
+        files.extend(self.extra_files.iter().cloned());
         files
     }
 
