@@ -223,3 +223,49 @@ def test_cave_replay_draws_the_recorded_path(tmp_path, page):
         check_robot_at(page, data, 0, f, float(row["x"]), float(row["y"]))
     page.screenshot(path=str(tmp_path / "caves.png"))
     assert page.errors == [], page.errors
+
+
+# The other spatial families: one robot selected, its rows in its own file.
+OTHERS = {
+    "docking": (
+        ["docking", "--set", "scenario.seeds=1"],
+        ["--controller", "monolithic"],
+        "docking_steps.csv",
+        {"variant": "monolithic", "rep": 0, "trial": "greedy"},
+    ),
+    "labmate": (
+        ["labmate-smoke"],
+        [],
+        "labmate_steps.csv",
+        {"rep": 0, "trial": 0},
+    ),
+    "pallet": (
+        ["heartbeat-pallet"],
+        ["--controller", "robot-1"],
+        "pallet_steps.csv",
+        {"robot": "robot-1"},
+    ),
+}
+
+
+@pytest.mark.parametrize("family", sorted(OTHERS))
+def test_other_spatial_families_replay(family, tmp_path, page):
+    run_args, select, csv_name, match = OTHERS[family]
+    run = tmp_path / family
+    armyant("run", *run_args, "--out", run)
+    w = json.loads((run / "world.json").read_text())
+    assert w["trace"]["file"] == csv_name
+    html = replay(run, tmp_path / f"{family}.html", *select)
+    recorded = rows(run / csv_name, **match)
+    assert len(recorded) > 2
+    open_replay(page, html)
+    data = page_data(page)
+    assert len(data["robots"]) == 1
+    assert data["frames"] == len(recorded)
+    for f in frames_to_check(len(recorded)):
+        row = recorded[f]
+        check_robot_at(page, data, 0, f, float(row["x"]), float(row["y"]))
+    check_play_advances(page)
+    page.screenshot(path=str(tmp_path / f"{family}.png"))
+    assert page.errors == [], page.errors
+    assert only_file_requests(page), page.requests
