@@ -334,7 +334,12 @@ pub struct Animat {
 }
 
 /// Two sectors (left, right) spanning `span` outward from `-overlap` past dead ahead.
-pub fn sector_pair(span_deg: Real, overlap_deg: Real, range: Real, rays: usize) -> [SectorDetector; 2] {
+pub fn sector_pair(
+    span_deg: Real,
+    overlap_deg: Real,
+    range: Real,
+    rays: usize,
+) -> [SectorDetector; 2] {
     let span = span_deg.to_radians();
     let overlap = overlap_deg.to_radians();
     let half_width = (span + overlap) / 2.0;

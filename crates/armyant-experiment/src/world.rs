@@ -80,7 +80,9 @@ pub fn world(scenario: &Scenario, result: &RunResult) -> Option<Value> {
         {
             Some(pallet_world(h))
         }
-        (Family::Dcs(d), RunResult::Dcs(_)) if d.task == armyant_scenario::family::dcs::DcsTask::Labmate => {
+        (Family::Dcs(d), RunResult::Dcs(_))
+            if d.task == armyant_scenario::family::dcs::DcsTask::Labmate =>
+        {
             Some(labmate_world(d))
         }
         _ => None,
@@ -414,15 +416,16 @@ mod tests {
         let s3 = &w["sensors"][0];
         assert_eq!(s3["bit"], "s3");
         // Left obstacle sector: 60° outward plus 10° past dead ahead.
-        let (c, h) = (s3["center"].as_f64().unwrap(), s3["half_width"].as_f64().unwrap());
+        let (c, h) = (
+            s3["center"].as_f64().unwrap(),
+            s3["half_width"].as_f64().unwrap(),
+        );
         assert!((c - 25f64.to_radians()).abs() < 1e-12 && (h - 35f64.to_radians()).abs() < 1e-12);
     }
 
     #[test]
     fn families_without_a_spatial_world_here_have_none() {
-        let s = scenario(
-            "[scenario]\nname = \"w\"\n[heartbeat]\n",
-        );
+        let s = scenario("[scenario]\nname = \"w\"\n[heartbeat]\n");
         let r = crate::run(&s, &opts(1), &|_, _| {}).unwrap();
         assert!(world_json(&s, &r).is_none());
     }

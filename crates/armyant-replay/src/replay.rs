@@ -115,8 +115,7 @@ pub fn build_replay(run: &RunDir, sel: &Selection) -> Result<Replay, ReplayError
         course(run, sel, &world)?
     } else if run.path.join("cave_paths.csv").is_file() {
         cave(run, sel, &world)?
-    } else if run.path.join("steps.csv").is_file() || run.path.join("trajectories.csv").is_file()
-    {
+    } else if run.path.join("steps.csv").is_file() || run.path.join("trajectories.csv").is_file() {
         animat(run, sel, &world)?
     } else {
         let why = if task.is_empty() {
@@ -179,7 +178,7 @@ fn uniq<T: PartialEq + Clone>(xs: impl Iterator<Item = T>) -> Vec<T> {
     v
 }
 
-fn cell<'a>(row: &'a [String], i: usize) -> &'a str {
+fn cell(row: &[String], i: usize) -> &str {
     row.get(i).map_or("", String::as_str)
 }
 
@@ -206,7 +205,11 @@ fn animat(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
     let who = t.idx(&p, if dlcs { "mode" } else { "controller" })?;
     let (ir, it, is) = (t.idx(&p, "rep")?, t.idx(&p, "trial")?, t.idx(&p, "step")?);
     let (ix, iy) = (t.idx(&p, "x")?, t.idx(&p, "y")?);
-    let ia = if dlcs { Some(t.idx(&p, "agent")?) } else { None };
+    let ia = if dlcs {
+        Some(t.idx(&p, "agent")?)
+    } else {
+        None
+    };
     let full = t.has("theta");
     let col = |c: &str| if full { t.idx(&p, c).ok() } else { None };
     let (ith, ibits) = (col("theta"), [col("s3"), col("s2"), col("s1"), col("s0")]);
@@ -220,13 +223,11 @@ fn animat(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
     // The choice: which controllers (modes) of which repetition and trial.
     let whos = uniq(t.rows.iter().map(|r| cell(r, who).to_string()));
     let chosen_who: Vec<String> = if dlcs && sel.controller.is_none() {
-        vec![
-            if whos.iter().any(|w| w == "dlcs") {
-                "dlcs".to_string()
-            } else {
-                whos[0].clone()
-            },
-        ]
+        vec![if whos.iter().any(|w| w == "dlcs") {
+            "dlcs".to_string()
+        } else {
+            whos[0].clone()
+        }]
     } else {
         pick(
             run,
@@ -308,7 +309,10 @@ fn animat(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
                 .iter()
                 .map(|&i| n(i).map(|v| v.unwrap_or(0.0)))
                 .collect::<Result<_, _>>()?;
-            let s: String = bits.iter().map(|&b| if b > 0.5 { '1' } else { '0' }).collect();
+            let s: String = bits
+                .iter()
+                .map(|&b| if b > 0.5 { '1' } else { '0' })
+                .collect();
             let act = match (n(il)?, n(irw)?) {
                 (Some(l), Some(rw)) => format!("{}{}", l as u8, rw as u8),
                 _ => String::new(),
@@ -359,18 +363,17 @@ fn traced(run: &RunDir, sel: &Selection, world: &Value, file: &str) -> Result<Bu
     }
     // No robot column: one robot, named by world.json.
     let who_col = world["trace"]["who"].as_str();
-    let robot = world["robots"][0]["name"].as_str().unwrap_or("robot").to_string();
+    let robot = world["robots"][0]["name"]
+        .as_str()
+        .unwrap_or("robot")
+        .to_string();
     let iw = who_col.map(|c| t.idx(&p, c)).transpose()?;
     let who_of = |r: &[String]| match iw {
         Some(i) => cell(r, i).to_string(),
         None => robot.clone(),
     };
     let who_col = who_col.unwrap_or("robot");
-    let (ir, it, is) = (
-        t.idx(&p, "rep")?,
-        t.idx(&p, "trial")?,
-        t.idx(&p, "step")?,
-    );
+    let (ir, it, is) = (t.idx(&p, "rep")?, t.idx(&p, "trial")?, t.idx(&p, "step")?);
     let (ix, iy, ith) = (t.idx(&p, "x")?, t.idx(&p, "y")?, t.idx(&p, "theta")?);
     let sense: Vec<usize> = world["trace"]["sense"]
         .as_array()
@@ -382,7 +385,18 @@ fn traced(run: &RunDir, sel: &Selection, world: &Value, file: &str) -> Result<Bu
     let mut names: Vec<(usize, String)> = t
         .names()
         .into_iter()
-        .filter(|(i, _)| ![iw, Some(ir), Some(it), Some(is), Some(ix), Some(iy), Some(ith)].contains(&Some(*i)))
+        .filter(|(i, _)| {
+            ![
+                iw,
+                Some(ir),
+                Some(it),
+                Some(is),
+                Some(ix),
+                Some(iy),
+                Some(ith),
+            ]
+            .contains(&Some(*i))
+        })
         .collect();
     names.sort();
     let whos = uniq(t.rows.iter().map(|r| who_of(r)));
@@ -547,12 +561,9 @@ fn course(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
                 .collect::<Result<_, _>>()?;
             let join = |ix: &[usize]| ix.iter().map(|&i| cell(r, i)).collect::<String>();
             let bumps = join(&bs);
-            tr.fields[1].1.push(
-                rs.iter()
-                    .map(|&i| cell(r, i))
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            );
+            tr.fields[1]
+                .1
+                .push(rs.iter().map(|&i| cell(r, i)).collect::<Vec<_>>().join(" "));
             tr.fields[2].1.push(bumps.clone());
             tr.fields[3].1.push(join(&ls));
             tr.fields[4].1.push(cell(r, isp).to_string());
@@ -566,12 +577,7 @@ fn course(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
             if tr.th.len() != tr.len() {
                 return Err(ReplayError::BadFile {
                     path: sp.clone(),
-                    why: format!(
-                        "{}: {} rows, track.csv {}",
-                        tr.name,
-                        tr.th.len(),
-                        tr.len()
-                    ),
+                    why: format!("{}: {} rows, track.csv {}", tr.name, tr.th.len(), tr.len()),
                 });
             }
         }
@@ -956,7 +962,10 @@ mod tests {
         let d = tempfile::tempdir().unwrap();
         let run = run_folder(d.path(), &["a"], 3);
         let text = std::fs::read_to_string(d.path().join("steps.csv")).unwrap();
-        let broken: Vec<&str> = text.lines().filter(|l| !l.starts_with("a,0,1,1,")).collect();
+        let broken: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with("a,0,1,1,"))
+            .collect();
         std::fs::write(d.path().join("steps.csv"), broken.join("\n")).unwrap();
         assert!(matches!(
             build_replay(&run, &Selection::default()).unwrap_err(),

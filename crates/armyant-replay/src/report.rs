@@ -293,12 +293,12 @@ pub fn index_html(root: &Path) -> Result<String, ReplayError> {
             }
             for (m, f0) in metrics.iter().zip(&first) {
                 let v = r.summary["metrics"].get(m).map(metric_value);
-                let class = if &v != f0 { " class=\"num diff\"" } else { " class=\"num\"" };
-                let _ = write!(
-                    h,
-                    "<td{class}>{}</td>",
-                    esc(v.as_deref().unwrap_or("—"))
-                );
+                let class = if &v != f0 {
+                    " class=\"num diff\""
+                } else {
+                    " class=\"num\""
+                };
+                let _ = write!(h, "<td{class}>{}</td>", esc(v.as_deref().unwrap_or("—")));
             }
             h.push_str("</tr>\n");
         }

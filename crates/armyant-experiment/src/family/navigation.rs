@@ -505,7 +505,11 @@ impl Recorded for NavigationRecord {
         for (label, r) in &self.caves {
             for (k, o) in r.iter().enumerate() {
                 for (i, &(x, y)) in o.score.path.iter().enumerate() {
-                    let d = o.dominant.get(i).map(ToString::to_string).unwrap_or_default();
+                    let d = o
+                        .dominant
+                        .get(i)
+                        .map(ToString::to_string)
+                        .unwrap_or_default();
                     let _ = writeln!(cave_paths, "{label},{k},{i},{x:.3},{y:.3},{d}");
                 }
             }
