@@ -119,9 +119,14 @@ pub fn report_html(run: &RunDir) -> Result<String, ReplayError> {
     h.push_str("<h2>Replay</h2>\n");
     match build_replay(run, &Selection::default()) {
         Ok(r) => {
+            let alone = if run.path.join("replay.html").is_file() {
+                " <a href=\"replay.html\">replay.html</a> is a replay on its own."
+            } else {
+                ""
+            };
             let _ = write!(
                 h,
-                "<p>{} frames, {} robot(s). <a href=\"replay.html\">replay.html</a> is the same page on its own.</p>\n<iframe class=\"replay\" title=\"replay\" srcdoc=\"{}\"></iframe>\n",
+                "<p>{} frames, {} robot(s).{alone}</p>\n<iframe class=\"replay\" title=\"replay\" srcdoc=\"{}\"></iframe>\n",
                 r.frames,
                 r.robots,
                 esc(&replay_html(&r))
