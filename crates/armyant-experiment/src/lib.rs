@@ -54,6 +54,8 @@ pub mod output;
 pub mod recorded;
 pub mod run;
 pub mod stats;
+pub mod trace;
+pub mod world;
 
 pub use family::trials::{TrajectoryRecord, TrialRow, TrialsRecord, run_trials};
 pub use family::{FamilyRun, RunResult, jobs, run};

@@ -30,6 +30,7 @@ use armyant_scenario::family::heartbeat::{Experiment, HeartbeatConfig, form_name
 use entrainment::entrainment;
 use load_error::load_error;
 use pallet::pallet;
+pub use pallet::{ROBOT_RADIUS, pallet_wall};
 use rand::Rng as _;
 use rayon::prelude::*;
 use speed::speed_control;
@@ -95,6 +96,9 @@ pub struct HeartbeatRecord {
     pub natural_mean: Real,
     /// The scenario's form and the info to print.
     pub info: serde_json::Value,
+    /// More data files, `(name, contents)`: the pallet's `pallet_steps.csv`
+    /// (for the replay).
+    pub extra_files: Vec<(String, Vec<u8>)>,
 }
 
 family_run!(HeartbeatConfig => HeartbeatRecord);
@@ -409,6 +413,7 @@ impl Recorded for HeartbeatRecord {
         for w in &self.waves {
             files.push((format!("{}.csv", w.name), wave_csv(w).into_bytes()));
         }
+        files.extend(self.extra_files.iter().cloned());
         files
     }
 

@@ -125,6 +125,7 @@ pub(super) fn entrainment(
         }
     }
     Ok(HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: ("agent,omega,natural_omega,network_amplitude".into(), rows),
         waves: vec![

@@ -102,6 +102,7 @@ pub(super) fn load_error(
         }
     }
     Ok(HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: ("topology,agent,peak_error,threshold,flagged".into(), rows),
         waves: vec![ring.wave, full.wave],

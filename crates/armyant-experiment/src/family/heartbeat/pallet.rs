@@ -9,7 +9,7 @@ use armyant_sim::{Pose, Shape, Swarm, World};
 /// entrained command (≈ 16) at ≈ 0.16 m/s, a small robot's carrying pace.
 const METRES_PER_COMMAND: Real = 0.01;
 /// Robot radius and half track (m), a small Army Ant.
-const ROBOT_RADIUS: Real = 0.1;
+pub const ROBOT_RADIUS: Real = 0.1;
 /// See [`ROBOT_RADIUS`].
 const HALF_TRACK: Real = 0.08;
 /// Spacing of the robots under the pallet (m), rows of two abreast.
@@ -21,6 +21,18 @@ const PALLET_SPACING: Real = 0.4;
 const START_CYCLES: usize = 1;
 /// A robot counts as slowed once below this fraction of the cruise speed.
 const SLOWED: Real = 0.97;
+
+/// The pallet's obstacle: a wall 1 m thick and 6 m long whose face is
+/// `obstacle_distance` ahead of the front robots' start.
+pub fn pallet_wall(c: &HeartbeatConfig) -> Shape {
+    Shape::Rect {
+        x: c.obstacle_distance + 0.5,
+        y: 0.0,
+        half_width: 0.5,
+        half_height: 3.0,
+        angle: 0.0,
+    }
+}
 
 /// The carry's state between heartbeat steps: the robots and their world,
 /// each robot's start/slow-down bookkeeping, and what is recorded.
@@ -53,6 +65,9 @@ struct Carry<'a> {
     seen: Vec<usize>,
     /// The broadcast sum at the previous step.
     sum_prev: Real,
+    /// Replay (issue 17): every robot's pose and speed at the waves' times
+    /// (`pallet_steps.csv`).
+    steps: String,
 }
 
 impl<'a> Carry<'a> {
@@ -75,14 +90,7 @@ impl<'a> Carry<'a> {
             .collect();
         let swarm = Swarm::new(&poses, ROBOT_RADIUS, HALF_TRACK).expect("valid robots");
         let wall_x = c.obstacle_distance + 0.5;
-        let wall = Shape::Rect {
-            x: wall_x,
-            y: 0.0,
-            half_width: 0.5,
-            half_height: 3.0,
-            angle: 0.0,
-        };
-        let world = World::new(vec![wall]).expect("one wall");
+        let world = World::new(vec![pallet_wall(c)]).expect("one wall");
         Carry {
             c,
             n,
@@ -105,6 +113,7 @@ impl<'a> Carry<'a> {
             above: vec![0; n],
             seen: vec![0; n],
             sum_prev: 0.0,
+            steps: String::from("robot,rep,trial,step,t,x,y,theta,v,sight_m\n"),
         }
     }
 
@@ -217,6 +226,26 @@ impl<'a> Carry<'a> {
         let spread = dx.iter().copied().fold(Real::NEG_INFINITY, Real::max)
             - dx.iter().copied().fold(Real::INFINITY, Real::min);
         self.max_spread = self.max_spread.max(spread);
+        if self.rec.k.is_multiple_of(self.rec.stride) {
+            let k = self.rec.k / self.rec.stride;
+            for (i, vi) in v.iter().enumerate() {
+                let p = self.swarm.pose(i).expect("robot exists");
+                // The front robots' forward sight: the wall's distance when within `sight`.
+                let sight = (i < 2)
+                    .then(|| self.world.cast_ray(p.x, p.y, p.theta, c.sight))
+                    .flatten()
+                    .map(|d| d.to_string())
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    self.steps,
+                    "robot-{},0,0,{k},{t},{},{},{},{vi},{sight}",
+                    i + 1,
+                    p.x,
+                    p.y,
+                    p.theta
+                );
+            }
+        }
         self.rec
             .push(t, v.iter().copied().chain(dx.iter().copied()));
     }
@@ -307,6 +336,7 @@ impl<'a> Carry<'a> {
             lines: progress_lines,
         };
         HeartbeatRecord {
+            extra_files: vec![("pallet_steps.csv".into(), self.steps.into_bytes())],
             metrics,
             table: ("robot,start_time,slowed_time,final_x".into(), rows),
             waves: vec![wave, progress_wave],

@@ -86,6 +86,7 @@ pub(super) fn speed_control(
         ))
     );
     Ok(HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: ("agent,natural_omega,final_speed".into(), rows),
         waves: vec![rec.wave("speed", title, "speed command", agent_labels(n, "agent"))],

@@ -134,6 +134,7 @@ pub(super) fn sweep(
     metrics.insert("sweep.max_branches".into(), branches as Real);
     metrics.insert("network.natural_omega".into(), natural_mean);
     Ok(HeartbeatRecord {
+        extra_files: Vec::new(),
         metrics,
         table: (
             "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude".into(),

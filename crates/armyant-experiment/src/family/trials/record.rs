@@ -72,6 +72,8 @@ pub struct TrialsRecord {
     pub trajectories: Vec<TrajectoryRecord>,
     /// Final rule bases.
     pub rules: Vec<FinalRules>,
+    /// Per-step traces of the recorded trials (`steps.csv`, for the replay).
+    pub steps: Vec<crate::trace::StepTrace>,
 }
 
 /// What each summary metric means (`<controller>.<metric>`).
@@ -225,6 +227,11 @@ impl Recorded for TrialsRecord {
             (
                 "trajectories.csv".to_string(),
                 trajectories_csv(self).into_bytes(),
+            ),
+            // Replay (issue 17): per-step poses, sensors, commands, acting rules.
+            (
+                "steps.csv".to_string(),
+                crate::trace::trials_steps_csv(&self.steps).into_bytes(),
             ),
         ];
         for f in &self.rules {
