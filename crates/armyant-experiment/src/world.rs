@@ -33,8 +33,8 @@
 //! `circle` `x, y, radius`; `ellipse` `x, y, rx, ry, angle`; `wall` two end
 //! points `x1, y1, x2, y2`.
 
-use crate::family::navigation::NavigationRecord;
 use crate::family::RunResult;
+use crate::family::navigation::NavigationRecord;
 use armyant_core::Real;
 use armyant_envs::animat::{AnimatMap, AnimatParams, sector_pair};
 use armyant_scenario::family::navigation::{NavigationConfig, Task};

@@ -49,6 +49,38 @@ impl Ctx<'_> {
         }
     }
 
+    /// [`Ctx::invalid`] for a `key` that is missing from the file, placed
+    /// at the written key `near` (the table it belongs beside).
+    pub(crate) fn invalid_near(
+        &self,
+        key: &str,
+        near: &str,
+        violation: Violation,
+    ) -> ScenarioError {
+        match self.invalid(key, violation) {
+            ScenarioError::Invalid {
+                file,
+                line: 0,
+                key,
+                violation,
+                ..
+            } => {
+                let (line, column) = self
+                    .spans
+                    .key_span(near)
+                    .map_or((0, 0), |s| line_col(self.text, s.start));
+                ScenarioError::Invalid {
+                    file,
+                    line,
+                    column,
+                    key,
+                    violation,
+                }
+            }
+            other => other,
+        }
+    }
+
     pub(crate) fn at_least_one(
         &self,
         key: &str,

@@ -67,6 +67,8 @@ macro_rules! family_suite {
 const TRIALS: &[&str] = &[
     "metrics.csv",
     "trajectories.csv",
+    "steps.csv",
+    "world.json",
     "rules/*/rep-*.rules",
     "plots/learning_curve",
     "plots/trajectories",
@@ -81,6 +83,8 @@ const ENTRAINMENT: &[&str] = &[
 const SWEEP: &[&str] = &["metrics.csv", "plots/omega_ratio", "plots/amplitude"];
 const LABMATE: &[&str] = &[
     "metrics.csv",
+    "labmate_steps.csv",
+    "world.json",
     "rules/rep-*.json",
     "rules/rep-*.txt",
     "plots/td_error",
@@ -103,7 +107,13 @@ const WOODS: &[&str] = &[
     "plots/steps_to_food",
     "plots/population",
 ];
-const COURSE: &[&str] = &["runs.csv", "track.csv", "plots/track-*"];
+const COURSE: &[&str] = &[
+    "runs.csv",
+    "track.csv",
+    "course_steps.csv",
+    "world.json",
+    "plots/track-*",
+];
 
 /// Shortened runs shared by several scenarios.
 const TWO_SHORT_TRIALS: &[&str] = &["scenario.seeds=2", "scenario.trials=2"];
@@ -136,7 +146,8 @@ family_suite! {
     // dlcs
     dlcs_animat: "dlcs-animat",
         sets &["scenario.seeds=2", "dlcs.max_steps=40"],
-        files &["metrics.csv", "trajectories.csv", "rules/*/rep-000-agent-*.rules",
+        files &["metrics.csv", "trajectories.csv", "steps.csv", "world.json",
+               "rules/*/rep-000-agent-*.rules",
                "plots/trajectories_side_by_side", "plots/trajectories_*",
                "plots/success_per_trial", "plots/success_vs_seeds"];
     // heartbeat
@@ -168,6 +179,7 @@ family_suite! {
     heartbeat_pallet: "heartbeat-pallet",
         sets &["heartbeat.duration=60.0"],
         files &["metrics.csv", "pallet_speed.csv", "pallet_progress.csv",
+               "pallet_steps.csv", "world.json",
                "plots/pallet_speed", "plots/pallet_progress"];
     heartbeat_leave: "heartbeat-leave",
         sets &["heartbeat.duration=90.0", "heartbeat.leave_at=30.0", "heartbeat.join_at=60.0",
@@ -243,45 +255,46 @@ family_suite! {
         files COURSE;
     navigation_compare: "navigation-compare",
         sets &["scenario.seeds=2", "navigation.lcs_training_caves=2"],
-        files &["table.csv", "caves.csv", "lcs_training.csv", "plots/cave-*"];
+        files &["table.csv", "caves.csv", "lcs_training.csv", "cave_paths.csv", "world.json",
+               "plots/cave-*"];
     ssx_fuzzy: "ssx-fuzzy",
         sets &["scenario.seeds=2"],
-        files &["table.csv", "caves.csv", "plots/cave-*"];
+        files &["table.csv", "caves.csv", "cave_paths.csv", "world.json", "plots/cave-*"];
     // docking
     docking: "docking",
         sets &["scenario.seeds=2", "scenario.trials=3", "docking.approach_trials=3",
               "docking.locate_trials=6", "docking.combiner_trials=3"],
-        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_*"];
+        files &["metrics.csv", "summary_table.md", "docking_steps.csv", "world.json",
+               "plots/steps_all", "plots/steps_*"];
     docking_monolithic: "docking-monolithic",
         sets &["scenario.seeds=2", "scenario.trials=3"],
-        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_monolithic"];
+        files &["metrics.csv", "summary_table.md", "docking_steps.csv", "world.json",
+               "plots/steps_all", "plots/steps_monolithic"];
     docking_holistic: "docking-holistic",
         sets &["scenario.seeds=2", "scenario.trials=3"],
-        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_holistic"];
+        files &["metrics.csv", "summary_table.md", "docking_steps.csv", "world.json",
+               "plots/steps_all", "plots/steps_holistic"];
     docking_approach: "docking-approach",
         sets &["scenario.seeds=2", "docking.approach_trials=3"],
-        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_approach"];
+        files &["metrics.csv", "summary_table.md", "docking_steps.csv", "world.json",
+               "plots/steps_all", "plots/steps_approach"];
     docking_locate: "docking-locate",
         sets &["scenario.seeds=2", "docking.locate_trials=6", "docking.locate_left_until=2",
               "docking.locate_right_until=4"],
-        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_locate"];
+        files &["metrics.csv", "summary_table.md", "docking_steps.csv", "world.json",
+               "plots/steps_all", "plots/steps_locate"];
     docking_modular: "docking-modular",
         sets &["scenario.seeds=2", "docking.approach_trials=3", "docking.locate_trials=6",
               "docking.combiner_trials=3"],
-        files &["metrics.csv", "summary_table.md", "plots/steps_all", "plots/steps_approach",
+        files &["metrics.csv", "summary_table.md", "docking_steps.csv", "world.json",
+               "plots/steps_all", "plots/steps_approach",
                "plots/steps_locate", "plots/steps_modular"];
 }
 
 /// Metrics this suite found without a doc, by scenario: each is a gap to
 /// close in its family's `metric_docs` (then delete the entry here — the
 /// suite fails on an entry that has become documented).
-const KNOWN_UNDOCUMENTED: &[(&str, &str)] = &[
-    // crates/armyant-experiment/src/family/navigation.rs documents
-    // `<controller>.completion_rate` and `fuzzy[_untuned].success_rate`,
-    // not the comparison's `<controller>.success_rate`.
-    ("navigation-compare", "lcs.success_rate"),
-    ("navigation-compare", "subsumption.success_rate"),
-];
+const KNOWN_UNDOCUMENTED: &[(&str, &str)] = &[];
 
 /// The files every family writes.
 const EVERY_RUN: [&str; 3] = ["scenario.resolved.toml", "meta.json", "summary.json"];

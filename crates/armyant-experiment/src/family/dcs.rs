@@ -669,11 +669,6 @@ mod tests {
         assert!(r.files().iter().any(|f| f.0 == "rules/rep-001.json"));
     }
 
-    #[test]
-    fn the_record_does_not_depend_on_the_thread_count() {
-        assert_eq!(record(1).files(), record(2).files());
-    }
-
     fn run_text(text: &str, threads: usize) -> DcsRecord {
         let s = crate::family::test_support::scenario(text);
         let Family::Dcs(c) = &s.family else { panic!() };

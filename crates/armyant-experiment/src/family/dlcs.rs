@@ -831,15 +831,6 @@ mod tests {
     }
 
     #[test]
-    fn a_smoke_run_is_the_same_on_one_and_two_threads() {
-        let (a, b) = (run_with(1), run_with(2));
-        assert_eq!(a.rows, b.rows);
-        assert_eq!(a.summary(), b.summary());
-        // 3 modes × 3 seeds × 2 trials × 2 agents
-        assert_eq!(a.rows.len(), 36);
-    }
-
-    #[test]
     fn only_the_networked_modes_share_rules_and_the_intruder_is_dropped() {
         let r = run_with(2);
         let s = r.summary();

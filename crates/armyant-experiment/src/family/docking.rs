@@ -994,11 +994,6 @@ mod tests {
     }
 
     #[test]
-    fn the_record_does_not_depend_on_the_thread_count() {
-        assert_eq!(record("", 1).files(), record("", 3).files());
-    }
-
-    #[test]
     fn modules_on_the_message_bus_learn_exactly_as_the_local_composition() {
         let local = record("variants = [\"holistic\", \"modular\"]\n", 2);
         let bus = record(

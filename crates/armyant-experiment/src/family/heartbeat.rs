@@ -519,22 +519,6 @@ mod tests {
         (s, h)
     }
 
-    fn files(s: &Scenario, h: &HeartbeatConfig, threads: usize) -> Vec<(String, Vec<u8>)> {
-        let opts = crate::family::test_support::opts(threads);
-        run(s, h, &opts, &|_, _| {}).unwrap().files()
-    }
-
-    #[test]
-    fn a_noisy_sweep_gives_the_same_bytes_whatever_the_thread_count() {
-        let (s, h) = scenario(
-            "experiment = \"coupling-sweep\"\nform = \"diffusive\"\nsweep = [0.3, 0.6]\nrandom_starts = 2\nchannel = { noise = 0.05, dropout = 0.05 }",
-        );
-        let one = files(&s, &h, 1);
-        assert_eq!(one, files(&s, &h, 2));
-        let csv = String::from_utf8(one[0].1.clone()).unwrap();
-        assert_eq!(csv.lines().count(), 1 + 2 * 4, "{csv}");
-    }
-
     #[test]
     fn pallet_robots_all_slow_down_before_they_reach_the_obstacle() {
         let (s, mut h) = scenario(

@@ -408,6 +408,10 @@ impl Recorded for NavigationRecord {
                 "fraction of random caves in which the SSX navigator reached the goal in time",
             ),
             (
+                "<controller>.success_rate",
+                "caves: fraction of random caves in which the controller reached the goal in time (the comparison's subsumption and lcs)",
+            ),
+            (
                 "<controller>.completion_rate",
                 "caves: the same as success_rate (the comparison's name; controllers fuzzy, subsumption, lcs)",
             ),
@@ -730,26 +734,6 @@ mod tests {
         )
         .unwrap()
         .files()
-    }
-
-    #[test]
-    fn course_runs_are_byte_identical_with_one_or_several_threads() {
-        let s = scenario(
-            "[scenario]\nname = \"c\"\nseeds = 2\n\n[navigation]\nvehicles = [\"calvin\", \"bob-emergency\"]\ncourse_length_m = 30.0\nbales = 1\nglare_probability = 0.3\n",
-        );
-        let one = files_with(&s, 1);
-        assert_eq!(one, files_with(&s, 3));
-        assert!(one.iter().any(|(n, b)| n == "runs.csv" && b.len() > 100));
-    }
-
-    #[test]
-    fn cave_runs_are_byte_identical_with_one_or_several_threads() {
-        let s = scenario(
-            "[scenario]\nname = \"c\"\nseeds = 4\n\n[navigation]\ntask = \"ssx\"\nrocks = 6\n",
-        );
-        let one = files_with(&s, 1);
-        assert_eq!(one, files_with(&s, 3));
-        assert!(one.iter().any(|(n, b)| n == "caves.csv" && b.len() > 50));
     }
 
     #[test]

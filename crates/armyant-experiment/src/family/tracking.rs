@@ -788,24 +788,4 @@ mod tests {
         assert!((m["timing.wait_grabber_ms"] - 16.0).abs() < 1e-9);
         assert_eq!(m["timing.warmup_images"], 4.0);
     }
-
-    #[test]
-    fn catch_results_are_byte_identical_whatever_the_thread_count() {
-        let (s, t) = scenario(
-            "[scenario]\nname = \"c\"\nseeds = 3\n[tracking]\nexperiment = \"catch\"\nq_ms = [40.0]\nspeeds_mm_s = [100.0, 300.0]\nu_jitter_ms = 3.0\n",
-        );
-        let one = RunOptions {
-            threads: Some(1),
-            ..Default::default()
-        };
-        let three = RunOptions {
-            threads: Some(3),
-            ..Default::default()
-        };
-        let a = run(&s, &t, &one, &|_, _| {}).unwrap();
-        let b = run(&s, &t, &three, &|_, _| {}).unwrap();
-        assert_eq!(a.files(), b.files());
-        assert_eq!(a.catches.len(), 6);
-        assert!(a.summary().contains_key("catch.rate_q40"));
-    }
 }

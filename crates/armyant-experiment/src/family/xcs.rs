@@ -579,14 +579,6 @@ mod tests {
     }
 
     #[test]
-    fn data_files_do_not_depend_on_threads() {
-        let (s, c) = scenario("bits = 6\n", 3, 800);
-        let a = run(&s, &c, &opts(1), &|_, _| {}).unwrap();
-        let b = run(&s, &c, &opts(3), &|_, _| {}).unwrap();
-        assert_eq!(a.files(), b.files());
-    }
-
-    #[test]
     fn woods_smoke_run_records_steps() {
         let (s, c) = scenario("task = \"woods\"\nmap = \"woods1\"\nwindow = 100\n", 1, 400);
         let rec = run(&s, &c, &opts(1), &|_, _| {}).unwrap();

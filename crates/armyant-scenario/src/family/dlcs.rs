@@ -225,11 +225,15 @@ fn threshold(
         }) => Ok(Threshold::Absolute {
             value: ctx.finite(&key(&format!("{k}.absolute")), Some(*v), 0.0)?,
         }),
-        Some(other) => Err(ctx.invalid(
+        Some(ThresholdWire { relative, absolute }) => Err(ctx.invalid(
             &key(k),
             Violation::MustFit {
                 expected: "exactly one of `relative` or `absolute`".into(),
-                got: format!("{other:?}"),
+                got: if relative.is_some() && absolute.is_some() {
+                    "both".into()
+                } else {
+                    "neither".into()
+                },
             },
         )),
     }

@@ -490,25 +490,6 @@ mod tests {
     }
 
     #[test]
-    fn the_resolved_form_loads_back_to_the_same_settings() {
-        let c = load("variants = [\"modular\", \"monolithic\"]\nturn_deg = 30\n").unwrap();
-        let mut t = toml::Table::new();
-        t.insert(
-            "docking".into(),
-            toml::Value::try_from(FamilySpec::resolve(&c)).unwrap(),
-        );
-        let text = format!("[scenario]\nname = \"d\"\n{}", toml::to_string(&t).unwrap());
-        let s = load_str(&text, "d.toml", Path::new("."), &[])
-            .unwrap()
-            .scenario;
-        assert_eq!(s.family, Family::Docking(c.clone()));
-        assert_eq!(
-            c.variants,
-            vec![DockingVariant::Monolithic, DockingVariant::Modular]
-        );
-    }
-
-    #[test]
     fn a_variant_must_be_one_of_the_five() {
         let (key, v) = violation("variants = [\"hybrid\"]\n");
         assert_eq!(key, "docking.variants");

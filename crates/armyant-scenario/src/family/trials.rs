@@ -265,7 +265,7 @@ fn validate_trials(
 ) -> Result<TrialsConfig, ScenarioError> {
     let environment = validate_environment(env, ctx)?;
     if wire.controllers.is_empty() {
-        return Err(ctx.invalid("controllers", Violation::NeedsAController));
+        return Err(ctx.invalid_near("controllers", "environment", Violation::NeedsAController));
     }
     let mut controllers = Vec::new();
     for (cname, c) in &wire.controllers {

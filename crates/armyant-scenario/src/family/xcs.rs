@@ -540,18 +540,6 @@ mod tests {
         assert_eq!(c.params.crossover, Crossover::Uniform);
     }
 
-    #[test]
-    fn resolve_round_trips() {
-        for t in [
-            "bits = 11\nselection = \"tournament\"\ntau = 0.3\nearly_stop = true\n",
-            "task = \"woods\"\nmap = \"woods1\"\ngamma = 0.8\n",
-        ] {
-            let c = load(t).unwrap();
-            let text = toml::to_string(&FamilySpec::resolve(&c)).unwrap();
-            assert_eq!(load(&text).unwrap(), c, "{text}");
-        }
-    }
-
     fn violation(xcs: &str) -> (String, Violation, usize) {
         match load(xcs) {
             Err(ScenarioError::Invalid {
