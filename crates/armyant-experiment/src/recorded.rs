@@ -25,3 +25,30 @@ pub trait Recorded {
     /// Draws the run's figures into `dir`, returning the files written.
     fn render(&self, scenario: &Scenario, dir: &Path) -> Result<Vec<PathBuf>, PlotError>;
 }
+
+/// A metric-doc table as the families write it — one `metric | meaning` a
+/// line, blank lines skipped — as `(metric, meaning)` pairs. A line without
+/// the separator is a metric with no meaning (`""`), which the family suite
+/// refuses.
+pub fn doc_table(table: &'static str) -> Vec<(&'static str, &'static str)> {
+    table
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(|l| l.split_once(" | ").unwrap_or((l, "")))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::doc_table;
+
+    #[test]
+    fn a_doc_table_is_one_metric_and_meaning_a_line() {
+        let docs = doc_table("\n  a.rate | share of `x` | with a bar\nb.count\n\n");
+        assert_eq!(
+            docs,
+            vec![("a.rate", "share of `x` | with a bar"), ("b.count", "")]
+        );
+    }
+}

@@ -575,6 +575,15 @@ fn check(case: &Case) {
         "{}: no metrics",
         case.name
     );
+    if let Some(docs) = summary["metric_docs"].as_object() {
+        for (metric, meaning) in docs {
+            assert!(
+                meaning.as_str().is_some_and(|m| !m.trim().is_empty()),
+                "{}: metric doc `{metric}` has no meaning",
+                case.name
+            );
+        }
+    }
     let missing = undocumented(&summary);
     let known: Vec<&str> = KNOWN_UNDOCUMENTED
         .iter()

@@ -16,7 +16,7 @@
 //! on the thread count.
 
 use crate::figures::map_shape;
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
@@ -28,6 +28,8 @@ use armyant_scenario::family::dcs::{DcsConfig, DcsTask, Sonar, TestStarts};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+family_run!(DcsConfig => DcsRecord);
 
 pub mod cartpole;
 pub mod ring;
@@ -294,8 +296,6 @@ fn run_rep(
     })
 }
 
-family_run!(DcsConfig => DcsRecord);
-
 /// Runs a `[dcs]` scenario.
 pub fn run(
     scenario: &Scenario,
@@ -433,6 +433,19 @@ impl LabmateRecord {
     }
 }
 
+/// What each metric of a [`LabmateRecord`] means: `metric | meaning`, one a line.
+const LABMATE_RECORD_DOCS: &str = r#"
+dcs.collision_free_rate_train_last100 | share of the last `window` training trials without an approach closer than 20 cm, mean over seeds
+dcs.collision_free_rate_test | share of test-map trials (learning off, prototype actions) without an approach, mean over seeds
+dcs.collision_free_rate_test_min | the worst seed's test-map collision-free share
+dcs.test_speed_m_s | mean speed on the test map (m/s; top speed 0.4): a robot that stands still is collision-free too
+dcs.test_reach_m | mean over test trials of the farthest distance from the trial's start (m), mean over seeds: circling on the spot stays below 1
+dcs.units | units (rules) after training, mean over seeds
+dcs.units_max | units after training, largest over seeds
+dcs.seeds_reaching_criterion | seeds whose trailing-window collision-free share reached `criterion` during training
+dcs.trials_to_criterion | median (over the seeds that reached it) of the first trial at which the trailing window's collision-free share reached `criterion`; absent when no seed did
+"#;
+
 impl Recorded for LabmateRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut m = BTreeMap::new();
@@ -483,38 +496,7 @@ impl Recorded for LabmateRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "dcs.collision_free_rate_train_last100",
-                "share of the last `window` training trials without an approach closer than 20 cm, mean over seeds",
-            ),
-            (
-                "dcs.collision_free_rate_test",
-                "share of test-map trials (learning off, prototype actions) without an approach, mean over seeds",
-            ),
-            (
-                "dcs.collision_free_rate_test_min",
-                "the worst seed's test-map collision-free share",
-            ),
-            (
-                "dcs.test_speed_m_s",
-                "mean speed on the test map (m/s; top speed 0.4): a robot that stands still is collision-free too",
-            ),
-            (
-                "dcs.test_reach_m",
-                "mean over test trials of the farthest distance from the trial's start (m), mean over seeds: circling on the spot stays below 1",
-            ),
-            ("dcs.units", "units (rules) after training, mean over seeds"),
-            ("dcs.units_max", "units after training, largest over seeds"),
-            (
-                "dcs.seeds_reaching_criterion",
-                "seeds whose trailing-window collision-free share reached `criterion` during training",
-            ),
-            (
-                "dcs.trials_to_criterion",
-                "median (over the seeds that reached it) of the first trial at which the trailing window's collision-free share reached `criterion`; absent when no seed did",
-            ),
-        ]
+        doc_table(LABMATE_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

@@ -14,7 +14,7 @@
 
 use crate::controllers::BuildError;
 use crate::figures::map_shape;
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::{Spread, mean_sd};
 use armyant_core::{AgentId, Real, SeedStreams};
@@ -32,6 +32,8 @@ use armyant_transport::{
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+family_run!(DlcsConfig => DlcsRecord);
 
 /// The passphrase used when neither the scenario nor the environment gives
 /// a swarm key: fine for a simulation in one process, never for a network.
@@ -372,8 +374,6 @@ fn run_mode(
     Ok(out)
 }
 
-family_run!(DlcsConfig => DlcsRecord);
-
 /// Runs a `[dlcs]` scenario.
 pub fn run(
     scenario: &Scenario,
@@ -607,6 +607,21 @@ impl DlcsRecord {
 /// A curve: x, mean and band half-width.
 type Curve = (Vec<Real>, Vec<Real>, Vec<Real>);
 
+/// What each metric of a [`DlcsRecord`] means: `metric | meaning`, one a line.
+const DLCS_RECORD_DOCS: &str = r#"
+success_rate | share of agent trials that reached the goal (all seeds, trials and agents)
+mean_steps | mean steps to the goal over the agent trials that reached it
+all_agents_first_trial | share of seeds in which every agent reached the goal in its first trial
+replaced_rules | rules replaced by received classifier messages (all seeds)
+sent_classifiers | classifier messages broadcast (all seeds)
+dlcs | DLCS agents over a perfect in-process bus
+lcs | the same agents (same initial rules, same starts) with passing off: isolated LCSs
+dlcs_faulty | DLCS agents over a faulty bus (loss, duplication, delay, jitter) with an intruder flooding bad frames
+net.dropped_<reason> | frames dropped by the agents' decoders, by reason, over all modes and seeds
+net.faulty_bus_lost | deliveries the faulty bus lost
+net.faulty_bus_duplicated | deliveries the faulty bus duplicated
+"#;
+
 impl Recorded for DlcsRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut s = BTreeMap::new();
@@ -638,46 +653,7 @@ impl Recorded for DlcsRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "success_rate",
-                "share of agent trials that reached the goal (all seeds, trials and agents)",
-            ),
-            (
-                "mean_steps",
-                "mean steps to the goal over the agent trials that reached it",
-            ),
-            (
-                "all_agents_first_trial",
-                "share of seeds in which every agent reached the goal in its first trial",
-            ),
-            (
-                "replaced_rules",
-                "rules replaced by received classifier messages (all seeds)",
-            ),
-            (
-                "sent_classifiers",
-                "classifier messages broadcast (all seeds)",
-            ),
-            ("dlcs", "DLCS agents over a perfect in-process bus"),
-            (
-                "lcs",
-                "the same agents (same initial rules, same starts) with passing off: isolated LCSs",
-            ),
-            (
-                "dlcs_faulty",
-                "DLCS agents over a faulty bus (loss, duplication, delay, jitter) with an intruder flooding bad frames",
-            ),
-            (
-                "net.dropped_<reason>",
-                "frames dropped by the agents' decoders, by reason, over all modes and seeds",
-            ),
-            ("net.faulty_bus_lost", "deliveries the faulty bus lost"),
-            (
-                "net.faulty_bus_duplicated",
-                "deliveries the faulty bus duplicated",
-            ),
-        ]
+        doc_table(DLCS_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

@@ -32,7 +32,7 @@
 //! (one per classifier system). Seeds run in parallel; the record does not
 //! depend on the thread count.
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::{Spread, mean_sd, median};
 use armyant_core::{Environment, Real, SeedStreams};
@@ -50,6 +50,8 @@ use armyant_transport::{FaultModel, LocalBus, SwarmKey, swarm_id};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+family_run!(DockingConfig => DockingRecord);
 
 /// Sensor bits of the range thinker: the three range bits.
 pub const RANGE_BITS: [usize; 3] = [3, 4, 5];
@@ -513,8 +515,6 @@ fn scheme_name(config: &DockingConfig, c: &CreditParams) -> Result<String, Exper
     Ok(l.name().to_string())
 }
 
-family_run!(DockingConfig => DockingRecord);
-
 /// Runs a `[docking]` scenario.
 pub fn run(
     scenario: &Scenario,
@@ -643,6 +643,21 @@ impl DockingRecord {
     }
 }
 
+/// What each metric of a [`DockingRecord`] means: `metric | meaning`, one a line.
+const DOCKING_RECORD_DOCS: &str = r#"
+steps_at_trial_100 | steps to goal at whole-task trial 100 (the trial limit when it timed out), mean over seeds (monolithic, holistic)
+steps_at_trial_30 | steps to goal at combiner trial 30 after modular shaping, mean over seeds
+pass_through_steps | steps to goal from combiner trial 30's start configuration (own start jitter) with the frozen thinkers' proposals as the command (no combiner): the path a combiner that passes them through would take
+steps_final | steps to goal at the last trial of a sub-task (approach, locate), mean over seeds
+_median | the median over seeds of the checkpoint trial's steps (the seeds split into ones that learned and ones that did not)
+_seeds_docked | seeds whose checkpoint trial reached the goal within the trial limit
+steps_first | steps at the first trial, mean over seeds
+steps_last5 | mean steps over the last 5 learning trials, mean over seeds
+greedy_steps | steps of one trial after learning with every module taking its best action (the learned path), mean over seeds
+goal_rate | share of learning trials that reached the goal, mean over seeds
+_sd | the standard deviation over seeds of the metric named before it
+"#;
+
 impl Recorded for DockingRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut m = BTreeMap::new();
@@ -699,49 +714,7 @@ impl Recorded for DockingRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "steps_at_trial_100",
-                "steps to goal at whole-task trial 100 (the trial limit when it timed out), mean over seeds (monolithic, holistic)",
-            ),
-            (
-                "steps_at_trial_30",
-                "steps to goal at combiner trial 30 after modular shaping, mean over seeds",
-            ),
-            (
-                "pass_through_steps",
-                "steps to goal from combiner trial 30's start configuration (own start jitter) with the frozen thinkers' proposals as the command (no combiner): the path a combiner that passes them through would take",
-            ),
-            (
-                "steps_final",
-                "steps to goal at the last trial of a sub-task (approach, locate), mean over seeds",
-            ),
-            (
-                "_median",
-                "the median over seeds of the checkpoint trial's steps (the seeds split into ones that learned and ones that did not)",
-            ),
-            (
-                "_seeds_docked",
-                "seeds whose checkpoint trial reached the goal within the trial limit",
-            ),
-            ("steps_first", "steps at the first trial, mean over seeds"),
-            (
-                "steps_last5",
-                "mean steps over the last 5 learning trials, mean over seeds",
-            ),
-            (
-                "greedy_steps",
-                "steps of one trial after learning with every module taking its best action (the learned path), mean over seeds",
-            ),
-            (
-                "goal_rate",
-                "share of learning trials that reached the goal, mean over seeds",
-            ),
-            (
-                "_sd",
-                "the standard deviation over seeds of the metric named before it",
-            ),
-        ]
+        doc_table(DOCKING_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

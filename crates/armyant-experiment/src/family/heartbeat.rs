@@ -10,9 +10,11 @@
 //! that run). Sweep points run on the pool and are collected in order, so
 //! results do not depend on the number of threads.
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
 use crate::stats::mean;
+
+family_run!(HeartbeatConfig => HeartbeatRecord);
 
 mod entrainment;
 mod load_error;
@@ -38,6 +40,9 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use sweep::sweep;
+
+/// What each experiment's run gives.
+type Made = Result<HeartbeatRecord, ExperimentError>;
 
 /// Points kept per recorded waveform: enough to draw a few hundred cycles
 /// smoothly, small enough for a CSV a reader can open.
@@ -100,8 +105,6 @@ pub struct HeartbeatRecord {
     /// (for the replay).
     pub extra_files: Vec<(String, Vec<u8>)>,
 }
-
-family_run!(HeartbeatConfig => HeartbeatRecord);
 
 /// Runs a `[heartbeat]` scenario.
 pub fn run(
@@ -255,6 +258,49 @@ fn wave_csv(w: &Wave) -> String {
     s
 }
 
+/// What each metric of a [`HeartbeatRecord`] means: `metric | meaning`, one a line.
+const HEARTBEAT_RECORD_DOCS: &str = r#"
+network.locked | 1 if every oscillator's ω over the window agrees to lock_tolerance
+network.diverged | 1 if the state blew up or stopped oscillating beyond |x| = 5
+network.omega | mean ω over the window, rad per time unit (upward zero crossings)
+network.omega_ratio | network.omega / mean natural (uncoupled) ω
+network.amplitude | mean over oscillators of the peak |x| in the window
+network.natural_omega | mean natural (uncoupled) ω
+network.active | oscillators still broadcasting at the end
+network.phase_1_2 | phase of oscillator 2 behind oscillator 1, in cycles
+leader.omega | the leader's ω over the window
+leader.natural_omega | the leader's natural ω
+sweep.locked_fraction | fraction of sweep couplings that lock (start x0, the scenario's form)
+sweep.diverged | sweep couplings that diverge (start x0)
+sweep.ratio_slope | least-squares slope of the ω ratio against coupling over the locked points
+sweep.ratio_linearity_r2 | r² of that fit (1 = exactly linear)
+sweep.ratio_at_lowest_lock | ω ratio at the smallest locking coupling
+sweep.ratio_at_highest_lock | ω ratio at the largest locking coupling
+sweep.max_branches | most distinct locked frequencies at one coupling over all starts (2+ = multistable)
+speed.before | mean speed command before coupling switches on (0 = do nothing)
+speed.after | mean speed command once coupled (last quarter before the slow-down)
+speed.slowed | mean speed command after one agent lowered its coupling
+speed.trip_omega | the trip point, rad per time unit
+speed.final_spread | largest minus smallest agent speed at the end
+ring.detectors | agents whose |e| passed the ring threshold (faulty run)
+full.detectors | agents whose |e| passed the full threshold (faulty run)
+ring.time_to_lock | time from which every agent's cycle period agrees to lock_tolerance (ring)
+full.time_to_lock | the same, full coupling
+ring.error | mean over agents of the peak |e| in the window, faulty run (ring)
+full.error | the same, full coupling
+ring.threshold | warning threshold: fault-free peak |e| + margin × heartbeat amplitude
+full.threshold | the same, full coupling
+pallet.start_time | first time a robot moves (its heartbeat passed the trip point)
+pallet.start_spread | last robot's start minus the first's
+pallet.cruise_speed | mean robot speed (m/s) while carrying, before the obstacle is seen
+pallet.max_spread | largest difference in distance travelled between robots (m)
+pallet.detect_time | when a front robot's ray first saw the obstacle
+pallet.contact_time | when a robot reached the obstacle (NaN: never)
+pallet.slowed_before_contact | 1 if every robot fell below 97% of cruise speed before contact
+pallet.all_slowed_time | when the last robot had slowed
+pallet.speed_before_contact | mean robot speed (m/s) at its last moving step
+"#;
+
 impl Recorded for HeartbeatRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         self.metrics
@@ -265,137 +311,7 @@ impl Recorded for HeartbeatRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "network.locked",
-                "1 if every oscillator's ω over the window agrees to lock_tolerance",
-            ),
-            (
-                "network.diverged",
-                "1 if the state blew up or stopped oscillating beyond |x| = 5",
-            ),
-            (
-                "network.omega",
-                "mean ω over the window, rad per time unit (upward zero crossings)",
-            ),
-            (
-                "network.omega_ratio",
-                "network.omega / mean natural (uncoupled) ω",
-            ),
-            (
-                "network.amplitude",
-                "mean over oscillators of the peak |x| in the window",
-            ),
-            ("network.natural_omega", "mean natural (uncoupled) ω"),
-            (
-                "network.active",
-                "oscillators still broadcasting at the end",
-            ),
-            (
-                "network.phase_1_2",
-                "phase of oscillator 2 behind oscillator 1, in cycles",
-            ),
-            ("leader.omega", "the leader's ω over the window"),
-            ("leader.natural_omega", "the leader's natural ω"),
-            (
-                "sweep.locked_fraction",
-                "fraction of sweep couplings that lock (start x0, the scenario's form)",
-            ),
-            ("sweep.diverged", "sweep couplings that diverge (start x0)"),
-            (
-                "sweep.ratio_slope",
-                "least-squares slope of the ω ratio against coupling over the locked points",
-            ),
-            (
-                "sweep.ratio_linearity_r2",
-                "r² of that fit (1 = exactly linear)",
-            ),
-            (
-                "sweep.ratio_at_lowest_lock",
-                "ω ratio at the smallest locking coupling",
-            ),
-            (
-                "sweep.ratio_at_highest_lock",
-                "ω ratio at the largest locking coupling",
-            ),
-            (
-                "sweep.max_branches",
-                "most distinct locked frequencies at one coupling over all starts (2+ = multistable)",
-            ),
-            (
-                "speed.before",
-                "mean speed command before coupling switches on (0 = do nothing)",
-            ),
-            (
-                "speed.after",
-                "mean speed command once coupled (last quarter before the slow-down)",
-            ),
-            (
-                "speed.slowed",
-                "mean speed command after one agent lowered its coupling",
-            ),
-            ("speed.trip_omega", "the trip point, rad per time unit"),
-            (
-                "speed.final_spread",
-                "largest minus smallest agent speed at the end",
-            ),
-            (
-                "ring.detectors",
-                "agents whose |e| passed the ring threshold (faulty run)",
-            ),
-            (
-                "full.detectors",
-                "agents whose |e| passed the full threshold (faulty run)",
-            ),
-            (
-                "ring.time_to_lock",
-                "time from which every agent's cycle period agrees to lock_tolerance (ring)",
-            ),
-            ("full.time_to_lock", "the same, full coupling"),
-            (
-                "ring.error",
-                "mean over agents of the peak |e| in the window, faulty run (ring)",
-            ),
-            ("full.error", "the same, full coupling"),
-            (
-                "ring.threshold",
-                "warning threshold: fault-free peak |e| + margin × heartbeat amplitude",
-            ),
-            ("full.threshold", "the same, full coupling"),
-            (
-                "pallet.start_time",
-                "first time a robot moves (its heartbeat passed the trip point)",
-            ),
-            (
-                "pallet.start_spread",
-                "last robot's start minus the first's",
-            ),
-            (
-                "pallet.cruise_speed",
-                "mean robot speed (m/s) while carrying, before the obstacle is seen",
-            ),
-            (
-                "pallet.max_spread",
-                "largest difference in distance travelled between robots (m)",
-            ),
-            (
-                "pallet.detect_time",
-                "when a front robot's ray first saw the obstacle",
-            ),
-            (
-                "pallet.contact_time",
-                "when a robot reached the obstacle (NaN: never)",
-            ),
-            (
-                "pallet.slowed_before_contact",
-                "1 if every robot fell below 97% of cruise speed before contact",
-            ),
-            ("pallet.all_slowed_time", "when the last robot had slowed"),
-            (
-                "pallet.speed_before_contact",
-                "mean robot speed (m/s) at its last moving step",
-            ),
-        ]
+        doc_table(HEARTBEAT_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

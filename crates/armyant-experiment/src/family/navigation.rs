@@ -15,7 +15,7 @@
 
 pub mod drive;
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::mean;
 use armyant_control::fuzzy::{SelfTuner, Ssx, SsxParams};
@@ -32,6 +32,8 @@ use drive::{CaveDriver, CaveRun, CourseOutcome, Driver, run_cave, run_course};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+family_run!(NavigationConfig => NavigationRecord);
 
 /// One vehicle under one lighting condition, over every seed.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,8 +113,6 @@ fn params(c: &NavigationConfig, glare: bool) -> CourseParams {
         ..CourseParams::default()
     }
 }
-
-family_run!(NavigationConfig => NavigationRecord);
 
 /// Runs a `[navigation]` scenario.
 pub fn run(
@@ -310,6 +310,26 @@ fn polygon(s: &Shape) -> Vec<(f64, f64)> {
     }
 }
 
+/// What each metric of a [`NavigationRecord`] means: `metric | meaning`, one a line.
+const NAVIGATION_RECORD_DOCS: &str = r#"
+<vehicle>[_glare].completion_rate | fraction of seeds on which the vehicle reached the end of the lane in bounds within the time limit
+<vehicle>[_glare].out_of_bounds_rate | fraction of seeds that ended by leaving the lane (the competition ends the run)
+<vehicle>[_glare].distance_mean | mean distance covered along the lane (m)
+<vehicle>[_glare].time_mean | mean time of the completed runs (s; absent when none completed)
+<vehicle>[_glare].collisions_mean | mean bumper contacts per run
+<vehicle>[_glare].obstacles_moved_mean | mean distinct bales touched per run
+<vehicle>[_glare].switches_mean | mean camera switches per run (CALVIN)
+fuzzy[_untuned].success_rate | fraction of random caves in which the SSX navigator reached the goal in time
+<controller>.success_rate | caves: fraction of random caves in which the controller reached the goal in time (the comparison's subsumption and lcs)
+<controller>.completion_rate | caves: the same as success_rate (the comparison's name; controllers fuzzy, subsumption, lcs)
+<controller>.collisions_mean | caves: mean contacts with rock or wall per cave (fuzzy, subsumption, lcs)
+<controller>.time_mean | caves: mean time of the successful runs (s; absent when none succeeded)
+lcs.training_success_first_half | fraction of the classifier system's training caves reached, first half of training (learning on)
+lcs.training_success_second_half | the same over the second half; above the first half when it learned
+fuzzy[_untuned].collisions_mean | mean contacts with rock or wall per cave
+fuzzy[_untuned].time_mean | mean time of the successful runs (s; absent when none succeeded)
+"#;
+
 impl Recorded for NavigationRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut m = BTreeMap::new();
@@ -374,72 +394,7 @@ impl Recorded for NavigationRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "<vehicle>[_glare].completion_rate",
-                "fraction of seeds on which the vehicle reached the end of the lane in bounds within the time limit",
-            ),
-            (
-                "<vehicle>[_glare].out_of_bounds_rate",
-                "fraction of seeds that ended by leaving the lane (the competition ends the run)",
-            ),
-            (
-                "<vehicle>[_glare].distance_mean",
-                "mean distance covered along the lane (m)",
-            ),
-            (
-                "<vehicle>[_glare].time_mean",
-                "mean time of the completed runs (s; absent when none completed)",
-            ),
-            (
-                "<vehicle>[_glare].collisions_mean",
-                "mean bumper contacts per run",
-            ),
-            (
-                "<vehicle>[_glare].obstacles_moved_mean",
-                "mean distinct bales touched per run",
-            ),
-            (
-                "<vehicle>[_glare].switches_mean",
-                "mean camera switches per run (CALVIN)",
-            ),
-            (
-                "fuzzy[_untuned].success_rate",
-                "fraction of random caves in which the SSX navigator reached the goal in time",
-            ),
-            (
-                "<controller>.success_rate",
-                "caves: fraction of random caves in which the controller reached the goal in time (the comparison's subsumption and lcs)",
-            ),
-            (
-                "<controller>.completion_rate",
-                "caves: the same as success_rate (the comparison's name; controllers fuzzy, subsumption, lcs)",
-            ),
-            (
-                "<controller>.collisions_mean",
-                "caves: mean contacts with rock or wall per cave (fuzzy, subsumption, lcs)",
-            ),
-            (
-                "<controller>.time_mean",
-                "caves: mean time of the successful runs (s; absent when none succeeded)",
-            ),
-            (
-                "lcs.training_success_first_half",
-                "fraction of the classifier system's training caves reached, first half of training (learning on)",
-            ),
-            (
-                "lcs.training_success_second_half",
-                "the same over the second half; above the first half when it learned",
-            ),
-            (
-                "fuzzy[_untuned].collisions_mean",
-                "mean contacts with rock or wall per cave",
-            ),
-            (
-                "fuzzy[_untuned].time_mean",
-                "mean time of the successful runs (s; absent when none succeeded)",
-            ),
-        ]
+        doc_table(NAVIGATION_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

@@ -18,7 +18,7 @@
 //! `qprs` or `quantized_q`. Seeds run in parallel; the record
 //! does not depend on the thread count.
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
@@ -31,6 +31,8 @@ use armyant_scenario::family::qprs::{QprsConfig, QprsExploration, QprsPayoff};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+family_run!(QprsConfig => QprsRecord);
 
 /// The two learners, in record order, with their metric prefixes.
 pub const LEARNERS: [(&str, Representation); 2] = [
@@ -202,8 +204,6 @@ pub fn run_learner(
     })
 }
 
-family_run!(QprsConfig => QprsRecord);
-
 /// Runs a `[qprs]` scenario.
 pub fn run(
     scenario: &Scenario,
@@ -308,6 +308,15 @@ impl QprsRecord {
     }
 }
 
+/// What each metric of a [`QprsRecord`] means: `metric | meaning`, one a line.
+const QPRS_RECORD_DOCS: &str = r#"
+episodes_to_criterion_median | median over seeds of the 1-based training episode completing the first run of criterion_streak consecutive episodes of max_steps steps; a seed that never met it counts as trials + 1
+seeds_reaching_criterion | seeds that met the criterion within the training episodes
+final_mean_steps | mean over seeds of the mean length of the last 100 training (exploring) episodes
+test_mean_steps | mean length of the greedy test episodes after training, learning off
+rules_discovered_fraction | mean share of the grid's (node, action) pairs that rule discovery created
+"#;
+
 impl Recorded for QprsRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut s = BTreeMap::new();
@@ -359,28 +368,7 @@ impl Recorded for QprsRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "episodes_to_criterion_median",
-                "median over seeds of the 1-based training episode completing the first run of criterion_streak consecutive episodes of max_steps steps; a seed that never met it counts as trials + 1",
-            ),
-            (
-                "seeds_reaching_criterion",
-                "seeds that met the criterion within the training episodes",
-            ),
-            (
-                "final_mean_steps",
-                "mean over seeds of the mean length of the last 100 training (exploring) episodes",
-            ),
-            (
-                "test_mean_steps",
-                "mean length of the greedy test episodes after training, learning off",
-            ),
-            (
-                "rules_discovered_fraction",
-                "mean share of the grid's (node, action) pairs that rule discovery created",
-            ),
-        ]
+        doc_table(QPRS_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

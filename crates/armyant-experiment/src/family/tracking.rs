@@ -8,7 +8,7 @@
 //! and are collected in job order, so results do not depend on the number
 //! of threads.
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
@@ -22,6 +22,8 @@ use armyant_tracking::{
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+family_run!(TrackingConfig => TrackingRecord);
 
 /// Images ignored before averaging when the time line has no exact
 /// repeating pattern (processing jitter): the seed's "after 4 iterations".
@@ -114,8 +116,6 @@ fn label_ms(x: f64) -> String {
     let r = (x * 10.0).round() / 10.0;
     num(r)
 }
-
-family_run!(TrackingConfig => TrackingRecord);
 
 /// Runs a `[tracking]` scenario.
 pub fn run(
@@ -265,6 +265,25 @@ fn rate(rows: &[&CatchRow]) -> f64 {
     rows.iter().filter(|r| r.outcome.caught).count() as f64 / rows.len().max(1) as f64
 }
 
+/// What each metric of a [`TrackingRecord`] means: `metric | meaning`, one a line.
+const TRACKING_RECORD_DOCS: &str = r#"
+timing.lag_ms | mean lag λ, reality → estimate available, over whole steady-state cycles (ms)
+timing.wait_main_ms | mean main-memory buffer wait in the steady state (ms)
+timing.wait_grabber_ms | mean frame-grabber buffer wait in the steady state (ms)
+timing.warmup_images | images before the waits repeat (the seed: 4)
+timing.cycle_images | images per repeating cycle of waits (the seed: 3; 0 with jitter)
+timing.images_per_frame | images processed per camera frame (the seed: 3 per 4)
+timing.lag_min_ms | smallest lag after the warm-up (ms)
+timing.lag_max_ms | largest lag after the warm-up (ms)
+timing.other_reading. | the same figures with main memory freed at the other point (after display if the scenario frees it after processing)
+timing.motion_lag_ms | mean motion lag a·c + f of one tracking period's sub-motions (ms)
+catch.rate | fraction of runs caught (bowl centre within (bowl − object)/2 of the object)
+catch.rate_q | catch rate at tracking period q (ms), e.g. catch.rate_q40
+catch.error_mm | mean bowl − object distance at impact (mm)
+catch.motion_lag_ms | mean motion lag of the lunge, decision → completion, a·c + f (ms)
+sweep. | <axis>.breaks_at: first swept value with catch rate below 0.9; rate: all sweep runs
+"#;
+
 impl Recorded for TrackingRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut m = BTreeMap::new();
@@ -339,62 +358,7 @@ impl Recorded for TrackingRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "timing.lag_ms",
-                "mean lag λ, reality → estimate available, over whole steady-state cycles (ms)",
-            ),
-            (
-                "timing.wait_main_ms",
-                "mean main-memory buffer wait in the steady state (ms)",
-            ),
-            (
-                "timing.wait_grabber_ms",
-                "mean frame-grabber buffer wait in the steady state (ms)",
-            ),
-            (
-                "timing.warmup_images",
-                "images before the waits repeat (the seed: 4)",
-            ),
-            (
-                "timing.cycle_images",
-                "images per repeating cycle of waits (the seed: 3; 0 with jitter)",
-            ),
-            (
-                "timing.images_per_frame",
-                "images processed per camera frame (the seed: 3 per 4)",
-            ),
-            ("timing.lag_min_ms", "smallest lag after the warm-up (ms)"),
-            ("timing.lag_max_ms", "largest lag after the warm-up (ms)"),
-            (
-                "timing.other_reading.",
-                "the same figures with main memory freed at the other point (after display if the scenario frees it after processing)",
-            ),
-            (
-                "timing.motion_lag_ms",
-                "mean motion lag a·c + f of one tracking period's sub-motions (ms)",
-            ),
-            (
-                "catch.rate",
-                "fraction of runs caught (bowl centre within (bowl − object)/2 of the object)",
-            ),
-            (
-                "catch.rate_q",
-                "catch rate at tracking period q (ms), e.g. catch.rate_q40",
-            ),
-            (
-                "catch.error_mm",
-                "mean bowl − object distance at impact (mm)",
-            ),
-            (
-                "catch.motion_lag_ms",
-                "mean motion lag of the lunge, decision → completion, a·c + f (ms)",
-            ),
-            (
-                "sweep.",
-                "<axis>.breaks_at: first swept value with catch rate below 0.9; rate: all sweep runs",
-            ),
-        ]
+        doc_table(TRACKING_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

@@ -9,7 +9,7 @@
 //! data files is independent of the thread count. The one machine-dependent
 //! figure, `xcs.pairs_per_cpu_s`, lives only in the summary.
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, Rng, SeedStreams};
@@ -27,6 +27,8 @@ use armyant_xcs::protocol::{
 use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+family_run!(XcsConfig => XcsRecord);
 
 struct MuxTask(Multiplexer);
 
@@ -216,8 +218,6 @@ fn run_rep(
     })
 }
 
-family_run!(XcsConfig => XcsRecord);
-
 /// Runs a `[xcs]` scenario: `scenario.seeds` seeds of `scenario.trials`
 /// explore problems each (plus as many exploit problems).
 pub fn run(
@@ -314,6 +314,20 @@ impl XcsRecord {
     }
 }
 
+/// What each metric of a [`XcsRecord`] means: `metric | meaning`, one a line.
+const XCS_RECORD_DOCS: &str = r#"
+xcs.seeds_solved | multiplexer: seeds whose last 1000 exploit problems were all right at some point; Woods: seeds whose mean steps to food over the last `window` exploit problems came within `tolerance` of the optimum
+xcs.problems_to_100_median | median over seeds of the explore problems until that happened (an unsolved seed counts as never); absent when half or more never did
+xcs.final_accuracy | multiplexer: share of the last 1000 exploit problems answered right, mean over seeds
+xcs.optimal_set_share | multiplexer: share of the optimal population [O] (2^(k+2) rules) present at the end, mean over seeds
+xcs.distinct_rules | distinct (condition, action) rules in the final population, mean over seeds
+xcs.macro_classifiers | macro-classifiers in the final population, mean over seeds
+xcs.pairs_per_cpu_s | explore + exploit problem pairs per second of thread CPU time, over all seeds; MACHINE-DEPENDENT (the only figure that changes between identical runs)
+xcs.steps_to_food_last500 | Woods: mean steps to food over the last `window` (500) exploit problems, mean over seeds
+xcs.steps_to_food_worst_seed | Woods: the same, worst seed
+xcs.steps_to_food_optimum | Woods: the optimal mean steps to food over all start cells (breadth-first search)
+"#;
+
 impl Recorded for XcsRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut m = BTreeMap::new();
@@ -364,48 +378,7 @@ impl Recorded for XcsRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "xcs.seeds_solved",
-                "multiplexer: seeds whose last 1000 exploit problems were all right at some point; Woods: seeds whose mean steps to food over the last `window` exploit problems came within `tolerance` of the optimum",
-            ),
-            (
-                "xcs.problems_to_100_median",
-                "median over seeds of the explore problems until that happened (an unsolved seed counts as never); absent when half or more never did",
-            ),
-            (
-                "xcs.final_accuracy",
-                "multiplexer: share of the last 1000 exploit problems answered right, mean over seeds",
-            ),
-            (
-                "xcs.optimal_set_share",
-                "multiplexer: share of the optimal population [O] (2^(k+2) rules) present at the end, mean over seeds",
-            ),
-            (
-                "xcs.distinct_rules",
-                "distinct (condition, action) rules in the final population, mean over seeds",
-            ),
-            (
-                "xcs.macro_classifiers",
-                "macro-classifiers in the final population, mean over seeds",
-            ),
-            (
-                "xcs.pairs_per_cpu_s",
-                "explore + exploit problem pairs per second of thread CPU time, over all seeds; MACHINE-DEPENDENT (the only figure that changes between identical runs)",
-            ),
-            (
-                "xcs.steps_to_food_last500",
-                "Woods: mean steps to food over the last `window` (500) exploit problems, mean over seeds",
-            ),
-            (
-                "xcs.steps_to_food_worst_seed",
-                "Woods: the same, worst seed",
-            ),
-            (
-                "xcs.steps_to_food_optimum",
-                "Woods: the optimal mean steps to food over all start cells (breadth-first search)",
-            ),
-        ]
+        doc_table(XCS_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

@@ -17,7 +17,7 @@
 //! `cartpole/ase` and `cartpole/dcs` (the learners' draws; the dynamics are
 //! deterministic).
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::median;
 use armyant_core::{Environment, Real, Rng, SeedStreams};
@@ -272,6 +272,15 @@ fn label(name: &str) -> &'static str {
     }
 }
 
+/// What each metric of a [`CartPoleRecord`] means: `metric | meaning`, one a line.
+const CART_POLE_RECORD_DOCS: &str = r#"
+dcs.trials_to_balance_median | DCS actor-critic: median, over the seeds that balanced, of the failures before a trial lasted `balance_steps`; absent when none did
+dcs.seeds_balanced | DCS actor-critic: seeds that balanced within `max_failures` failures
+ase.failures_median | ASE/ACE (pole.c): median, over the seeds that balanced, of the failures before a trial lasted `balance_steps` (pole.c's sample run: 79; dcs-notes' 30-seed replica: 94)
+ase.seeds_balanced | ASE/ACE: seeds that balanced within `max_failures` failures
+dcs.cartpole_units | DCS units at the end, mean over seeds
+"#;
+
 impl Recorded for CartPoleRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut m = BTreeMap::new();
@@ -298,28 +307,7 @@ impl Recorded for CartPoleRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "dcs.trials_to_balance_median",
-                "DCS actor-critic: median, over the seeds that balanced, of the failures before a trial lasted `balance_steps`; absent when none did",
-            ),
-            (
-                "dcs.seeds_balanced",
-                "DCS actor-critic: seeds that balanced within `max_failures` failures",
-            ),
-            (
-                "ase.failures_median",
-                "ASE/ACE (pole.c): median, over the seeds that balanced, of the failures before a trial lasted `balance_steps` (pole.c's sample run: 79; dcs-notes' 30-seed replica: 94)",
-            ),
-            (
-                "ase.seeds_balanced",
-                "ASE/ACE: seeds that balanced within `max_failures` failures",
-            ),
-            (
-                "dcs.cartpole_units",
-                "DCS units at the end, mean over seeds",
-            ),
-        ]
+        doc_table(CART_POLE_RECORD_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {

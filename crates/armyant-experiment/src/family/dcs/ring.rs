@@ -8,7 +8,7 @@
 //! Randomness: `SeedStreams::new(seed).child("rep-<r>")`, streams
 //! `ring/data`, `ring/kmeans`, `blobs/data`.
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
@@ -117,6 +117,17 @@ pub fn run(
     Ok(RingRecord { reps })
 }
 
+/// What each metric of a [`RingRecord`] means: `metric | meaning`, one a line.
+const RING_RECORD_DOCS: &str = r#"
+gng.quantisation_error_ratio | ring: the DCS's mean squared quantisation error over k-means' (same unit count, k-means++, best of 2), mean over seeds; issue bar ≤ 1.15
+gng.delaunay_fraction | ring: share of the map's edges that are Delaunay edges of its centres, mean over seeds; bar ≥ 0.95
+gng.midpoints_inside | ring: share of edge midpoints inside the ring 0.5 ≤ r ≤ 1, mean over seeds; bar ≥ 0.98
+gng.components | ring: connected components of the map, largest over seeds; bar 1
+gng.units | ring: units of the map, mean over seeds
+gng.blobs_components | two separated blobs, mirrored forgetting: components, smallest over seeds; bar 2
+gng.blobs_components_bmu_row | two blobs, the seed's bmu-row forgetting: components, smallest over seeds (a unit stranded between the blobs keeps its links, so 1 is expected)
+"#;
+
 impl Recorded for RingRecord {
     fn summary(&self) -> BTreeMap<String, Real> {
         let r = &self.reps;
@@ -157,33 +168,7 @@ impl Recorded for RingRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        vec![
-            (
-                "gng.quantisation_error_ratio",
-                "ring: the DCS's mean squared quantisation error over k-means' (same unit count, k-means++, best of 2), mean over seeds; issue bar ≤ 1.15",
-            ),
-            (
-                "gng.delaunay_fraction",
-                "ring: share of the map's edges that are Delaunay edges of its centres, mean over seeds; bar ≥ 0.95",
-            ),
-            (
-                "gng.midpoints_inside",
-                "ring: share of edge midpoints inside the ring 0.5 ≤ r ≤ 1, mean over seeds; bar ≥ 0.98",
-            ),
-            (
-                "gng.components",
-                "ring: connected components of the map, largest over seeds; bar 1",
-            ),
-            ("gng.units", "ring: units of the map, mean over seeds"),
-            (
-                "gng.blobs_components",
-                "two separated blobs, mirrored forgetting: components, smallest over seeds; bar 2",
-            ),
-            (
-                "gng.blobs_components_bmu_row",
-                "two blobs, the seed's bmu-row forgetting: components, smallest over seeds (a unit stranded between the blobs keeps its links, so 1 is expected)",
-            ),
-        ]
+        doc_table(RING_RECORD_DOCS)
     }
 
     fn files(&self) -> Vec<(String, Vec<u8>)> {

@@ -4,10 +4,7 @@
 
 use super::*;
 
-pub(super) fn entrainment(
-    c: &HeartbeatConfig,
-    streams: &SeedStreams,
-) -> Result<HeartbeatRecord, ExperimentError> {
+pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let n = c.omega2.len();
     let free = natural(c);
     let start_lambda = if c.couple_at > 0.0 { 0.0 } else { c.coupling };

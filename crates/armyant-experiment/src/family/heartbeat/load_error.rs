@@ -79,10 +79,7 @@ fn load_run(
     })
 }
 
-pub(super) fn load_error(
-    c: &HeartbeatConfig,
-    streams: &SeedStreams,
-) -> Result<HeartbeatRecord, ExperimentError> {
+pub(super) fn load_error(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let ring = load_run(c, true, c.ring_coupling, streams)?;
     let full = load_run(c, false, c.full_coupling, streams)?;
     let mut metrics = BTreeMap::new();

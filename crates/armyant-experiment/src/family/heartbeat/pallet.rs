@@ -350,10 +350,7 @@ impl<'a> Carry<'a> {
     }
 }
 
-pub(super) fn pallet(
-    c: &HeartbeatConfig,
-    streams: &SeedStreams,
-) -> Result<HeartbeatRecord, ExperimentError> {
+pub(super) fn pallet(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let free = natural(c);
     let mut net = network(c, c.form, 0.0, &c.x0)?;
     with_channel(&mut net, c, streams, "pallet");

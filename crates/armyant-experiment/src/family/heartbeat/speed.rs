@@ -4,10 +4,7 @@
 
 use super::*;
 
-pub(super) fn speed_control(
-    c: &HeartbeatConfig,
-    streams: &SeedStreams,
-) -> Result<HeartbeatRecord, ExperimentError> {
+pub(super) fn speed_control(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let n = c.omega2.len();
     let free = natural(c);
     let conv = SpeedConverter::above_free(&free, c.trip_margin, c.speed_gain);

@@ -8,10 +8,7 @@ use super::*;
 /// range of the μ = 1 limit cycle.
 const RANDOM_START_SPAN: Real = 2.0;
 
-pub(super) fn sweep(
-    c: &HeartbeatConfig,
-    streams: &SeedStreams,
-) -> Result<HeartbeatRecord, ExperimentError> {
+pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let n = c.omega2.len();
     let free = natural(c);
     let natural_mean = mean(free.iter().copied());

@@ -1,7 +1,7 @@
 //! What a trials run recorded: a row per trial, the recorded paths and the
 //! final rule bases, its summary metrics and its data files.
 
-use crate::recorded::Recorded;
+use crate::recorded::{Recorded, doc_table};
 use crate::stats::{Spread, mean_sd};
 use armyant_core::Real;
 use armyant_lcs::RuleBase;
@@ -77,38 +77,17 @@ pub struct TrialsRecord {
 }
 
 /// What each summary metric means (`<controller>.<metric>`).
-pub const METRIC_DOCS: [(&str, &str); 9] = [
-    (
-        "success_rate",
-        "fraction of all trials (every repetition) that reached the goal",
-    ),
-    (
-        "mean_steps",
-        "mean steps per trial, a timed-out trial counting max_steps",
-    ),
-    (
-        "mean_steps_success",
-        "mean steps of the trials that reached the goal (absent when none did)",
-    ),
-    (
-        "final_success_rate",
-        "success rate over the last quarter of the trials of each repetition",
-    ),
-    (
-        "final_mean_steps",
-        "mean steps over the last quarter of the trials of each repetition",
-    ),
-    (
-        "first_success_rate",
-        "success rate over the first quarter of the trials of each repetition",
-    ),
-    ("mean_crashes", "mean crashes per trial"),
-    ("mean_payoff", "mean summed payoff per trial"),
-    (
-        "final_rules",
-        "mean number of distinct rules in the final population (classifier systems only)",
-    ),
-];
+pub const METRIC_DOCS: &str = r#"
+success_rate | fraction of all trials (every repetition) that reached the goal
+mean_steps | mean steps per trial, a timed-out trial counting max_steps
+mean_steps_success | mean steps of the trials that reached the goal (absent when none did)
+final_success_rate | success rate over the last quarter of the trials of each repetition
+final_mean_steps | mean steps over the last quarter of the trials of each repetition
+first_success_rate | success rate over the first quarter of the trials of each repetition
+mean_crashes | mean crashes per trial
+mean_payoff | mean summed payoff per trial
+final_rules | mean number of distinct rules in the final population (classifier systems only)
+"#;
 
 impl TrialsRecord {
     /// The rows of one controller.
@@ -210,7 +189,7 @@ impl Recorded for TrialsRecord {
     }
 
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
-        METRIC_DOCS.to_vec()
+        doc_table(METRIC_DOCS)
     }
 
     fn info(&self) -> serde_json::Value {
