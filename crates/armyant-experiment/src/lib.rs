@@ -61,4 +61,4 @@ pub use family::trials::{TrajectoryRecord, TrialRow, TrialsRecord, run_trials};
 pub use family::{FamilyRun, RunResult, jobs, run};
 pub use output::{Meta, StagedRun, stage};
 pub use recorded::Recorded;
-pub use run::{ExperimentError, RunOptions};
+pub use run::{ExperimentError, RunCtx, RunOptions};

@@ -15,6 +15,33 @@ pub struct RunOptions {
     pub threads: Option<usize>,
 }
 
+/// One run: what is run, how, and where its progress goes. Every family's
+/// `run` takes one.
+#[derive(Clone, Copy)]
+pub struct RunCtx<'a> {
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// How to run it.
+    pub opts: &'a RunOptions,
+    /// `progress(done, total)`, called as jobs finish, from worker threads.
+    pub progress: &'a (dyn Fn(usize, usize) + Sync),
+}
+
+impl<'a> RunCtx<'a> {
+    /// The context of one run.
+    pub fn new(
+        scenario: &'a Scenario,
+        opts: &'a RunOptions,
+        progress: &'a (dyn Fn(usize, usize) + Sync),
+    ) -> Self {
+        RunCtx {
+            scenario,
+            opts,
+            progress,
+        }
+    }
+}
+
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
 pub enum ExperimentError {

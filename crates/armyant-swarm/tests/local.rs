@@ -34,10 +34,11 @@ fn no_progress(_: usize, _: usize) {}
 /// The in-process run, and the same with its `dlcs` mode run by threads.
 fn both(s: &Scenario, c: &DlcsConfig) -> (DlcsRecord, DlcsRecord) {
     let opts = RunOptions::default();
-    let in_process = fam::run(s, c, &opts, &no_progress).unwrap();
+    let ctx = armyant_experiment::RunCtx::new(s, &opts, &no_progress);
+    let in_process = fam::run(&ctx, c).unwrap();
     let runs = run_local(s, c, s.seed).unwrap();
     assert_eq!(runs.len(), s.seeds);
-    let threads = fam::run_with(s, c, &opts, &no_progress, Some(runs)).unwrap();
+    let threads = fam::run_with(&ctx, c, Some(runs)).unwrap();
     (in_process, threads)
 }
 

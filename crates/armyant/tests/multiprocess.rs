@@ -133,13 +133,9 @@ fn a_world_and_four_agent_processes_reproduce_the_in_process_run() {
     let armyant_scenario::Family::Dlcs(cfg) = &loaded.scenario.family else {
         panic!("not a dlcs scenario")
     };
-    let rec = armyant_experiment::family::dlcs::run(
-        &loaded.scenario,
-        cfg,
-        &armyant_experiment::RunOptions::default(),
-        &|_, _| {},
-    )
-    .unwrap();
+    let opts = armyant_experiment::RunOptions::default();
+    let ctx = armyant_experiment::RunCtx::new(&loaded.scenario, &opts, &|_, _| {});
+    let rec = armyant_experiment::family::dlcs::run(&ctx, cfg).unwrap();
     let local: Vec<_> = rec
         .rows
         .iter()

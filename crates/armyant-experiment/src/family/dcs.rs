@@ -17,7 +17,7 @@
 
 use crate::figures::map_shape;
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule, Modulation, RuleSet};
@@ -297,27 +297,18 @@ fn run_rep(
 }
 
 /// Runs a `[dcs]` scenario.
-pub fn run(
-    scenario: &Scenario,
-    config: &DcsConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<DcsRecord, ExperimentError> {
+pub fn run(ctx: &RunCtx<'_>, config: &DcsConfig) -> Result<DcsRecord, ExperimentError> {
     Ok(match config.task {
-        DcsTask::Labmate => DcsRecord::Labmate(run_labmate(scenario, config, opts, progress)?),
-        DcsTask::Ring { points } => {
-            DcsRecord::Ring(ring::run(scenario, config, points, opts, progress)?)
-        }
+        DcsTask::Labmate => DcsRecord::Labmate(run_labmate(ctx, config)?),
+        DcsTask::Ring { points } => DcsRecord::Ring(ring::run(ctx, config, points)?),
         DcsTask::CartPole {
             max_failures,
             balance_steps,
             prior_boxes,
         } => DcsRecord::CartPole(cartpole::run(
-            scenario,
+            ctx,
             config,
             (max_failures, balance_steps, prior_boxes),
-            opts,
-            progress,
         )?),
     })
 }
@@ -355,12 +346,8 @@ impl DcsRecord {
 }
 
 /// Runs `task = "labmate"`.
-pub fn run_labmate(
-    scenario: &Scenario,
-    config: &DcsConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<LabmateRecord, ExperimentError> {
+pub fn run_labmate(ctx: &RunCtx<'_>, config: &DcsConfig) -> Result<LabmateRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
     let reps = par_map(opts.threads, &reps, progress, |&r| {
@@ -635,7 +622,7 @@ mod tests {
         let s = crate::family::test_support::scenario(SMOKE);
         let Family::Dcs(c) = &s.family else { panic!() };
         let opts = crate::family::test_support::opts(threads);
-        run_labmate(&s, c, &opts, &|_, _| {}).unwrap()
+        run_labmate(&RunCtx::new(&s, &opts, &|_, _| {}), c).unwrap()
     }
 
     #[test]
@@ -655,7 +642,7 @@ mod tests {
         let s = crate::family::test_support::scenario(text);
         let Family::Dcs(c) = &s.family else { panic!() };
         let opts = crate::family::test_support::opts(threads);
-        run(&s, c, &opts, &|_, _| {}).unwrap()
+        run(&RunCtx::new(&s, &opts, &|_, _| {}), c).unwrap()
     }
 
     const RING: &str = "[scenario]\nname = \"r\"\nseeds = 2\ntrials = 1\n\n[dcs]\ntask = \"ring\"\npoints = 1500\nunits_max = 12\n";

@@ -15,7 +15,7 @@
 use crate::controllers::BuildError;
 use crate::figures::map_shape;
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::{Spread, mean_sd};
 use armyant_core::{AgentId, Real, SeedStreams};
 use armyant_dlcs::{DlcsAgent, DlcsParams, DlcsStats};
@@ -375,13 +375,8 @@ fn run_mode(
 }
 
 /// Runs a `[dlcs]` scenario.
-pub fn run(
-    scenario: &Scenario,
-    config: &DlcsConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<DlcsRecord, ExperimentError> {
-    run_with(scenario, config, opts, progress, None)
+pub fn run(ctx: &RunCtx<'_>, config: &DlcsConfig) -> Result<DlcsRecord, ExperimentError> {
+    run_with(ctx, config, None)
 }
 
 /// [`run`], with the `dlcs` mode's repetitions already run elsewhere when
@@ -390,12 +385,11 @@ pub fn run(
 /// A repetition `dlcs_runs` lacks (it should hold one per seed) runs its
 /// `dlcs` mode here too.
 pub fn run_with(
-    scenario: &Scenario,
+    ctx: &RunCtx<'_>,
     config: &DlcsConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
     dlcs_runs: Option<Vec<ModeRun>>,
 ) -> Result<DlcsRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let outside = dlcs_runs.unwrap_or_default();
     let seed = run_seed(scenario, opts);
     let modes: Vec<&'static str> = MODES
@@ -803,7 +797,7 @@ mod tests {
     fn run_with(threads: usize) -> DlcsRecord {
         let (s, c) = scenario();
         let opts = crate::family::test_support::opts(threads);
-        run(&s, &c, &opts, &|_, _| {}).unwrap()
+        run(&RunCtx::new(&s, &opts, &|_, _| {}), &c).unwrap()
     }
 
     #[test]

@@ -33,7 +33,7 @@
 //! depend on the thread count.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::{Spread, mean_sd, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dol::distributed::{BusDol, Parts};
@@ -516,12 +516,8 @@ fn scheme_name(config: &DockingConfig, c: &CreditParams) -> Result<String, Exper
 }
 
 /// Runs a `[docking]` scenario.
-pub fn run(
-    scenario: &Scenario,
-    config: &DockingConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<DockingRecord, ExperimentError> {
+pub fn run(ctx: &RunCtx<'_>, config: &DockingConfig) -> Result<DockingRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
     let reps = par_map(opts.threads, &reps, progress, |&r| {
@@ -836,6 +832,7 @@ impl Recorded for DockingRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::RunOptions;
     use armyant_scenario::Family;
 
     /// A composition that lost its transport.
@@ -872,7 +869,7 @@ mod tests {
             panic!("not a docking scenario")
         };
         let opts = crate::family::test_support::opts(threads);
-        run(&s, c, &opts, &|_, _| {}).unwrap()
+        run(&RunCtx::new(&s, &opts, &|_, _| {}), c).unwrap()
     }
 
     #[test]
@@ -907,7 +904,7 @@ mod tests {
         let Family::Docking(c) = &s.family else {
             panic!("not a docking scenario")
         };
-        let r = run(&s, c, &RunOptions::default(), &|_, _| {}).unwrap();
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), c).unwrap();
         let m = r.summary();
         for k in [
             "monolithic.steps_at_trial_100",

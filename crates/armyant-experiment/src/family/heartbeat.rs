@@ -11,7 +11,7 @@
 //! results do not depend on the number of threads.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, in_pool, run_seed};
+use crate::run::{ExperimentError, RunCtx, in_pool, run_seed};
 use crate::stats::mean;
 
 family_run!(HeartbeatConfig => HeartbeatRecord);
@@ -107,12 +107,8 @@ pub struct HeartbeatRecord {
 }
 
 /// Runs a `[heartbeat]` scenario.
-pub fn run(
-    scenario: &Scenario,
-    config: &HeartbeatConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<HeartbeatRecord, ExperimentError> {
+pub fn run(ctx: &RunCtx<'_>, config: &HeartbeatConfig) -> Result<HeartbeatRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let seed = run_seed(scenario, opts);
     let streams = SeedStreams::new(seed);
     let record = match config.experiment {
@@ -422,6 +418,7 @@ impl Recorded for HeartbeatRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::RunOptions;
     use armyant_scenario::Family;
 
     fn scenario(extra: &str) -> (Scenario, HeartbeatConfig) {
@@ -442,7 +439,7 @@ mod tests {
         );
         h.duration = 400.0;
         h.window = (200.0, 400.0);
-        let r = run(&s, &h, &RunOptions::default(), &|_, _| {}).unwrap();
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
         let m = &r.metrics;
         assert_eq!(m["pallet.slowed_before_contact"], 1.0, "{m:?}");
         assert!(
@@ -462,7 +459,7 @@ mod tests {
         );
         h.duration = 400.0;
         h.window = (300.0, 400.0);
-        let r = run(&s, &h, &RunOptions::default(), &|_, _| {}).unwrap();
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
         assert_eq!(r.metrics["network.active"], 2.0, "{:?}", r.metrics);
         assert_eq!(r.metrics["network.locked"], 1.0, "{:?}", r.metrics);
     }
@@ -472,7 +469,7 @@ mod tests {
         let (s, h) = scenario(
             "experiment = \"speed-control\"\nform = \"diffusive\"\ncoupling = 0.5\nx0 = [1.0, 0.5, -0.5]\ncouple_at = 40.0\nslow_agent = 0",
         );
-        let r = run(&s, &h, &RunOptions::default(), &|_, _| {}).unwrap();
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
         assert_eq!(r.metrics["speed.before"], 0.0);
         assert!(
             r.metrics["speed.after"] > 10.0 * r.metrics["speed.trip_omega"],

@@ -5,7 +5,7 @@
 //! families.
 
 use crate::recorded::Recorded;
-use crate::run::{ExperimentError, RunOptions};
+use crate::run::{ExperimentError, RunCtx, RunOptions};
 use armyant_core::Real;
 use armyant_scenario::{Family, Scenario};
 use std::collections::BTreeMap;
@@ -20,11 +20,9 @@ macro_rules! family_run {
 
             fn run(
                 &self,
-                scenario: &armyant_scenario::Scenario,
-                opts: &$crate::run::RunOptions,
-                progress: &(dyn Fn(usize, usize) + Sync),
+                ctx: &$crate::run::RunCtx<'_>,
             ) -> Result<$record, $crate::run::ExperimentError> {
-                run(scenario, self, opts, progress)
+                run(ctx, self)
             }
         }
     };
@@ -47,12 +45,7 @@ pub trait FamilyRun {
 
     /// Runs the family's experiment. `progress(done, total)` is called as
     /// jobs finish, from worker threads; `total` is [`FamilyRun::jobs`].
-    fn run(
-        &self,
-        scenario: &Scenario,
-        opts: &RunOptions,
-        progress: &(dyn Fn(usize, usize) + Sync),
-    ) -> Result<Self::Record, ExperimentError>;
+    fn run(&self, ctx: &RunCtx<'_>) -> Result<Self::Record, ExperimentError>;
 
     /// How many progress steps [`FamilyRun::run`] reports (default: one per
     /// repetition).
@@ -88,8 +81,9 @@ macro_rules! define_run_result {
             opts: &RunOptions,
             progress: &(dyn Fn(usize, usize) + Sync),
         ) -> Result<RunResult, ExperimentError> {
+            let ctx = RunCtx::new(scenario, opts, progress);
             Ok(match &scenario.family {
-                $( Family::$variant(c) => RunResult::$variant(c.run(scenario, opts, progress)?), )*
+                $( Family::$variant(c) => RunResult::$variant(c.run(&ctx)?), )*
             })
         }
 

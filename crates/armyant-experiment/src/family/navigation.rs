@@ -16,7 +16,7 @@
 pub mod drive;
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, RunOptions, par_map, run_seed};
 use crate::stats::mean;
 use armyant_control::fuzzy::{SelfTuner, Ssx, SsxParams};
 use armyant_control::learned::{LcsNavParams, LcsNavigator};
@@ -116,11 +116,10 @@ fn params(c: &NavigationConfig, glare: bool) -> CourseParams {
 
 /// Runs a `[navigation]` scenario.
 pub fn run(
-    scenario: &Scenario,
+    ctx: &RunCtx<'_>,
     config: &NavigationConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<NavigationRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     if config.task != Task::Course {
         return run_caves(scenario, config, opts, progress, &streams);
@@ -668,6 +667,7 @@ impl Recorded for NavigationRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::RunOptions;
     use armyant_scenario::Family;
 
     fn scenario(text: &str) -> Scenario {
@@ -678,17 +678,11 @@ mod tests {
         let Family::Navigation(c) = &s.family else {
             panic!("{:?}", s.family)
         };
-        run(
-            s,
-            c,
-            &RunOptions {
-                seed: Some(5),
-                threads: Some(threads),
-            },
-            &|_, _| {},
-        )
-        .unwrap()
-        .files()
+        let opts = RunOptions {
+            seed: Some(5),
+            threads: Some(threads),
+        };
+        run(&RunCtx::new(s, &opts, &|_, _| {}), c).unwrap().files()
     }
 
     #[test]

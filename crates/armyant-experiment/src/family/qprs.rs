@@ -19,7 +19,7 @@
 //! does not depend on the thread count.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_envs::cartpole::{CartPole, CartPoleParams, CartPoleReward, Push};
@@ -205,12 +205,8 @@ pub fn run_learner(
 }
 
 /// Runs a `[qprs]` scenario.
-pub fn run(
-    scenario: &Scenario,
-    config: &QprsConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<QprsRecord, ExperimentError> {
+pub fn run(ctx: &RunCtx<'_>, config: &QprsConfig) -> Result<QprsRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let jobs: Vec<(usize, usize)> = (0..scenario.seeds)
         .flat_map(|r| (0..LEARNERS.len()).map(move |l| (r, l)))
@@ -450,7 +446,7 @@ mod tests {
         let s = crate::family::test_support::scenario(SMOKE);
         let Family::Qprs(c) = &s.family else { panic!() };
         let opts = crate::family::test_support::opts(threads);
-        run(&s, c, &opts, &|_, _| {}).unwrap()
+        run(&RunCtx::new(&s, &opts, &|_, _| {}), c).unwrap()
     }
 
     #[test]

@@ -9,7 +9,7 @@
 //! of threads.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
 use armyant_plot::{Bar, Lane, LearningCurve, PlotError, Series, TimelinePlot};
@@ -118,12 +118,8 @@ fn label_ms(x: f64) -> String {
 }
 
 /// Runs a `[tracking]` scenario.
-pub fn run(
-    scenario: &Scenario,
-    config: &TrackingConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<TrackingRecord, ExperimentError> {
+pub fn run(ctx: &RunCtx<'_>, config: &TrackingConfig) -> Result<TrackingRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let seed = run_seed(scenario, opts);
     let streams = SeedStreams::new(seed);
     let tl_streams = streams.child("timeline");
@@ -731,6 +727,7 @@ fn timeline_plot(r: &TrackingRecord, scenario: &Scenario) -> TimelinePlot {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::RunOptions;
 
     fn scenario(text: &str) -> (Scenario, TrackingConfig) {
         let s = crate::family::test_support::scenario(text);
@@ -745,7 +742,7 @@ mod tests {
         let (s, t) = scenario(
             "[scenario]\nname = \"t\"\nseeds = 1\n[tracking]\nexperiment = \"timeline\"\n",
         );
-        let r = run(&s, &t, &RunOptions::default(), &|_, _| {}).unwrap();
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &t).unwrap();
         let m = r.summary();
         assert!((m["timing.lag_ms"] - 151.0).abs() < 1e-9);
         assert!((m["timing.wait_main_ms"] - 39.0).abs() < 1e-9);

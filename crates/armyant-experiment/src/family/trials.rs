@@ -9,7 +9,7 @@ pub use record::{FinalRules, TrajectoryRecord, TrialRow, TrialsRecord};
 
 use crate::controllers::AnimatController;
 use crate::family::FamilyRun;
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use armyant_core::{Controller, Environment, SeedStreams};
 use armyant_envs::animat::Animat;
 use armyant_scenario::{EnvironmentConfig, Scenario, TrialsConfig};
@@ -17,13 +17,8 @@ use armyant_scenario::{EnvironmentConfig, Scenario, TrialsConfig};
 impl FamilyRun for TrialsConfig {
     type Record = TrialsRecord;
 
-    fn run(
-        &self,
-        scenario: &Scenario,
-        opts: &RunOptions,
-        progress: &(dyn Fn(usize, usize) + Sync),
-    ) -> Result<TrialsRecord, ExperimentError> {
-        run_trials(scenario, self, opts, progress)
+    fn run(&self, ctx: &RunCtx<'_>) -> Result<TrialsRecord, ExperimentError> {
+        run_trials(ctx, self)
     }
 
     fn jobs(&self, scenario: &Scenario) -> usize {
@@ -48,11 +43,10 @@ struct JobOutput {
 /// the same trials), `init/<controller>` (random initial rules) and
 /// `controller/<controller>` (stochastic choices).
 pub fn run_trials(
-    scenario: &Scenario,
+    ctx: &RunCtx<'_>,
     trials: &TrialsConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<TrialsRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let seed = run_seed(scenario, opts);
     let jobs: Vec<(usize, usize)> = (0..trials.controllers.len())
         .flat_map(|c| (0..scenario.seeds).map(move |r| (c, r)))

@@ -10,7 +10,7 @@
 //! figure, `xcs.pairs_per_cpu_s`, lives only in the summary.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, Rng, SeedStreams};
 use armyant_envs::multiplexer::Multiplexer;
@@ -220,12 +220,8 @@ fn run_rep(
 
 /// Runs a `[xcs]` scenario: `scenario.seeds` seeds of `scenario.trials`
 /// explore problems each (plus as many exploit problems).
-pub fn run(
-    scenario: &Scenario,
-    config: &XcsConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<XcsRecord, ExperimentError> {
+pub fn run(ctx: &RunCtx<'_>, config: &XcsConfig) -> Result<XcsRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
     let out = par_map(opts.threads, &reps, progress, |&r| {
@@ -501,6 +497,7 @@ impl Recorded for XcsRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::run::RunOptions;
     use armyant_scenario::Family;
 
     fn scenario(xcs: &str, seeds: usize, trials: usize) -> (Scenario, XcsConfig) {
@@ -521,7 +518,7 @@ mod tests {
     #[test]
     fn mux6_smoke_run_solves_and_records() {
         let (s, c) = scenario("bits = 6\nearly_stop = true\nstop_after = 200\n", 2, 6000);
-        let rec = run(&s, &c, &opts(2), &|_, _| {}).unwrap();
+        let rec = run(&RunCtx::new(&s, &opts(2), &|_, _| {}), &c).unwrap();
         let m = rec.summary();
         assert_eq!(m["xcs.seeds_solved"], 2.0);
         assert!(m["xcs.problems_to_100_median"] < 6000.0);
@@ -554,7 +551,7 @@ mod tests {
     #[test]
     fn woods_smoke_run_records_steps() {
         let (s, c) = scenario("task = \"woods\"\nmap = \"woods1\"\nwindow = 100\n", 1, 400);
-        let rec = run(&s, &c, &opts(1), &|_, _| {}).unwrap();
+        let rec = run(&RunCtx::new(&s, &opts(1), &|_, _| {}), &c).unwrap();
         let m = rec.summary();
         assert!((m["xcs.steps_to_food_optimum"] - 1.6875).abs() < 1e-12);
         // Far below the ~27 steps of a random walk after 400 pairs.

@@ -42,7 +42,10 @@ fn run(
     opts: &RunOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<TrialsRecord, armyant_experiment::ExperimentError> {
-    armyant_experiment::run_trials(s, s.trials_config().unwrap(), opts, progress)
+    armyant_experiment::run_trials(
+        &armyant_experiment::RunCtx::new(s, opts, progress),
+        s.trials_config().unwrap(),
+    )
 }
 
 #[test]

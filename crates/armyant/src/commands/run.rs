@@ -59,8 +59,12 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
     let record = match (&scenario.family, a.processes) {
         (armyant_scenario::Family::Dlcs(cfg), true) => {
             let runs = crate::agent::run_processes(&loaded, seed)?;
-            armyant_experiment::family::dlcs::run_with(scenario, cfg, &opts, &progress, Some(runs))
-                .map(armyant_experiment::RunResult::Dlcs)
+            armyant_experiment::family::dlcs::run_with(
+                &armyant_experiment::RunCtx::new(scenario, &opts, &progress),
+                cfg,
+                Some(runs),
+            )
+            .map(armyant_experiment::RunResult::Dlcs)
         }
         (_, true) => {
             return Err(CliError::BadInput(anyhow!(

@@ -18,7 +18,7 @@
 //! deterministic).
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::median;
 use armyant_core::{Environment, Real, Rng, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, AseAce, AseAceParams, DcsParams, FuzzyRule};
@@ -229,12 +229,11 @@ fn dcs(
 
 /// Runs both learners on every seed.
 pub fn run(
-    scenario: &Scenario,
+    ctx: &RunCtx<'_>,
     config: &DcsConfig,
     (max_failures, balance_steps, prior_boxes): (usize, usize, bool),
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<CartPoleRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
     let reps = par_map(opts.threads, &reps, progress, |&r| {

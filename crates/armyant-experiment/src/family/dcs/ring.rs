@@ -9,7 +9,7 @@
 //! `ring/data`, `ring/kmeans`, `blobs/data`.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
 use armyant_dcs::Forgetting;
@@ -103,12 +103,11 @@ fn rep(config: &DcsConfig, points: usize, streams: &SeedStreams) -> RingRep {
 
 /// Runs the ring and blob checks, one per seed.
 pub fn run(
-    scenario: &Scenario,
+    ctx: &RunCtx<'_>,
     config: &DcsConfig,
     points: usize,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RingRecord, ExperimentError> {
+    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
     let reps = par_map(opts.threads, &reps, progress, |&r| {
