@@ -8,3 +8,9 @@ if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r python/requirements-test.txt
+# The `armyant` Python package from crates/armyant-py (maturin, PyO3). The
+# dev profile and the workspace's target/ keep this to an incremental build
+# after `cargo test --workspace`; a user's `pip install ./crates/armyant-py`
+# builds release. No build isolation: maturin comes from the requirements.
+PATH="$PWD/.venv/bin:$PATH" MATURIN_PEP517_ARGS="--profile dev" .venv/bin/python -m pip install --quiet \
+  --disable-pip-version-check --no-build-isolation ./crates/armyant-py

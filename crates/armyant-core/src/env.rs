@@ -9,8 +9,21 @@ pub struct Outcome<O> {
     pub observation: O,
     /// The immediate payoff (reward convention: larger is better).
     pub payoff: Real,
-    /// True when the episode (trial) has ended, by success or failure.
-    pub done: bool,
+    /// True when the episode reached a terminal state of the task (the goal,
+    /// a failure such as a fallen pole): nothing follows it, so a learner
+    /// bootstraps no value past it.
+    pub terminated: bool,
+    /// True when the episode was cut off by a limit outside the task (a step
+    /// cap) in a state that is not terminal. At most one of `terminated` and
+    /// `truncated` is set; Gymnasium's `terminated` / `truncated` are these.
+    pub truncated: bool,
+}
+
+impl<O> Outcome<O> {
+    /// True when the episode (trial) has ended, for either reason.
+    pub fn done(&self) -> bool {
+        self.terminated || self.truncated
+    }
 }
 
 /// A world a controller acts in: simulated, remote, or a real robot.

@@ -503,11 +503,12 @@ impl Environment for Animat {
         let payoff =
             p.w_goal * g(f_goal) + p.w_angle * g(f_angle) - if crashed { p.w_crash } else { 0.0 };
         self.reached = self.goal_distance() <= self.params.goal_radius;
-        let done = self.reached || self.steps >= self.params.max_steps;
+        let truncated = !self.reached && self.steps >= self.params.max_steps;
         Outcome {
             observation: self.sense(),
             payoff,
-            done,
+            terminated: self.reached,
+            truncated,
         }
     }
 }
@@ -747,11 +748,15 @@ mod tests {
         let mut e = env("spie");
         let mut rng = SeedStreams::new(0).stream("env");
         e.reset(&mut rng);
-        let mut done = false;
+        let mut last = None;
         for _ in 0..e.params.max_steps {
-            done = e.step(&Wheels::default(), &mut rng).done;
+            let out = e.step(&Wheels::default(), &mut rng);
+            assert!(last.is_none_or(|o: Outcome<_>| !o.done()), "ended early");
+            last = Some(out);
         }
-        assert!(done && !e.reached_goal());
+        let out = last.unwrap();
+        // A time-out is a truncation, not a terminal state of the task.
+        assert!(out.truncated && !out.terminated && !e.reached_goal());
     }
 
     #[test]

@@ -302,7 +302,8 @@ impl Sim {
         Outcome {
             observation: self.state,
             payoff,
-            done: self.terminated || self.truncated,
+            terminated: self.terminated,
+            truncated: self.truncated,
         }
     }
 }
@@ -440,7 +441,7 @@ mod tests {
         close(s.x_dot, 0.02 * 400.0 / 41.0);
         close(s.theta_dot, -0.02 * 600.0 / 41.0);
         assert_eq!(out.payoff, 1.0);
-        assert!(!out.done);
+        assert!(!out.done());
     }
 
     #[test]
@@ -487,7 +488,7 @@ mod tests {
         let mut r = rng();
         for step in 1..=9 {
             let out = env.step(&Push::Right, &mut r);
-            assert_eq!(out.done, step == 9, "step {step}");
+            assert_eq!(out.done(), step == 9, "step {step}");
             assert_eq!(out.payoff, 1.0);
         }
         assert!(env.terminated() && !env.truncated());
@@ -514,7 +515,7 @@ mod tests {
     fn cart_leaving_the_track_fails() {
         let mut env = CartPole::new(CartPoleParams::default()).unwrap();
         env.set_state(CartPoleState::from_array([2.39, 1.0, 0.0, 0.0]));
-        assert!(env.step(&Push::Right, &mut rng()).done);
+        assert!(env.step(&Push::Right, &mut rng()).done());
         assert!(env.terminated());
     }
 
@@ -529,7 +530,7 @@ mod tests {
         env.reset(&mut r);
         let done: Vec<bool> = [Push::Left, Push::Right, Push::Left]
             .iter()
-            .map(|p| env.step(p, &mut r).done)
+            .map(|p| env.step(p, &mut r).done())
             .collect();
         assert_eq!(done, [false, false, true]);
         assert!(env.truncated() && !env.terminated());

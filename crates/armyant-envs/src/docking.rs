@@ -645,7 +645,8 @@ impl Environment for Docking {
         Outcome {
             observation: s,
             payoff: -cost,
-            done: self.end != DockingEnd::Running,
+            terminated: self.end == DockingEnd::Goal,
+            truncated: self.end == DockingEnd::Timeout,
         }
     }
 }
@@ -725,7 +726,7 @@ mod tests {
         assert!(out.observation.middle);
         assert_eq!(out.observation.range, 6);
         let mut steps = 3;
-        while !out.done {
+        while !out.done() {
             out = e.step(&cmd(Rotation::Hold, Translation::Fast), &mut rng);
             steps += 1;
         }
@@ -756,7 +757,7 @@ mod tests {
         loop {
             n += 1;
             if e.step(&cmd(Rotation::Hold, Translation::Stop), &mut rng)
-                .done
+                .done()
             {
                 break;
             }
@@ -789,7 +790,7 @@ mod tests {
         let s = e.reset_trial(50, &mut rng);
         assert!(!s.left && !s.middle && !s.right);
         let out = e.step(&cmd(Rotation::About, Translation::Fast), &mut rng);
-        assert!(out.done && out.observation.middle);
+        assert!(out.terminated && out.observation.middle);
         assert_eq!(out.payoff, -25.0);
         assert_eq!(e.pose().0, e.params().start_distance);
     }

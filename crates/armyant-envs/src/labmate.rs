@@ -575,7 +575,8 @@ impl Environment for Labmate {
         Outcome {
             observation: s,
             payoff,
-            done: self.end != TrialEnd::Running,
+            terminated: self.end == TrialEnd::Approach,
+            truncated: self.end == TrialEnd::Timeout,
         }
     }
 }
@@ -635,7 +636,7 @@ mod tests {
         });
         let out = (0..20)
             .map(|_| e.step(&[1.0, 0.0], &mut rng))
-            .find(|o| o.done)
+            .find(|o| o.done())
             .unwrap();
         assert_eq!(out.payoff, -1.0);
         assert_eq!(e.trial_end(), TrialEnd::Approach);
@@ -651,7 +652,7 @@ mod tests {
         let mut rng = SeedStreams::new(3).stream("env");
         e.reset(&mut rng);
         let steps = (1..=300)
-            .find(|_| e.step(&[0.0, 0.5], &mut rng).done)
+            .find(|_| e.step(&[0.0, 0.5], &mut rng).done())
             .unwrap();
         assert_eq!(steps, 200);
         assert_eq!(e.trial_end(), TrialEnd::Timeout);

@@ -113,7 +113,7 @@ impl MultiAnimat {
             return None;
         }
         let out = self.agents[i].step(wheels, rng);
-        self.done[i] = out.done;
+        self.done[i] = out.done();
         Some(out)
     }
 

@@ -146,7 +146,8 @@ impl Environment for Multiplexer {
         Outcome {
             observation: self.state.clone(),
             payoff,
-            done: true,
+            terminated: true,
+            truncated: false,
         }
     }
 }
@@ -205,7 +206,7 @@ mod tests {
         let x = m.reset(&mut rng);
         let right = m.answer(&x);
         let out = m.step(&right, &mut rng);
-        assert_eq!((out.payoff, out.done), (1.0, true));
+        assert_eq!((out.payoff, out.done()), (1.0, true));
         let out = m.step(&(1 - right), &mut rng);
         assert_eq!(out.payoff, 0.0);
     }

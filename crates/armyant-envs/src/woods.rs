@@ -291,7 +291,9 @@ impl Environment for Woods {
         Outcome {
             observation: u64::from(self.sensation()),
             payoff,
-            done,
+            // Woods has no step cap of its own: an episode ends only at food.
+            terminated: done,
+            truncated: false,
         }
     }
 }

@@ -36,7 +36,7 @@ fn animat_loop(c: &mut Criterion) {
                     let a = ctl.act(&obs, &mut rng);
                     let out = env.step(&a, &mut env_rng);
                     ctl.reinforce(out.payoff, &mut rng);
-                    obs = if out.done {
+                    obs = if out.done() {
                         ctl.end_trial();
                         env.reset(&mut env_rng)
                     } else {

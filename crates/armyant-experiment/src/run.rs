@@ -205,7 +205,7 @@ fn run_job(
                 points.push((env.pose().x, env.pose().y));
             }
             obs = out.observation;
-            if out.done {
+            if out.done() {
                 break;
             }
         }

@@ -92,7 +92,7 @@ pub fn trial(
         let out = env.step(&cmd, rng);
         cost -= out.payoff;
         c.reward(out.payoff);
-        if out.done {
+        if out.done() {
             c.end_episode();
             return (env.steps(), cost);
         }

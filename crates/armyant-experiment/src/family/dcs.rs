@@ -176,7 +176,7 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
             let out = env.step(&[u[0], u[1]], &mut env_rng);
             steps += 1;
             sum_r += out.payoff;
-            if out.done {
+            if out.done() {
                 let next = (env.trial_end() == TrialEnd::Timeout).then_some(&out.observation[..]);
                 if let Some(td) = ac.end_trial(out.payoff, next, true).expect("8 inputs") {
                     sq += td * td;
@@ -232,7 +232,7 @@ fn run_rep(config: &DcsConfig, trials: usize, streams: &SeedStreams) -> RepRecor
             let out = test.step(&[mu[0], mu[1]], &mut test_rng);
             driven += test.pose().unwrap_or_default().distance_to(&before);
             test_steps += 1;
-            if out.done {
+            if out.done() {
                 break;
             }
             s = out.observation;

@@ -171,7 +171,7 @@ pub fn trial(
         let out = env.step(&command(task, a), env_rng);
         cost -= out.payoff;
         c.reward(out.payoff);
-        if out.done {
+        if out.done() {
             c.end_episode();
             break;
         }

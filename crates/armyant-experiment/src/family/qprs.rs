@@ -139,7 +139,7 @@ fn episode(
             q.end_episode(rng);
             break;
         }
-        if out.done {
+        if out.done() {
             q.truncate(&s);
             break;
         }

@@ -126,7 +126,7 @@ fn ase(max_failures: usize, balance_steps: usize, rng: &mut Rng) -> Learning {
             let failed = env.terminated();
             learner.learn((!failed).then(|| pole_box(&o.observation)));
             s = o.observation;
-            if o.done {
+            if o.done() {
                 break;
             }
         }
@@ -212,7 +212,7 @@ fn dcs(
             let (u, _) = ac.step(&scaled(&s), 0.0, true, rng).expect("4 inputs");
             let o = env.step(&(FORCE * u[0].clamp(-1.0, 1.0)), rng);
             s = o.observation;
-            if o.done {
+            if o.done() {
                 let next = env.truncated().then(|| scaled(&s));
                 ac.end_trial(o.payoff, next.as_ref().map(|x| &x[..]), true)
                     .expect("4 inputs");

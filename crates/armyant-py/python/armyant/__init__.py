@@ -1,0 +1,79 @@
+"""armyant from Python.
+
+Gymnasium environments of the seeds' tasks built from armyant scenarios
+(validated exactly as ``armyant validate``), a native vector environment
+stepped in Rust, and XCS as a scikit-learn estimator.
+
+>>> import armyant, gymnasium
+>>> env = gymnasium.make("armyant/Animat-v0")          # or armyant.make("animat")
+>>> obs, info = env.reset(seed=1)
+"""
+
+from armyant._native import ScenarioError, shipped
+from armyant._native import validate as _validate
+from armyant._overrides import to_sets as _to_sets
+
+__all__ = [
+    "ScenarioError",
+    "AnimatEnv",
+    "AnimatVectorEnv",
+    "XCSClassifier",
+    "make",
+    "validate",
+    "shipped",
+]
+
+
+def validate(scenario, overrides=None):
+    """Loads and checks a scenario as ``armyant validate --set ...`` does;
+    returns the resolved TOML. Raises :class:`ScenarioError` with the CLI's
+    message."""
+    return _validate(str(scenario), _to_sets(overrides))
+
+
+def make(name_or_path="animat", overrides=None, **kwargs):
+    """The single-agent environment of a scenario (a shipped name such as
+    ``"animat"`` / ``"animat-lab"``, or a path to a scenario file), with
+    ``overrides`` as a dict ``{"environment.max_steps": 200}`` or a list of
+    ``"key.path=value"`` strings."""
+    from armyant.envs import AnimatEnv
+
+    return AnimatEnv(scenario=str(name_or_path), overrides=overrides, **kwargs)
+
+
+def __getattr__(name):
+    # Lazy: gymnasium and scikit-learn are imported only when used.
+    if name == "AnimatEnv":
+        from armyant.envs import AnimatEnv
+
+        return AnimatEnv
+    if name == "AnimatVectorEnv":
+        from armyant.vector import AnimatVectorEnv
+
+        return AnimatVectorEnv
+    if name == "XCSClassifier":
+        from armyant.sklearn import XCSClassifier
+
+        return XCSClassifier
+    raise AttributeError(f"module 'armyant' has no attribute {name!r}")
+
+
+def _register():
+    try:
+        import gymnasium
+    except ImportError:  # pragma: no cover - gymnasium is a dependency
+        return
+    for env_id, scenario in (
+        ("armyant/Animat-v0", "animat"),
+        ("armyant/AnimatLab-v0", "animat-lab"),
+    ):
+        if env_id not in gymnasium.registry:
+            gymnasium.register(
+                id=env_id,
+                entry_point="armyant.envs:AnimatEnv",
+                vector_entry_point="armyant.vector:AnimatVectorEnv",
+                kwargs={"scenario": scenario},
+            )
+
+
+_register()

@@ -1,0 +1,66 @@
+"""Gymnasium environments of the seeds' tasks."""
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from armyant import _checks
+from armyant._native import AnimatCore
+from armyant._overrides import to_sets
+
+
+class AnimatEnv(gym.Env):
+    """The SPIE animat (SPEC §5.1) of an ``[environment]`` animat scenario.
+
+    Observation ``MultiBinary(4)``: the detector bits ``s3 s2 s1 s0`` =
+    left obstacle, right obstacle, left goal, right goal. Action
+    ``Discrete(4)``: ``2·RW + LW`` (0 stop, 1 left tread only = pivot right,
+    2 right tread only = pivot left, 3 forward). Reward: the seed's payoff
+    ``W_goal·g(f_goal) + W_angle·g(f_angle) − W_crash·f_crash``.
+    ``terminated`` when the goal is reached, ``truncated`` at
+    ``environment.max_steps``.
+
+    ``reset(seed=s)`` restarts the environment's stream where repetition 0
+    of ``armyant run SCENARIO --seed s`` starts: the k-th reset after it
+    draws that repetition's trial-k start pose. The first reset without a
+    seed uses the scenario's own ``seed``.
+
+    ``info``: ``steps``, ``crashes``, ``reached_goal`` (as in
+    ``trials.csv``), ``x``, ``y`` (as in ``trajectories.csv``), ``theta``,
+    ``goal_distance``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, scenario="animat", overrides=None, render_mode=None, render_size=(400, 400)):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode {render_mode!r} is not supported; use one of {self.metadata['render_modes']} or None"
+            )
+        self._core = AnimatCore(str(scenario), to_sets(overrides))
+        self.render_mode = render_mode
+        self._render_size = (int(render_size[0]), int(render_size[1]))
+        self.observation_space = spaces.MultiBinary(4)
+        self.action_space = spaces.Discrete(4)
+        self.scenario = self._core.scenario_name
+
+    @property
+    def max_steps(self):
+        return self._core.max_steps
+
+    def reset(self, *, seed=None, options=None):
+        seed = _checks.seed(seed)
+        super().reset(seed=seed)
+        obs = self._core.reset(seed)
+        return obs, self._core.info()
+
+    def step(self, action):
+        a = _checks.discrete_action(action, 4)
+        obs, reward, terminated, truncated = self._core.step(a)
+        return obs, reward, terminated, truncated, self._core.info()
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        w, h = self._render_size
+        return self._core.render(w, h)

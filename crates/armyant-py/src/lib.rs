@@ -1,0 +1,41 @@
+//! # armyant-py
+//!
+//! The extension module `armyant._native` behind the Python package
+//! `armyant` (`python/armyant/`): the Rust halves of its Gymnasium
+//! environments ([`animat::AnimatCore`]), its native vector environment
+//! ([`animat::AnimatVecCore`]) and its scikit-learn XCS estimator
+//! ([`xcs::XcsCore`]). The Python classes add the Gymnasium / scikit-learn
+//! surface; everything that steps a world or a classifier system is here.
+//!
+//! Scenarios are loaded exactly as `armyant validate` loads them
+//! ([`scenario::load`]): a path, or a shipped scenario by name, with
+//! `key.path=value` overrides; a bad one raises `armyant.ScenarioError`
+//! (a `ValueError`) carrying the same text the CLI prints after `error: `.
+
+mod animat;
+mod multi;
+mod render;
+mod scenario;
+mod xcs;
+
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    _native,
+    ScenarioError,
+    pyo3::exceptions::PyValueError,
+    "A scenario that `armyant validate` rejects: the message is the CLI's."
+);
+
+/// The module `armyant._native`.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
+    m.add_class::<animat::AnimatCore>()?;
+    m.add_class::<animat::AnimatVecCore>()?;
+    m.add_class::<xcs::XcsCore>()?;
+    m.add_class::<multi::MultiAnimatCore>()?;
+    m.add_function(wrap_pyfunction!(scenario::validate, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::shipped, m)?)?;
+    Ok(())
+}

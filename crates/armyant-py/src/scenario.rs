@@ -1,0 +1,76 @@
+//! Scenarios by name or path, loaded as the CLI loads them.
+
+use crate::ScenarioError;
+use armyant_scenario::{LoadedScenario, Override};
+use pyo3::prelude::*;
+use std::path::Path;
+
+/// The shipped scenarios the Python environments are built from, embedded
+/// as the CLI embeds them (`crates/armyant/src/builtin.rs`), under the same
+/// names and with the same `<shipped>/NAME.toml` file name in errors.
+const SHIPPED: &[(&str, &str)] = &[
+    ("animat", include_str!("../../../scenarios/animat.toml")),
+    (
+        "animat-lab",
+        include_str!("../../../scenarios/animat-lab.toml"),
+    ),
+    (
+        "animat-qlcs",
+        include_str!("../../../scenarios/animat-qlcs.toml"),
+    ),
+    (
+        "dlcs-animat",
+        include_str!("../../../scenarios/dlcs-animat.toml"),
+    ),
+];
+
+/// Loads `scenario` (an existing path, else a shipped name) with
+/// `key.path=value` overrides, with the CLI's rules and error text
+/// (`crates/armyant/src/commands/mod.rs`).
+pub fn load(scenario: &str, sets: &[String]) -> Result<LoadedScenario, anyhow::Error> {
+    let overrides = sets
+        .iter()
+        .map(|s| Override::parse(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let path = Path::new(scenario);
+    if path.exists() {
+        return Ok(armyant_scenario::load_file(path, &overrides)?);
+    }
+    let name = scenario
+        .trim_end_matches(".toml")
+        .rsplit('/')
+        .next()
+        .unwrap_or(scenario);
+    match SHIPPED.iter().find(|(n, _)| *n == name) {
+        Some((_, text)) => Ok(armyant_scenario::load_str(
+            text,
+            &format!("<shipped>/{name}.toml"),
+            Path::new("."),
+            &overrides,
+        )?),
+        None => Err(anyhow::anyhow!(
+            "{scenario}: no such file, and not a shipped scenario (see `armyant list`)"
+        )),
+    }
+}
+
+/// The error as a Python `ScenarioError` with the CLI's text (`{:#}`).
+pub fn to_py(e: anyhow::Error) -> PyErr {
+    ScenarioError::new_err(format!("{e:#}"))
+}
+
+/// Loads and validates a scenario; returns its resolved TOML (every default
+/// spelt out, as `armyant validate --print`). Raises `ScenarioError`.
+#[pyfunction]
+#[pyo3(signature = (scenario, overrides = Vec::new()))]
+pub fn validate(scenario: &str, overrides: Vec<String>) -> PyResult<String> {
+    load(scenario, &overrides)
+        .map(|l| l.resolved_toml)
+        .map_err(to_py)
+}
+
+/// The names of the shipped scenarios this module embeds.
+#[pyfunction]
+pub fn shipped() -> Vec<&'static str> {
+    SHIPPED.iter().map(|(n, _)| *n).collect()
+}
