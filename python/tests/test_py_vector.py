@@ -90,3 +90,47 @@ def test_step_before_reset_and_bad_construction_raise():
         AnimatVectorEnv(num_envs=0)
     with pytest.raises(armyant.ScenarioError):
         AnimatVectorEnv(num_envs=2, overrides={"environment.step_size": -1.0})
+
+
+def test_same_step_autoreset_equals_single_envs_reset_at_once():
+    """SB3's convention: a world that ends is reset in the same step, its
+    last observation in info["terminal_observation"]. Each world equals a
+    single env with seed s + i that is reset as soon as it ends."""
+    from armyant.sb3 import SameStepAnimatVec
+
+    n = 6
+    same = SameStepAnimatVec(n, overrides=OVERRIDES)
+    same.seed(3)
+    obs = same.reset()
+    singles = [armyant.make("animat", overrides=OVERRIDES) for _ in range(n)]
+    ref = np.stack([e.reset(seed=3 + i)[0] for i, e in enumerate(singles)])
+    assert np.array_equal(obs, ref)
+    rng = np.random.default_rng(1)
+    ended = 0
+    for _ in range(300):
+        a = rng.integers(0, 4, size=n)
+        obs, rewards, dones, infos = same.step(a)
+        assert rewards.dtype == np.float32
+        for i, e in enumerate(singles):
+            o, r, te, tr, _ = e.step(int(a[i]))
+            assert np.float32(r) == rewards[i] and dones[i] == (te or tr)
+            if te or tr:
+                assert np.array_equal(infos[i]["terminal_observation"], o)
+                assert infos[i]["TimeLimit.truncated"] == (tr and not te)
+                o, _ = e.reset()
+                ended += 1
+            else:
+                assert "terminal_observation" not in infos[i]
+            assert np.array_equal(obs[i], o)
+    assert ended > 20
+
+
+def test_sb3_vec_env_check():
+    pytest.importorskip("stable_baselines3")  # not in CI: brings torch
+    from armyant.sb3 import make_sb3_vec_env
+
+    venv = make_sb3_vec_env(4, seed=0)
+    obs = venv.reset()
+    assert obs.shape == (4, 4)
+    obs, rewards, dones, infos = venv.step(np.zeros(4, dtype=np.int64))
+    assert rewards.shape == (4,) and len(infos) == 4

@@ -384,6 +384,25 @@ impl AnimatVecCore {
         Ok(())
     }
 
+    /// Same-step autoreset (Stable-Baselines3's convention): resets now
+    /// every world whose last step ended it, writing its first observation
+    /// into its row of `obs`; the next `step` then steps it normally.
+    /// Returns how many worlds were reset.
+    fn reset_ended(&mut self, mut obs: PyReadwriteArray2<'_, i8>) -> PyResult<usize> {
+        let n = self.envs.len();
+        let out = obs_mut(&mut obs, n)?;
+        let mut count = 0;
+        for i in 0..n {
+            if self.autoreset[i] {
+                self.envs[i].reset(&mut self.rngs[i]);
+                write_obs(&self.envs[i], &mut out[i * OBS_BITS..(i + 1) * OBS_BITS]);
+                self.autoreset[i] = false;
+                count += 1;
+            }
+        }
+        Ok(count)
+    }
+
     /// Per-world steps, crashes and goal flags of the current trial.
     #[allow(clippy::type_complexity)]
     fn stats(&self) -> (Vec<u32>, Vec<u32>, Vec<bool>) {

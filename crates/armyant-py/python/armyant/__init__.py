@@ -12,6 +12,7 @@ stepped in Rust, and XCS as a scikit-learn estimator.
 from armyant._native import ScenarioError, shipped
 from armyant._native import validate as _validate
 from armyant._overrides import to_sets as _to_sets
+from armyant.runs import Run, load_run, run
 
 __all__ = [
     "ScenarioError",
@@ -21,6 +22,9 @@ __all__ = [
     "make",
     "validate",
     "shipped",
+    "run",
+    "load_run",
+    "Run",
 ]
 
 
