@@ -13,6 +13,7 @@
 //! (a `ValueError`) carrying the same text the CLI prints after `error: `.
 
 mod animat;
+mod cartpole;
 mod multi;
 mod render;
 mod scenario;
@@ -35,6 +36,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<animat::AnimatVecCore>()?;
     m.add_class::<xcs::XcsCore>()?;
     m.add_class::<multi::MultiAnimatCore>()?;
+    m.add_class::<cartpole::CartPoleCore>()?;
     m.add_function(wrap_pyfunction!(scenario::validate, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::shipped, m)?)?;
     Ok(())

@@ -19,6 +19,10 @@ const SHIPPED: &[(&str, &str)] = &[
         include_str!("../../../scenarios/animat-qlcs.toml"),
     ),
     (
+        "cartpole-qprs",
+        include_str!("../../../scenarios/cartpole-qprs.toml"),
+    ),
+    (
         "dlcs-animat",
         include_str!("../../../scenarios/dlcs-animat.toml"),
     ),

@@ -18,6 +18,7 @@ __all__ = [
     "ScenarioError",
     "AnimatEnv",
     "AnimatVectorEnv",
+    "CartPoleEnv",
     "XCSClassifier",
     "make",
     "validate",
@@ -51,6 +52,10 @@ def __getattr__(name):
         from armyant.envs import AnimatEnv
 
         return AnimatEnv
+    if name == "CartPoleEnv":
+        from armyant.envs import CartPoleEnv
+
+        return CartPoleEnv
     if name == "AnimatVectorEnv":
         from armyant.vector import AnimatVectorEnv
 
@@ -77,6 +82,13 @@ def _register():
                 entry_point="armyant.envs:AnimatEnv",
                 vector_entry_point="armyant.vector:AnimatVectorEnv",
                 kwargs={"scenario": scenario},
+            )
+    for env_id, continuous in (("armyant/CartPole-v0", False), ("armyant/CartPoleContinuous-v0", True)):
+        if env_id not in gymnasium.registry:
+            gymnasium.register(
+                id=env_id,
+                entry_point="armyant.envs:CartPoleEnv",
+                kwargs={"scenario": "cartpole-qprs", "continuous": continuous},
             )
 
 

@@ -64,3 +64,49 @@ class AnimatEnv(gym.Env):
             return None
         w, h = self._render_size
         return self._core.render(w, h)
+
+
+class CartPoleEnv(gym.Env):
+    """Cart-pole with Gymnasium ``CartPole-v1`` dynamics (armyant-envs
+    ``cartpole``) from a ``[qprs]`` scenario (default ``cartpole-qprs``,
+    whose ``max_steps`` truncates). Observation ``Box(4)`` float64
+    ``[x, ẋ, θ, θ̇]``; action ``Discrete(2)`` (0 left, 1 right) or, with
+    ``continuous=True``, a force ``Box(-force_mag, force_mag, (1,))``.
+    Reward +1 a step; ``terminated`` when the pole falls or the cart leaves
+    the track, ``truncated`` at ``max_steps``. ``reset(seed=s)`` uses the
+    stream of repetition 0 of ``armyant run cartpole-qprs --seed s``.
+    """
+
+    metadata = {"render_modes": [], "render_fps": 50}
+
+    def __init__(self, scenario="cartpole-qprs", overrides=None, continuous=False, render_mode=None):
+        if render_mode is not None:
+            raise ValueError("CartPoleEnv does not render")
+        from armyant._native import CartPoleCore
+
+        self._core = CartPoleCore(str(scenario), to_sets(overrides), bool(continuous))
+        self.continuous = bool(continuous)
+        x, theta, force, _ = self._core.limits()
+        high = np.array([2 * x, np.inf, 2 * theta, np.inf], dtype=np.float64)
+        self.observation_space = spaces.Box(-high, high, dtype=np.float64)
+        if self.continuous:
+            self.action_space = spaces.Box(-force, force, shape=(1,), dtype=np.float32)
+        else:
+            self.action_space = spaces.Discrete(2)
+        self.render_mode = None
+
+    def reset(self, *, seed=None, options=None):
+        seed = _checks.seed(seed)
+        super().reset(seed=seed)
+        return self._core.reset(seed), {"steps": 0}
+
+    def step(self, action):
+        if self.continuous:
+            a = np.asarray(action)
+            if a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number) or a.size != 1:
+                raise ValueError(f"action must be one number (a force in N), got {action!r}")
+            a = float(a.reshape(-1)[0])
+        else:
+            a = float(_checks.discrete_action(action, 2))
+        obs, r, te, tr = self._core.step(a)
+        return obs, r, te, tr, {"steps": self._core.steps}

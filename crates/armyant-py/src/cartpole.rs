@@ -1,0 +1,157 @@
+//! Cart-pole (armyant-envs `cartpole`, Gymnasium `CartPole-v1` dynamics)
+//! with a discrete push or a continuous force, from a `[qprs]` scenario
+//! (`cartpole-qprs`): its `max_steps` is the truncation, the dynamics are
+//! `CartPole-v1`'s, as `armyant run cartpole-qprs` builds them
+//! (`crates/armyant-experiment/src/family/qprs.rs`). `reset(seed=s)` uses
+//! that run's stream of repetition 0 (`rep-0` / `env`).
+
+use crate::animat::env_rng;
+use crate::scenario::{load, to_py};
+use armyant_core::{Environment, Outcome, Rng};
+use armyant_envs::cartpole::{
+    CartPole, CartPoleParams, CartPoleReward, CartPoleState, ContinuousCartPole, Push,
+};
+use armyant_scenario::Family;
+use numpy::PyArray1;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+enum Pole {
+    Discrete(CartPole),
+    Continuous(ContinuousCartPole),
+}
+
+/// One cart-pole.
+#[pyclass(module = "armyant._native")]
+pub struct CartPoleCore {
+    pole: Pole,
+    params: CartPoleParams,
+    rng: Rng,
+    seed: u64,
+    started: bool,
+    ended: bool,
+    steps: u32,
+}
+
+#[pymethods]
+impl CartPoleCore {
+    #[new]
+    #[pyo3(signature = (scenario = "cartpole-qprs", overrides = Vec::new(), continuous = false))]
+    fn new(scenario: &str, overrides: Vec<String>, continuous: bool) -> PyResult<Self> {
+        let loaded = load(scenario, &overrides).map_err(to_py)?;
+        let s = loaded.scenario;
+        let Family::Qprs(c) = &s.family else {
+            return Err(crate::ScenarioError::new_err(format!(
+                "{}: scenario `{}` is a `{}` scenario; the cart-pole environment needs a `[qprs]` \
+                 scenario such as `cartpole-qprs`",
+                loaded.file,
+                s.name,
+                s.family.name()
+            )));
+        };
+        let params = CartPoleParams {
+            max_steps: Some(u32::try_from(c.max_steps).unwrap_or(u32::MAX)),
+            reward: CartPoleReward::Gymnasium,
+            ..CartPoleParams::default()
+        };
+        let bad = |e: armyant_envs::cartpole::CartPoleError| {
+            crate::ScenarioError::new_err(format!("cannot build the cart-pole: {e}"))
+        };
+        let pole = if continuous {
+            Pole::Continuous(ContinuousCartPole::new(params.clone()).map_err(bad)?)
+        } else {
+            Pole::Discrete(CartPole::new(params.clone()).map_err(bad)?)
+        };
+        Ok(CartPoleCore {
+            pole,
+            params,
+            rng: env_rng(s.seed),
+            seed: s.seed,
+            started: false,
+            ended: false,
+            steps: 0,
+        })
+    }
+
+    /// `(x_threshold, theta_threshold_rad, force_mag, max_steps)`.
+    fn limits(&self) -> (f64, f64, f64, u32) {
+        let p = &self.params;
+        (
+            p.x_threshold,
+            p.theta_threshold_deg.to_radians(),
+            p.force_mag,
+            p.max_steps.unwrap_or(u32::MAX),
+        )
+    }
+
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> Bound<'py, PyArray1<f64>> {
+        match seed {
+            Some(s) => self.rng = env_rng(s),
+            None if !self.started => self.rng = env_rng(self.seed),
+            None => {}
+        }
+        let s: CartPoleState = match &mut self.pole {
+            Pole::Discrete(e) => e.reset(&mut self.rng),
+            Pole::Continuous(e) => e.reset(&mut self.rng),
+        };
+        self.started = true;
+        self.ended = false;
+        self.steps = 0;
+        PyArray1::from_slice(py, &s.to_array())
+    }
+
+    /// A discrete action (0 left, 1 right) or a force in newtons
+    /// (continuous; clipped to ±force_mag). `(obs, reward, terminated, truncated)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: f64,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool)> {
+        if !self.started {
+            return Err(PyRuntimeError::new_err("call reset() before step()"));
+        }
+        if self.ended {
+            return Err(PyRuntimeError::new_err(
+                "the episode has ended (terminated or truncated): call reset() before step()",
+            ));
+        }
+        let out: Outcome<CartPoleState> = match &mut self.pole {
+            Pole::Discrete(e) => {
+                let push = if action == 0.0 {
+                    Push::Left
+                } else if action == 1.0 {
+                    Push::Right
+                } else {
+                    return Err(PyValueError::new_err(format!(
+                        "action {action} is outside Discrete(2) (0 left, 1 right)"
+                    )));
+                };
+                e.step(&push, &mut self.rng)
+            }
+            Pole::Continuous(e) => {
+                if !action.is_finite() {
+                    return Err(PyValueError::new_err(format!(
+                        "force {action} must be finite"
+                    )));
+                }
+                e.step(&action, &mut self.rng)
+            }
+        };
+        self.steps += 1;
+        self.ended = out.done();
+        Ok((
+            PyArray1::from_slice(py, &out.observation.to_array()),
+            out.payoff,
+            out.terminated,
+            out.truncated,
+        ))
+    }
+
+    /// Steps in this episode.
+    #[getter]
+    fn steps(&self) -> u32 {
+        self.steps
+    }
+}
