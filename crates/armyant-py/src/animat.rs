@@ -228,7 +228,7 @@ impl AnimatCore {
             ));
         }
         let img = render::animat(&self.env, &self.world, width, height);
-        Ok(numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])?)
+        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
     }
 }
 

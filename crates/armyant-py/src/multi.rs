@@ -80,7 +80,7 @@ impl MultiAnimatCore {
         }
         self.env.reset(&mut self.rng);
         self.started = true;
-        Ok(numpy::PyArray1::from_vec(py, obs_of(&self.env)).reshape([self.env.len(), OBS_BITS])?)
+        numpy::PyArray1::from_vec(py, obs_of(&self.env)).reshape([self.env.len(), OBS_BITS])
     }
 
     /// Moves the agents given as `(index, action)` in index order; returns

@@ -145,7 +145,7 @@ impl XcsCore {
                 }
             }
         }
-        Ok(PyArray1::from_vec(py, out).reshape([m, actions])?)
+        PyArray1::from_vec(py, out).reshape([m, actions])
     }
 
     /// The population as the crate's JSON (`armyant-xcs population v1`).
