@@ -11,7 +11,7 @@ which all 1000 are right. Throughput: explore problems per CPU-second of
 the training calls only (process CPU time).
 
     python bench/py_xcs_ratio.py [SEEDS] [BITS...]      (default 3 seeds, 11 20)
-Needs `pip install xcsf` beside armyant.
+Needs `pip install xcsf scikit-learn` beside armyant (release build: `pip install ./crates/armyant-py`).
 """
 
 import json
