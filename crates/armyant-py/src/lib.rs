@@ -14,6 +14,7 @@
 
 mod animat;
 mod cartpole;
+mod labmate;
 mod multi;
 mod render;
 mod scenario;
@@ -37,6 +38,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<xcs::XcsCore>()?;
     m.add_class::<multi::MultiAnimatCore>()?;
     m.add_class::<cartpole::CartPoleCore>()?;
+    m.add_class::<labmate::LabmateCore>()?;
     m.add_function(wrap_pyfunction!(scenario::validate, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::shipped, m)?)?;
     Ok(())

@@ -23,6 +23,14 @@ const SHIPPED: &[(&str, &str)] = &[
         include_str!("../../../scenarios/cartpole-qprs.toml"),
     ),
     (
+        "labmate-ideal",
+        include_str!("../../../scenarios/labmate-ideal.toml"),
+    ),
+    (
+        "labmate-realistic",
+        include_str!("../../../scenarios/labmate-realistic.toml"),
+    ),
+    (
         "dlcs-animat",
         include_str!("../../../scenarios/dlcs-animat.toml"),
     ),

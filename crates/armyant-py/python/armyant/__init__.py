@@ -19,6 +19,7 @@ __all__ = [
     "AnimatEnv",
     "AnimatVectorEnv",
     "CartPoleEnv",
+    "LabmateEnv",
     "XCSClassifier",
     "make",
     "validate",
@@ -52,6 +53,10 @@ def __getattr__(name):
         from armyant.envs import AnimatEnv
 
         return AnimatEnv
+    if name == "LabmateEnv":
+        from armyant.envs import LabmateEnv
+
+        return LabmateEnv
     if name == "CartPoleEnv":
         from armyant.envs import CartPoleEnv
 
@@ -83,6 +88,9 @@ def _register():
                 vector_entry_point="armyant.vector:AnimatVectorEnv",
                 kwargs={"scenario": scenario},
             )
+    if "armyant/Labmate-v0" not in gymnasium.registry:
+        gymnasium.register(id="armyant/Labmate-v0", entry_point="armyant.envs:LabmateEnv",
+                           kwargs={"scenario": "labmate-ideal"})
     for env_id, continuous in (("armyant/CartPole-v0", False), ("armyant/CartPoleContinuous-v0", True)):
         if env_id not in gymnasium.registry:
             gymnasium.register(

@@ -110,3 +110,45 @@ class CartPoleEnv(gym.Env):
             a = float(_checks.discrete_action(action, 2))
         obs, r, te, tr = self._core.step(a)
         return obs, r, te, tr, {"steps": self._core.steps}
+
+
+class LabmateEnv(gym.Env):
+    """The Labmate (seed 001, SPEC §5.4) of a ``[dcs]`` ``task = "labmate"``
+    scenario (default ``labmate-ideal``; ``labmate-realistic`` has the
+    noisy sonar), on the training map. Observation ``Box(8)`` float64: the
+    eight sonar ranges (m, rim to obstacle, cut off at ``max_range``).
+    Action ``Box([0, -1], [1, 1])``: forward speed as a share of the range
+    ``min_speed..max_speed`` and turn rate as a share of ``max_turn``.
+    Reward: the change of the seed's evaluation plus the scenario's speed
+    and straightness bonuses, −1 on an approach. ``terminated`` on an
+    approach (or a bumper), ``truncated`` at the trial's step limit.
+    ``reset(seed=s)`` starts a fresh Labmate on the stream of repetition 0's
+    training in ``armyant run``; later resets continue from where the last
+    trial ended, as the run's trials do.
+    """
+
+    metadata = {"render_modes": [], "render_fps": 10}
+
+    def __init__(self, scenario="labmate-ideal", overrides=None, render_mode=None):
+        if render_mode is not None:
+            raise ValueError("LabmateEnv does not render")
+        from armyant._native import LabmateCore
+
+        self._core = LabmateCore(str(scenario), to_sets(overrides))
+        radius, max_range = self._core.limits()
+        self.observation_space = spaces.Box(-radius, max_range + radius, shape=(8,), dtype=np.float64)
+        self.action_space = spaces.Box(np.array([0.0, -1.0], dtype=np.float32),
+                                       np.array([1.0, 1.0], dtype=np.float32), dtype=np.float32)
+        self.render_mode = None
+
+    def reset(self, *, seed=None, options=None):
+        seed = _checks.seed(seed)
+        super().reset(seed=seed)
+        return self._core.reset(seed), {"steps": 0}
+
+    def step(self, action):
+        a = np.asarray(action)
+        if a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number) or a.shape != (2,):
+            raise ValueError(f"action must be 2 numbers (speed, turn), got {action!r}")
+        obs, r, te, tr = self._core.step(float(a[0]), float(a[1]))
+        return obs, r, te, tr, {"steps": self._core.steps}

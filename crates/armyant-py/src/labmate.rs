@@ -1,0 +1,140 @@
+//! The Labmate (armyant-envs `labmate`, seed 001) of a `[dcs]` scenario with
+//! `task = "labmate"` (`labmate-*`), built as `armyant run` builds its
+//! training world (`crates/armyant-experiment/src/family/dcs.rs`): the
+//! `training` map, the scenario's sonar model and payoff shaping.
+//! `reset(seed=s)` starts a fresh Labmate on the stream of repetition 0's
+//! training (`rep-0` / `labmate/train`); later resets continue as the
+//! run's trials do (orientation reflex after an approach, a random turn
+//! after a timeout).
+
+use crate::scenario::{load, to_py};
+use armyant_core::{Environment, Rng, SeedStreams};
+use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, SonarModel};
+use armyant_scenario::Family;
+use armyant_scenario::family::dcs::{DcsTask, Sonar};
+use numpy::PyArray1;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+fn train_rng(seed: u64) -> Rng {
+    SeedStreams::new(seed)
+        .child("rep-0")
+        .stream("labmate/train")
+}
+
+/// One Labmate.
+#[pyclass(module = "armyant._native")]
+pub struct LabmateCore {
+    fresh: Labmate,
+    env: Labmate,
+    rng: Rng,
+    seed: u64,
+    started: bool,
+    ended: bool,
+    steps: u32,
+}
+
+#[pymethods]
+impl LabmateCore {
+    #[new]
+    #[pyo3(signature = (scenario = "labmate-ideal", overrides = Vec::new()))]
+    fn new(scenario: &str, overrides: Vec<String>) -> PyResult<Self> {
+        let loaded = load(scenario, &overrides).map_err(to_py)?;
+        let s = loaded.scenario;
+        let config = match &s.family {
+            Family::Dcs(c) if matches!(c.task, DcsTask::Labmate) => c,
+            other => {
+                return Err(crate::ScenarioError::new_err(format!(
+                    "{}: scenario `{}` is a `{}` scenario; the Labmate environment needs a `[dcs]` \
+                     scenario with task = \"labmate\" such as `labmate-ideal`",
+                    loaded.file,
+                    s.name,
+                    other.name()
+                )));
+            }
+        };
+        let sonar = match config.sonar {
+            Sonar::Ideal => SonarModel::ideal(),
+            Sonar::Realistic => SonarModel::realistic(),
+        };
+        let params = LabmateParams {
+            sonar,
+            speed_bonus: config.speed_bonus,
+            straight_bonus: config.straight_bonus,
+            phi_exponent: config.phi_exponent,
+            min_speed: config.min_speed,
+            ..LabmateParams::default()
+        };
+        let map = LabmateMap::builtin("training")
+            .map_err(|e| PyRuntimeError::new_err(format!("the training map: {e}")))?;
+        let env = Labmate::new(params, map)
+            .map_err(|e| crate::ScenarioError::new_err(format!("cannot build the Labmate: {e}")))?;
+        Ok(LabmateCore {
+            fresh: env.clone(),
+            env,
+            rng: train_rng(s.seed),
+            seed: s.seed,
+            started: false,
+            ended: false,
+            steps: 0,
+        })
+    }
+
+    /// `(radius, max_range)` of the sonar readings (rim to obstacle, m).
+    fn limits(&self) -> (f64, f64) {
+        let p = self.fresh.params();
+        (p.radius, p.max_range)
+    }
+
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> Bound<'py, PyArray1<f64>> {
+        match seed {
+            Some(s) => {
+                self.rng = train_rng(s);
+                self.env = self.fresh.clone();
+            }
+            None if !self.started => self.rng = train_rng(self.seed),
+            None => {}
+        }
+        let obs = self.env.reset(&mut self.rng);
+        self.started = true;
+        self.ended = false;
+        self.steps = 0;
+        PyArray1::from_vec(py, obs)
+    }
+
+    /// `(speed in [0, 1], turn in [-1, 1])` → `(obs, reward, terminated, truncated)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        speed: f64,
+        turn: f64,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool)> {
+        if !self.started {
+            return Err(PyRuntimeError::new_err("call reset() before step()"));
+        }
+        if self.ended {
+            return Err(PyRuntimeError::new_err(
+                "the episode has ended (terminated or truncated): call reset() before step()",
+            ));
+        }
+        if !speed.is_finite() || !turn.is_finite() {
+            return Err(PyValueError::new_err("the action must be finite"));
+        }
+        let out = self.env.step(&[speed, turn], &mut self.rng);
+        self.steps += 1;
+        self.ended = out.done();
+        Ok((
+            PyArray1::from_vec(py, out.observation),
+            out.payoff,
+            out.terminated,
+            out.truncated,
+        ))
+    }
+
+    #[getter]
+    fn steps(&self) -> u32 {
+        self.steps
+    }
+}
