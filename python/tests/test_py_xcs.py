@@ -123,3 +123,49 @@ def test_bad_input_raises():
 
     with pytest.raises(NotFittedError):
         armyant.XCSClassifier().predict(X)
+
+
+class Corridor:
+    """A Gymnasium corridor: Discrete(8) cells, actions 0 left / 1 right,
+    reward 1 on reaching cell 7 (terminated), truncated after 30 steps."""
+
+    def __init__(self):
+        import gymnasium
+
+        self.observation_space = gymnasium.spaces.Discrete(8)
+        self.action_space = gymnasium.spaces.Discrete(2)
+        self._rng = np.random.default_rng(0)
+
+    def reset(self, seed=None):
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+        self.s, self.t = int(self._rng.integers(0, 7)), 0
+        return self.s, {}
+
+    def step(self, a):
+        self.s = max(0, self.s - 1) if a == 0 else self.s + 1
+        self.t += 1
+        if self.s == 7:
+            return self.s, 1.0, True, False, {}
+        return self.s, 0.0, False, self.t >= 30, {}
+
+
+def test_multi_step_xcs_learns_a_corridor():
+    agent = armyant.XCS(random_state=1, n=200, p_hash=0.0, gamma=0.71)
+    agent.learn(Corridor(), episodes=400, seed=0)
+    assert [agent.predict(s) for s in range(7)] == [1] * 7
+    assert agent.population_
+
+
+def test_multi_step_xcs_refuses_other_spaces_and_bad_bits():
+    import gymnasium
+
+    with pytest.raises(TypeError, match="MultiBinary or Discrete"):
+        armyant.XCS().learn(gymnasium.make("CartPole-v1"), episodes=1)
+    from armyant._native import XcsCore
+
+    core = XcsCore("{}", 3, 2, 0)
+    with pytest.raises(ValueError, match="bits"):
+        core.act([0, 1], True)
+    with pytest.raises(ValueError):
+        core.reward(1.0)  # no action pending

@@ -125,6 +125,42 @@ impl XcsCore {
         .map_err(xcs_err)
     }
 
+    /// One multi-step decision for `bits` (0/1 values): explore picks a
+    /// random action of the prediction array and learns, exploit the best
+    /// (ties at random) and learns nothing. Follow with [`reward`](Self::reward).
+    fn act(&mut self, bits: Vec<u8>, explore: bool) -> PyResult<usize> {
+        if bits.len() != self.xcs.input_bits() {
+            return Err(PyValueError::new_err(format!(
+                "{} observation bits, but this XCS was built for {}",
+                bits.len(),
+                self.xcs.input_bits()
+            )));
+        }
+        if bits.iter().any(|&b| b > 1) {
+            return Err(PyValueError::new_err("observation bits must be 0 or 1"));
+        }
+        pack(&bits, &mut self.words);
+        self.xcs
+            .act_words(&self.words, explore, &mut self.rng)
+            .map_err(xcs_err)
+    }
+
+    /// The reward that followed the last action.
+    fn reward(&mut self, reward: f64) -> PyResult<()> {
+        self.xcs.reward(reward).map_err(xcs_err)
+    }
+
+    /// The episode reached a terminal state: the last action set learns
+    /// the last reward with no successor.
+    fn end_episode(&mut self) -> PyResult<()> {
+        self.xcs.end_episode(&mut self.rng).map_err(xcs_err)
+    }
+
+    /// The episode was cut off (truncated): the pending update is dropped.
+    fn interrupt_episode(&mut self) {
+        self.xcs.interrupt_episode();
+    }
+
     /// The prediction array of every row (`NaN` where no classifier
     /// matches with that action). Changes nothing.
     fn predictions<'py>(

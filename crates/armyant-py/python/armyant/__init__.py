@@ -21,6 +21,7 @@ __all__ = [
     "CartPoleEnv",
     "LabmateEnv",
     "XCSClassifier",
+    "XCS",
     "make",
     "validate",
     "shipped",
@@ -69,6 +70,10 @@ def __getattr__(name):
         from armyant.sklearn import XCSClassifier
 
         return XCSClassifier
+    if name == "XCS":
+        from armyant.sklearn import XCS
+
+        return XCS
     raise AttributeError(f"module 'armyant' has no attribute {name!r}")
 
 

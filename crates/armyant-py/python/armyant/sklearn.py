@@ -243,3 +243,87 @@ class XCSClassifier(ClassifierMixin, BaseEstimator):
             self._core = XcsCore(self._params_json(), self.n_features_in_, len(self.classes_), 0)
             self._core.load_json(pop)
             self._core.set_rng_state(*rng)
+
+
+def _obs_bits(space):
+    """A function observation -> 0/1 bits for a MultiBinary or Discrete space."""
+    from gymnasium import spaces
+
+    if isinstance(space, spaces.MultiBinary):
+        n = int(np.prod(space.shape))
+        return n, lambda o: np.asarray(o, dtype=np.uint8).reshape(-1).tolist()
+    if isinstance(space, spaces.Discrete):
+        n = max(1, int(space.n - 1).bit_length())
+        return n, lambda o: [(int(o) - int(space.start)) >> (n - 1 - i) & 1 for i in range(n)]
+    raise TypeError(f"armyant.XCS needs MultiBinary or Discrete observations, not {space}")
+
+
+class XCS:
+    """Multi-step XCS (armyant-xcs; Butz & Wilson 2001) for a Gymnasium env
+    with ``MultiBinary`` or ``Discrete`` observations (a Discrete state is
+    coded in binary) and a ``Discrete`` action space.
+
+    ``learn(env, episodes)`` runs explore episodes: every step a random
+    action of the prediction array, the discounted update
+    ``r + γ·max PA`` of the previous action set, the niche GA; a
+    ``terminated`` episode updates its last action set with the last
+    reward alone, a ``truncated`` one drops that update (the state was not
+    terminal). ``predict(obs)`` is the greedy action (exploit, no
+    learning). Parameters as :class:`XCSClassifier`'s (``gamma`` matters
+    here); ``random_state`` seeds XCS's stream, ``learn(seed=s)`` the env.
+    """
+
+    def __init__(self, random_state=0, **params):
+        self.random_state = random_state
+        self.params = params
+        self._core = None
+
+    def _build(self, env):
+        from gymnasium import spaces
+
+        if not isinstance(env.action_space, spaces.Discrete):
+            raise TypeError(f"armyant.XCS needs a Discrete action space, not {env.action_space}")
+        self._bits, self._encode = _obs_bits(env.observation_space)
+        self._actions = int(env.action_space.n)
+        self._start = int(env.action_space.start)
+        est = XCSClassifier(random_state=self.random_state, **self.params)
+        self._core = XcsCore(est._params_json(), self._bits, self._actions, est._seed())
+
+    def learn(self, env, episodes, seed=None, max_steps=None):
+        """Explore episodes; returns each episode's return."""
+        if self._core is None:
+            self._build(env)
+        returns = []
+        for e in range(int(episodes)):
+            obs, _ = env.reset(seed=None if seed is None or e > 0 else seed)
+            total, steps = 0.0, 0
+            while True:
+                a = self._core.act(self._encode(obs), True)
+                obs, r, terminated, truncated, _ = env.step(a + self._start)
+                self._core.reward(float(r))
+                total += r
+                steps += 1
+                if terminated:
+                    self._core.end_episode()
+                    break
+                if truncated or (max_steps is not None and steps >= max_steps):
+                    self._core.interrupt_episode()
+                    break
+            returns.append(total)
+        return returns
+
+    def predict(self, obs):
+        """The greedy action for one observation (changes nothing)."""
+        if self._core is None:
+            raise RuntimeError("call learn() first")
+        x = np.asarray([self._encode(obs)], dtype=np.uint8)
+        pa = self._core.predictions(x)[0]
+        if np.isnan(pa).all():
+            return self._start
+        return int(np.nanargmax(pa)) + self._start
+
+    @property
+    def population_(self):
+        if self._core is None:
+            raise RuntimeError("call learn() first")
+        return json.loads(self._core.to_json())["classifiers"]
