@@ -169,3 +169,19 @@ def test_multi_step_xcs_refuses_other_spaces_and_bad_bits():
         core.act([0, 1], True)
     with pytest.raises(ValueError):
         core.reward(1.0)  # no action pending
+
+
+def test_qlcs_table_learns_the_corridor():
+    lcs = armyant.LCS(credit={"type": "qlcs", "alpha": 0.5, "gamma": 0.9, "convention": "reward"},
+                      table=True, random_state=0, initial_strength=0.0,
+                      selection={"type": "epsilon_greedy", "epsilon": 0.2})
+    lcs.learn(Corridor(), episodes=300, seed=0)
+    assert [lcs.predict(s) for s in range(7)] == [1] * 7
+    assert lcs.value(6, 1) > lcs.value(6, 0)
+
+
+def test_lcs_bad_settings_raise():
+    with pytest.raises(ValueError, match="credit"):
+        armyant.LCS(credit={"type": "nope"}).learn(Corridor(), episodes=1)
+    with pytest.raises(ValueError, match="unknown LCS parameter"):
+        armyant.LCS(speed=3).learn(Corridor(), episodes=1)

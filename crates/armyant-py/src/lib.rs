@@ -15,6 +15,7 @@
 mod animat;
 mod cartpole;
 mod labmate;
+mod lcs;
 mod multi;
 mod render;
 mod scenario;
@@ -39,6 +40,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<multi::MultiAnimatCore>()?;
     m.add_class::<cartpole::CartPoleCore>()?;
     m.add_class::<labmate::LabmateCore>()?;
+    m.add_class::<lcs::LcsCore>()?;
     m.add_function(wrap_pyfunction!(scenario::validate, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::shipped, m)?)?;
     Ok(())

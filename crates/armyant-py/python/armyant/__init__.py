@@ -22,6 +22,7 @@ __all__ = [
     "LabmateEnv",
     "XCSClassifier",
     "XCS",
+    "LCS",
     "make",
     "validate",
     "shipped",
@@ -74,6 +75,10 @@ def __getattr__(name):
         from armyant.sklearn import XCS
 
         return XCS
+    if name == "LCS":
+        from armyant.sklearn import LCS
+
+        return LCS
     raise AttributeError(f"module 'armyant' has no attribute {name!r}")
 
 

@@ -7,7 +7,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils.multiclass import unique_labels
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from armyant._native import XcsCore
+from armyant._native import LcsCore, XcsCore
 
 # The estimator parameters that are XcsParams fields, with their defaults
 # (crates/armyant-xcs/src/params.rs).
@@ -327,3 +327,84 @@ class XCS:
         if self._core is None:
             raise RuntimeError("call learn() first")
         return json.loads(self._core.to_json())["classifiers"]
+
+
+class LCS:
+    """The strength-based classifier system or QLCS (armyant-lcs
+    ``LcsLearner``) over a Gymnasium env with ``MultiBinary`` or ``Discrete``
+    observations and a ``Discrete`` action space (``2**k`` actions are
+    coded in ``k`` action bits; actions beyond ``n`` are clipped to the
+    space).
+
+    ``credit``: a dict as in scenario files, e.g. ``{"type":
+    "reward_distribution", "w_pen": 0.0}``, ``{"type": "bucket_brigade",
+    "head_tax": 0.0, "bid_tax": 0.0}`` or ``{"type": "qlcs", "alpha": 0.2,
+    "gamma": 0.9, "convention": "reward"}``; ``discovery``: ``{"type":
+    "none"}`` or ``{"type": "ga", "period": 50, "crossover": 0.5,
+    "mutation": 0.1}``. ``table=True`` starts from the complete rule table
+    (one rule per input–action pair), else from ``population`` random
+    rules. Other keyword arguments are ``LcsParams`` fields
+    (``population``, ``bid_coefficient``, ``initial_strength``,
+    ``selection={"type": "roulette"}``, ...). An episode that ends either
+    way calls the learner's ``end_episode``.
+    """
+
+    def __init__(self, credit=None, discovery=None, table=False, random_state=0, **params):
+        self.credit = credit if credit is not None else {"type": "reward_distribution", "w_pen": 0.0}
+        self.discovery = discovery if discovery is not None else {"type": "none"}
+        self.table = bool(table)
+        self.random_state = random_state
+        self.params = params
+        self._core = None
+
+    def _build(self, env):
+        from gymnasium import spaces
+
+        if not isinstance(env.action_space, spaces.Discrete):
+            raise TypeError(f"armyant.LCS needs a Discrete action space, not {env.action_space}")
+        self._bits, self._encode = _obs_bits(env.observation_space)
+        self._n = int(env.action_space.n)
+        self._start = int(env.action_space.start)
+        action_bits = max(1, (self._n - 1).bit_length())
+        seed = XCSClassifier(random_state=self.random_state)._seed()
+        self._core = LcsCore(self._bits, action_bits, json.dumps(self.params), json.dumps(self.credit),
+                             json.dumps(self.discovery), self.table, seed)
+
+    def _action(self, a):
+        return min(int(a), self._n - 1) + self._start
+
+    def learn(self, env, episodes, seed=None, max_steps=None):
+        """Learning episodes; returns each episode's return."""
+        if self._core is None:
+            self._build(env)
+        returns = []
+        for e in range(int(episodes)):
+            obs, _ = env.reset(seed=None if seed is None or e > 0 else seed)
+            total, steps = 0.0, 0
+            while True:
+                a = self._core.act(self._encode(obs), True)
+                obs, r, terminated, truncated, _ = env.step(self._action(a))
+                self._core.reward(float(r))
+                total += r
+                steps += 1
+                if terminated or truncated or (max_steps is not None and steps >= max_steps):
+                    self._core.end_episode()
+                    break
+            returns.append(total)
+        return returns
+
+    def value(self, obs, action):
+        """The learner's value of ``action`` in ``obs`` (None if no rule covers it)."""
+        if self._core is None:
+            raise RuntimeError("call learn() first")
+        return self._core.value(self._encode(obs), int(action) - self._start)
+
+    def predict(self, obs):
+        """The action of highest value (for QLCS with ``convention="cost"``, lowest)."""
+        vals = [self.value(obs, a + self._start) for a in range(self._n)]
+        known = [(v, a) for a, v in enumerate(vals) if v is not None]
+        if not known:
+            return self._start
+        cost = self.credit.get("type") == "qlcs" and self.credit.get("convention", "cost") == "cost"
+        v, a = (min if cost else max)(known, key=lambda t: (t[0], -t[1]))
+        return a + self._start
