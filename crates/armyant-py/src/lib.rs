@@ -14,6 +14,7 @@
 
 mod animat;
 mod cartpole;
+mod docking;
 mod labmate;
 mod lcs;
 mod multi;
@@ -41,6 +42,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<cartpole::CartPoleCore>()?;
     m.add_class::<labmate::LabmateCore>()?;
     m.add_class::<lcs::LcsCore>()?;
+    m.add_class::<docking::DockingCore>()?;
     m.add_function(wrap_pyfunction!(scenario::validate, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::shipped, m)?)?;
     Ok(())

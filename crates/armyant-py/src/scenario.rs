@@ -30,6 +30,7 @@ const SHIPPED: &[(&str, &str)] = &[
         "labmate-realistic",
         include_str!("../../../scenarios/labmate-realistic.toml"),
     ),
+    ("docking", include_str!("../../../scenarios/docking.toml")),
     (
         "dlcs-animat",
         include_str!("../../../scenarios/dlcs-animat.toml"),

@@ -20,6 +20,7 @@ __all__ = [
     "AnimatVectorEnv",
     "CartPoleEnv",
     "LabmateEnv",
+    "DockingEnv",
     "XCSClassifier",
     "XCS",
     "LCS",
@@ -55,6 +56,10 @@ def __getattr__(name):
         from armyant.envs import AnimatEnv
 
         return AnimatEnv
+    if name == "DockingEnv":
+        from armyant.envs import DockingEnv
+
+        return DockingEnv
     if name == "LabmateEnv":
         from armyant.envs import LabmateEnv
 
@@ -98,6 +103,9 @@ def _register():
                 vector_entry_point="armyant.vector:AnimatVectorEnv",
                 kwargs={"scenario": scenario},
             )
+    if "armyant/Docking-v0" not in gymnasium.registry:
+        gymnasium.register(id="armyant/Docking-v0", entry_point="armyant.envs:DockingEnv",
+                           kwargs={"scenario": "docking"})
     if "armyant/Labmate-v0" not in gymnasium.registry:
         gymnasium.register(id="armyant/Labmate-v0", entry_point="armyant.envs:LabmateEnv",
                            kwargs={"scenario": "labmate-ideal"})

@@ -152,3 +152,41 @@ class LabmateEnv(gym.Env):
             raise ValueError(f"action must be 2 numbers (speed, turn), got {action!r}")
         obs, r, te, tr = self._core.step(float(a[0]), float(a[1]))
         return obs, r, te, tr, {"steps": self._core.steps}
+
+
+class DockingEnv(gym.Env):
+    """The docking task's whole *seek goal* (SPEC §4, armyant-envs
+    ``docking``) of a ``[docking]`` scenario (default ``docking``).
+    Observation ``MultiDiscrete([2, 2, 2, 8])``: the left, middle and right
+    IR beacon detectors and the quantised middle ultrasonic range; action
+    ``Discrete(16)``: rotation code in the high two bits, translation in the
+    low two; reward the task's payoff (its costs, negated). ``terminated``
+    when docked, ``truncated`` at ``max_steps``. ``reset(seed=s)`` starts a
+    fresh robot on the stream of repetition 0's seek runs in ``armyant
+    run``; later resets continue its trial count.
+    """
+
+    metadata = {"render_modes": [], "render_fps": 10}
+
+    def __init__(self, scenario="docking", overrides=None, render_mode=None):
+        if render_mode is not None:
+            raise ValueError("DockingEnv does not render")
+        from armyant._native import DockingCore
+
+        self._core = DockingCore(str(scenario), to_sets(overrides))
+        self.observation_space = spaces.MultiDiscrete([2, 2, 2, 8])
+        self.action_space = spaces.Discrete(16)
+        self.render_mode = None
+        self._steps = 0
+
+    def reset(self, *, seed=None, options=None):
+        seed = _checks.seed(seed)
+        super().reset(seed=seed)
+        self._steps = 0
+        return np.asarray(self._core.reset(seed), dtype=np.int64), {"steps": 0}
+
+    def step(self, action):
+        a = _checks.discrete_action(action, 16)
+        obs, r, te, tr = self._core.step(a)
+        self._steps += 1
+        return np.asarray(obs, dtype=np.int64), r, te, tr, {"steps": self._steps}

@@ -1,0 +1,111 @@
+//! The docking task (armyant-envs `docking`, SPEC §4) of a `[docking]`
+//! scenario, the whole *seek goal* task as `armyant run docking` builds it
+//! (`crates/armyant-experiment/src/family/docking.rs`): the scenario's
+//! `DockingParams`, `reset(seed=s)` on repetition 0's `env/seek` stream of a
+//! fresh robot (later resets continue the trial count, as the run does).
+
+use crate::scenario::{load, to_py};
+use armyant_core::{Environment, Rng, SeedStreams};
+use armyant_envs::docking::{Docking, DockingCommand, DockingSensors, DockingTask};
+use armyant_scenario::Family;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+fn seek_rng(seed: u64) -> Rng {
+    SeedStreams::new(seed).child("rep-0").stream("env/seek")
+}
+
+fn obs(s: &DockingSensors) -> [i64; 4] {
+    [
+        i64::from(s.left),
+        i64::from(s.middle),
+        i64::from(s.right),
+        i64::from(s.range),
+    ]
+}
+
+/// One docking robot.
+#[pyclass(module = "armyant._native")]
+pub struct DockingCore {
+    fresh: Docking,
+    env: Docking,
+    rng: Rng,
+    seed: u64,
+    started: bool,
+    ended: bool,
+}
+
+#[pymethods]
+impl DockingCore {
+    #[new]
+    #[pyo3(signature = (scenario = "docking", overrides = Vec::new()))]
+    fn new(scenario: &str, overrides: Vec<String>) -> PyResult<Self> {
+        let loaded = load(scenario, &overrides).map_err(to_py)?;
+        let s = loaded.scenario;
+        let Family::Docking(c) = &s.family else {
+            return Err(crate::ScenarioError::new_err(format!(
+                "{}: scenario `{}` is a `{}` scenario; the docking environment needs a \
+                 `[docking]` scenario such as `docking`",
+                loaded.file,
+                s.name,
+                s.family.name()
+            )));
+        };
+        let env = Docking::new(c.env.clone(), DockingTask::Seek)
+            .map_err(|e| crate::ScenarioError::new_err(format!("cannot build docking: {e}")))?;
+        Ok(DockingCore {
+            fresh: env.clone(),
+            env,
+            rng: seek_rng(s.seed),
+            seed: s.seed,
+            started: false,
+            ended: false,
+        })
+    }
+
+    /// `[left, middle, right, range]`: the IR beacon detectors (0/1) and
+    /// the quantised middle range (0–7).
+    #[pyo3(signature = (seed = None))]
+    fn reset(&mut self, seed: Option<u64>) -> [i64; 4] {
+        match seed {
+            Some(s) => {
+                self.rng = seek_rng(s);
+                self.env = self.fresh.clone();
+            }
+            None if !self.started => self.rng = seek_rng(self.seed),
+            None => {}
+        }
+        let o = self.env.reset(&mut self.rng);
+        self.started = true;
+        self.ended = false;
+        obs(&o)
+    }
+
+    /// A 4-bit command (rotation in the high two bits, translation in the
+    /// low two) → `(obs, reward, terminated, truncated)`.
+    fn step(&mut self, action: i64) -> PyResult<([i64; 4], f64, bool, bool)> {
+        if !self.started {
+            return Err(PyRuntimeError::new_err("call reset() before step()"));
+        }
+        if self.ended {
+            return Err(PyRuntimeError::new_err(
+                "the episode has ended (terminated or truncated): call reset() before step()",
+            ));
+        }
+        if !(0..16).contains(&action) {
+            return Err(PyValueError::new_err(format!(
+                "action {action} is outside Discrete(16)"
+            )));
+        }
+        let out = self
+            .env
+            .step(&DockingCommand::from_index(action as usize), &mut self.rng);
+        self.ended = out.done();
+        Ok((
+            obs(&out.observation),
+            out.payoff,
+            out.terminated,
+            out.truncated,
+        ))
+    }
+}
