@@ -220,7 +220,7 @@ pub fn trial_traced(
         }
         cost -= out.payoff;
         c.reward(out.payoff);
-        if out.done {
+        if out.done() {
             c.end_episode();
             break;
         }

@@ -117,7 +117,7 @@ fn run_job(
                 });
             }
             obs = out.observation;
-            if out.done {
+            if out.done() {
                 break;
             }
         }
