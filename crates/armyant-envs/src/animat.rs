@@ -410,6 +410,22 @@ impl Animat {
         &self.params
     }
 
+    /// The world (obstacles and arena walls) the detectors see.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The obstacle detectors `[left, right]` (`s3`, `s2`): what a real
+    /// robot's range sensors are mapped onto (`armyant-ros`).
+    pub fn obstacle_detectors(&self) -> [SectorDetector; 2] {
+        [self.left_obstacle, self.right_obstacle]
+    }
+
+    /// The goal detectors `[left, right]` (`s1`, `s0`).
+    pub fn goal_detectors(&self) -> [SectorDetector; 2] {
+        [self.left_goal, self.right_goal]
+    }
+
     /// Steps taken in this trial.
     pub fn steps(&self) -> u32 {
         self.steps

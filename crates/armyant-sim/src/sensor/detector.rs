@@ -46,14 +46,30 @@ impl SectorDetector {
         }
         let base = pose.theta + self.center;
         (0..self.rays).any(|k| {
-            let off = if self.rays == 1 {
-                0.0
-            } else {
-                -self.half_width + 2.0 * self.half_width * k as Real / (self.rays - 1) as Real
-            };
-            let (dy, dx) = (base + off).sin_cos();
+            let (dy, dx) = (base + self.ray_offset(k)).sin_cos();
             world.ray_distance(pose.x, pose.y, dx, dy, self.range) <= self.range
         })
+    }
+
+    /// Offset of ray `k` of the fan from the sector centre (rad): the fan
+    /// spans `[−half_width, +half_width]` evenly; one ray is the centre line.
+    pub fn ray_offset(&self, k: usize) -> Real {
+        if self.rays <= 1 {
+            0.0
+        } else {
+            -self.half_width + 2.0 * self.half_width * k as Real / (self.rays - 1) as Real
+        }
+    }
+
+    /// [`SectorDetector::sees_obstacle`] over measured ranges instead of ray
+    /// casts: `distance(angle)` is the range measured along the direction
+    /// `angle` (rad, relative to the heading; `+∞` when nothing was seen),
+    /// asked for each ray of the fan in turn, and the sector sees an obstacle
+    /// when any of them is within `range` — the same fan and the same test as
+    /// in the simulator, so a real robot's laser scan feeds a controller the
+    /// bits the simulator would.
+    pub fn sees_obstacle_in(&self, mut distance: impl FnMut(Real) -> Real) -> bool {
+        (0..self.rays).any(|k| distance(self.center + self.ray_offset(k)) <= self.range)
     }
 
     /// Whether the point `(px, py)` is within `range` and inside the sector

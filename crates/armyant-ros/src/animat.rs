@@ -1,0 +1,438 @@
+//! The SPIE animat (`armyant-envs`, SPEC §5.1) on a ROS 2 robot, and a
+//! simulated animat that behaves as one.
+//!
+//! Units: the animat's world is in *world units* (a step is 15, the obstacle
+//! detectors see 40); ROS is in metres. `scale` is metres per world unit
+//! (0.01 by default: the obstacle sectors see 0.4 m) and `hz` the
+//! controller's steps per second: one step of the simulator is `1/hz` s of
+//! the robot's time.
+//!
+//! - [`AnimatRobot`] turns a `LaserScan` and an `Odometry` into the four
+//!   detector bits with the simulator's own [`SectorDetector`]s (the fan of
+//!   rays of each obstacle sector looks up the scan beam nearest its
+//!   direction; each goal sector tests the goal's bearing from the pose),
+//!   and the tread command into a `Twist` with the animat's differential
+//!   kinematics.
+//! - [`AnimatSim`] is the simulator's side: ray-cast scans over the
+//!   scenario's world, odometry, and a body that obeys `Twist`s with the
+//!   same crash rule as the animat (a blocked move keeps the position but
+//!   turns the heading).
+
+use crate::msg::{Header, LaserScan, Odometry, Quaternion, Time, Twist};
+use armyant_core::Real;
+use armyant_envs::animat::{Animat, AnimatSensors, Wheels};
+use armyant_sim::{Pose, SectorDetector, World, synchro_step, wrap_angle};
+use std::f64::consts::PI;
+
+/// A scan seen as distances by direction.
+#[derive(Debug, Clone, Copy)]
+pub struct ScanView<'a> {
+    scan: &'a LaserScan,
+}
+
+impl<'a> ScanView<'a> {
+    /// Wraps a scan (the scanner at the body's centre, x forward).
+    pub fn new(scan: &'a LaserScan) -> Self {
+        Self { scan }
+    }
+
+    /// The range (m) measured along `angle` (rad from the heading, CCW):
+    /// the beam nearest that direction if one lies within half an increment
+    /// of it, else `+∞`. A beam reading outside `[range_min, range_max]`,
+    /// `NaN` or `±∞` is no return (`+∞`), as REP 117 says.
+    pub fn range_at(&self, angle: Real) -> Real {
+        let s = self.scan;
+        let n = s.ranges.len();
+        let inc = s.angle_increment as Real;
+        if n == 0 || !inc.is_finite() || inc == 0.0 || !(s.angle_min as Real).is_finite() {
+            return Real::INFINITY;
+        }
+        let step = inc.abs();
+        let from_min = if inc > 0.0 {
+            angle - s.angle_min as Real
+        } else {
+            s.angle_min as Real - angle
+        };
+        let d = from_min.rem_euclid(2.0 * PI);
+        let k = (d / step).round();
+        // Past the last beam the nearest may be the first one, across 2π.
+        let (i, off) = if k < n as Real {
+            (k as usize, (d - k * step).abs())
+        } else {
+            (0, 2.0 * PI - d)
+        };
+        if off > 0.5 * step + 1e-9 {
+            return Real::INFINITY;
+        }
+        let r = s.ranges[i] as Real;
+        let (lo, hi) = (s.range_min as Real, s.range_max as Real);
+        if r.is_finite() && r >= lo && r <= hi {
+            r
+        } else {
+            Real::INFINITY
+        }
+    }
+}
+
+/// The animat's sensors and drive on a robot.
+#[derive(Debug, Clone)]
+pub struct AnimatRobot {
+    obstacle: [SectorDetector; 2],
+    goal_sectors: [SectorDetector; 2],
+    goal: (Real, Real),
+    start: Pose,
+    scale: Real,
+    hz: Real,
+    step_size: Real,
+    half_track: Real,
+}
+
+impl AnimatRobot {
+    /// The animat `env` (its detectors, goal and drive) with the robot's
+    /// odometry origin at world pose `start`.
+    pub fn new(env: &Animat, start: Pose, scale: Real, hz: Real) -> Self {
+        Self {
+            obstacle: env.obstacle_detectors(),
+            goal_sectors: env.goal_detectors(),
+            goal: env.map().goal,
+            start,
+            scale,
+            hz,
+            step_size: env.params().step_size,
+            half_track: env.params().half_track,
+        }
+    }
+
+    /// The world pose (world units) of an odometry pose (metres, odometry
+    /// frame whose origin is `start`).
+    pub fn world_pose(&self, odom: &Odometry) -> Pose {
+        let p = odom.pose.pose.position;
+        let yaw = odom.pose.pose.orientation.yaw();
+        let (s, c) = self.start.theta.sin_cos();
+        let (x, y) = (p.x / self.scale, p.y / self.scale);
+        Pose {
+            x: self.start.x + c * x - s * y,
+            y: self.start.y + s * x + c * y,
+            theta: wrap_angle(self.start.theta + yaw),
+        }
+    }
+
+    /// The four detector bits from a scan and the world pose: the obstacle
+    /// sectors from the scan (the same fan of rays as the simulator casts),
+    /// the goal sectors from the pose and the map's goal.
+    pub fn sense(&self, scan: &LaserScan, pose: Pose) -> AnimatSensors {
+        let view = ScanView::new(scan);
+        let units = |angle: Real| view.range_at(angle) / self.scale;
+        let (gx, gy) = self.goal;
+        AnimatSensors {
+            left_obstacle: self.obstacle[0].sees_obstacle_in(units),
+            right_obstacle: self.obstacle[1].sees_obstacle_in(units),
+            left_goal: self.goal_sectors[0].sees_point(pose, gx, gy),
+            right_goal: self.goal_sectors[1].sees_point(pose, gx, gy),
+        }
+    }
+
+    /// The `Twist` that drives the treads `wheels` for one step: each tread
+    /// on moves `step_size` per step, so `v = (l + r)/2 · scale · hz` m/s and
+    /// `ω = (r − l)/(2 · half_track) · hz` rad/s.
+    pub fn twist(&self, wheels: Wheels) -> Twist {
+        let tread = |on: bool| if on { self.step_size } else { 0.0 };
+        let (l, r) = (tread(wheels.left), tread(wheels.right));
+        let v = 0.5 * (l + r);
+        let omega = (r - l) / (2.0 * self.half_track);
+        Twist::planar(v * self.scale * self.hz, omega * self.hz)
+    }
+
+    /// The fastest forward speed (m/s) and turn rate (rad/s) it commands.
+    pub fn top_speeds(&self) -> (Real, Real) {
+        (
+            self.step_size * self.scale * self.hz,
+            self.step_size / (2.0 * self.half_track) * self.hz,
+        )
+    }
+}
+
+/// The beams of a simulated scan: `count` beams from `angle_min` every
+/// `increment` rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanGrid {
+    /// First beam (rad from the heading).
+    pub angle_min: Real,
+    /// Between beams (rad).
+    pub increment: Real,
+    /// Beams.
+    pub count: usize,
+}
+
+impl ScanGrid {
+    /// A full-circle grid on which every ray of `detectors` lies exactly
+    /// (the ray spacing divided by the smallest `m ≤ 64` that puts every ray
+    /// on it), so the robot's nearest-beam lookup reads the very rays the
+    /// simulator casts; `None` when no such grid exists.
+    pub fn for_detectors(detectors: &[SectorDetector]) -> Option<ScanGrid> {
+        let rays: Vec<Real> = detectors
+            .iter()
+            .flat_map(|d| (0..d.rays).map(move |k| d.center + d.ray_offset(k)))
+            .collect();
+        let first = rays.iter().copied().fold(Real::INFINITY, Real::min);
+        let spacing = detectors
+            .iter()
+            .filter(|d| d.rays > 1)
+            .map(|d| 2.0 * d.half_width / (d.rays - 1) as Real)
+            .fold(Real::INFINITY, Real::min);
+        if !first.is_finite() || !spacing.is_finite() || spacing <= 0.0 {
+            return None;
+        }
+        let m = (1..=64).find(|&m| {
+            let inc = spacing / m as Real;
+            rays.iter().all(|&a| {
+                let k = (a - first) / inc;
+                (k - k.round()).abs() < 1e-6
+            })
+        })?;
+        Some(Self::around(first, spacing / m as Real))
+    }
+
+    /// A full-circle grid of `increment` through the direction `through`.
+    pub fn around(through: Real, increment: Real) -> ScanGrid {
+        let back = ((through + PI) / increment).floor();
+        let angle_min = through - back * increment;
+        let count = ((PI - angle_min) / increment).ceil() as usize;
+        ScanGrid {
+            angle_min,
+            increment,
+            count: count.max(1),
+        }
+    }
+
+    /// The direction of beam `i`.
+    pub fn angle(&self, i: usize) -> Real {
+        self.angle_min + self.increment * i as Real
+    }
+}
+
+/// The simulated animat as a ROS robot.
+#[derive(Debug, Clone)]
+pub struct AnimatSim {
+    world: World,
+    radius: Real,
+    start: Pose,
+    pose: Pose,
+    scale: Real,
+    grid: ScanGrid,
+    range_max: Real,
+    twist: Twist,
+    crashes: u32,
+}
+
+impl AnimatSim {
+    /// A body at `start` in `env`'s world. `range_max` (m) bounds the scan.
+    pub fn new(env: &Animat, start: Pose, scale: Real, range_max: Real) -> Self {
+        let dets = env.obstacle_detectors();
+        let grid = ScanGrid::for_detectors(&dets)
+            .unwrap_or_else(|| ScanGrid::around(0.0, 1.0_f64.to_radians()));
+        Self {
+            world: env.world().clone(),
+            radius: env.params().radius,
+            start,
+            pose: start,
+            scale,
+            grid,
+            range_max,
+            twist: Twist::default(),
+            crashes: 0,
+        }
+    }
+
+    /// The pose (world units).
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// Moves that hit something so far.
+    pub fn crashes(&self) -> u32 {
+        self.crashes
+    }
+
+    /// The scan's beams.
+    pub fn grid(&self) -> ScanGrid {
+        self.grid
+    }
+
+    /// A scan of the world from the current pose (metres, `base_scan`).
+    pub fn scan(&self, stamp: Time, scan_time: f32) -> LaserScan {
+        let max_units = self.range_max / self.scale;
+        let ranges = (0..self.grid.count)
+            .map(|i| {
+                let a = self.pose.theta + self.grid.angle(i);
+                match self.world.cast_ray(self.pose.x, self.pose.y, a, max_units) {
+                    Some(t) => (t * self.scale) as f32,
+                    None => f32::INFINITY,
+                }
+            })
+            .collect();
+        LaserScan {
+            header: Header {
+                stamp,
+                frame_id: "base_scan".into(),
+            },
+            angle_min: self.grid.angle_min as f32,
+            angle_max: self.grid.angle(self.grid.count - 1) as f32,
+            angle_increment: self.grid.increment as f32,
+            time_increment: 0.0,
+            scan_time,
+            range_min: 0.0,
+            range_max: self.range_max as f32,
+            ranges,
+            intensities: Vec::new(),
+        }
+    }
+
+    /// Odometry: the pose relative to the start (metres, `odom` →
+    /// `base_link`), and the twist being obeyed.
+    pub fn odometry(&self, stamp: Time) -> Odometry {
+        let (s, c) = self.start.theta.sin_cos();
+        let (dx, dy) = (self.pose.x - self.start.x, self.pose.y - self.start.y);
+        let mut o = Odometry {
+            header: Header {
+                stamp,
+                frame_id: "odom".into(),
+            },
+            child_frame_id: "base_link".into(),
+            ..Odometry::default()
+        };
+        o.pose.pose.position.x = (c * dx + s * dy) * self.scale;
+        o.pose.pose.position.y = (-s * dx + c * dy) * self.scale;
+        o.pose.pose.orientation =
+            Quaternion::from_yaw(wrap_angle(self.pose.theta - self.start.theta));
+        o.twist.twist = self.twist;
+        o
+    }
+
+    /// Obeys `twist` for `dt` s: an exact arc at `linear.x` (m/s) and
+    /// `angular.z` (rad/s); a move that would hit an obstacle keeps the
+    /// position but takes the heading (the animat's crash rule). Non-finite
+    /// commands are treated as zero. Returns true on a crash.
+    pub fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
+        let finite = |v: Real| if v.is_finite() { v } else { 0.0 };
+        self.twist = *twist;
+        let v = finite(twist.linear.x) / self.scale;
+        let w = finite(twist.angular.z);
+        let next = synchro_step(self.pose, v, w, dt);
+        if self.world.disc_collides(next.x, next.y, self.radius) {
+            self.pose.theta = next.theta;
+            self.crashes += 1;
+            true
+        } else {
+            self.pose = next;
+            false
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::msg::RosMessage;
+    use armyant_core::{Environment, SeedStreams};
+    use armyant_envs::animat::{AnimatMap, AnimatParams};
+
+    fn env() -> Animat {
+        Animat::new(AnimatParams::default(), AnimatMap::builtin("spie").unwrap()).unwrap()
+    }
+
+    #[test]
+    fn the_default_detectors_sit_on_a_five_thirds_degree_grid() {
+        let e = env();
+        let g = ScanGrid::for_detectors(&e.obstacle_detectors()).unwrap();
+        assert!((g.increment.to_degrees() - 5.0 / 3.0).abs() < 1e-9, "{g:?}");
+        assert!(g.angle_min >= -PI && g.angle(g.count - 1) < PI);
+        assert!((g.count as Real * g.increment - 2.0 * PI).abs() <= g.increment);
+    }
+
+    #[test]
+    fn scan_sensing_agrees_with_ray_casting_along_a_drive() {
+        // Drive a simulated body around and compare, at every pose, the
+        // bits from its published scan with the animat's own ray casts.
+        let mut e = env();
+        let mut rng = SeedStreams::new(5).stream("env");
+        e.reset(&mut rng);
+        let start = e.pose();
+        let scale = 0.01;
+        let robot = AnimatRobot::new(&e, start, scale, 1.0);
+        let mut sim = AnimatSim::new(&e, start, scale, 3.5);
+        let mut seen = [0usize; 2];
+        for k in 0..300 {
+            let wheels = Wheels {
+                left: k % 7 != 0,
+                right: k % 5 != 0,
+            };
+            let odom = sim.odometry(Time::default());
+            let pose = robot.world_pose(&odom);
+            assert!((pose.x - sim.pose().x).abs() < 1e-9);
+            assert!((pose.y - sim.pose().y).abs() < 1e-9);
+            let scan = LaserScan::decode(&sim.scan(Time::default(), 1.0).encode()).unwrap();
+            let from_scan = robot.sense(&scan, pose);
+            // The animat's own sensing (`Animat::sense`) at the same pose.
+            let p = sim.pose();
+            let [lo, ro] = e.obstacle_detectors();
+            let [lg, rg] = e.goal_detectors();
+            let (gx, gy) = e.map().goal;
+            let truth = AnimatSensors {
+                left_obstacle: lo.sees_obstacle(e.world(), p),
+                right_obstacle: ro.sees_obstacle(e.world(), p),
+                left_goal: lg.sees_point(p, gx, gy),
+                right_goal: rg.sees_point(p, gx, gy),
+            };
+            assert_eq!(from_scan, truth, "step {k} at {:?}", sim.pose());
+            seen[0] += truth.left_obstacle as usize;
+            seen[1] += truth.right_obstacle as usize;
+            sim.apply(&robot.twist(wheels), 1.0);
+        }
+        assert!(
+            seen[0] > 0 && seen[1] > 0,
+            "the drive met no obstacle: {seen:?}"
+        );
+    }
+
+    #[test]
+    fn a_pivot_right_turns_clockwise() {
+        let e = env();
+        let robot = AnimatRobot::new(&e, Pose::default(), 0.01, 2.0);
+        let t = robot.twist(Wheels {
+            left: true,
+            right: false,
+        });
+        assert!((t.linear.x - 7.5 * 0.01 * 2.0).abs() < 1e-12);
+        assert!((t.angular.z + 0.5 * 2.0).abs() < 1e-12);
+        assert!(robot.twist(Wheels::default()).is_zero());
+    }
+
+    #[test]
+    fn nearest_beam_lookup_handles_wrap_and_bad_readings() {
+        let scan = LaserScan {
+            angle_min: 0.0,
+            angle_increment: (PI / 2.0) as f32,
+            range_min: 0.1,
+            range_max: 3.0,
+            ranges: vec![1.0, 2.0, f32::NAN, 0.05],
+            ..LaserScan::default()
+        };
+        let v = ScanView::new(&scan);
+        assert_eq!(v.range_at(0.0), 1.0);
+        assert_eq!(v.range_at(-0.1), 1.0);
+        assert_eq!(v.range_at(PI / 2.0), 2.0);
+        assert_eq!(v.range_at(PI), Real::INFINITY); // NaN
+        assert_eq!(v.range_at(-PI / 2.0), Real::INFINITY); // below range_min
+        let empty = LaserScan::default();
+        assert_eq!(ScanView::new(&empty).range_at(0.0), Real::INFINITY);
+        let narrow = LaserScan {
+            angle_min: -0.1,
+            angle_increment: 0.1,
+            range_max: 5.0,
+            ranges: vec![1.0, 1.0, 1.0],
+            ..LaserScan::default()
+        };
+        assert_eq!(ScanView::new(&narrow).range_at(1.0), Real::INFINITY);
+    }
+}

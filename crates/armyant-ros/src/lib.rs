@@ -1,0 +1,34 @@
+//! ROS 2 over Zenoh for armyant, without a ROS install.
+//!
+//! A trained armyant controller drives a ROS 2 robot, and the armyant
+//! simulator stands in for one, by speaking rmw_zenoh's conventions
+//! directly (or zenoh-bridge-ros2dds's plain keys):
+//!
+//! - [`cdr`]: the CDR payload format (XCDR1), written little-endian, read
+//!   either way, never panicking on hostile input;
+//! - [`msg`]: `Twist`, `LaserScan`, `Range`, `Odometry` and their RIHS01
+//!   type hashes;
+//! - [`keys`]: data keys and liveliness tokens;
+//! - [`attachment`]: the 33-byte attachment on every rmw_zenoh sample;
+//! - [`node`]: a Zenoh session as a ROS node (publishers, subscriptions);
+//! - [`animat`]: the SPIE animat's sensors read from a laser scan and
+//!   odometry with the simulator's own detectors, its drive as a `Twist`,
+//!   and the simulated animat as a ROS robot.
+//!
+//! The wire facts and their sources are in `docs/robots.md`.
+
+#![warn(missing_docs)]
+
+pub mod animat;
+pub mod attachment;
+pub mod cdr;
+pub mod keys;
+pub mod msg;
+pub mod node;
+
+pub use animat::{AnimatRobot, AnimatSim, ScanGrid, ScanView};
+pub use attachment::{ATTACHMENT_LEN, Attachment, AttachmentError};
+pub use cdr::{CdrError, CdrReader, CdrWriter};
+pub use keys::{KeyStyle, NodeIdentity};
+pub use msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
+pub use node::{NodeError, NodeOptions, Received, RosNode, RosPublisher, RosSubscriber};

@@ -1,0 +1,587 @@
+//! The ROS 2 messages armyant speaks, as plain structs with their CDR
+//! encoding and their RIHS01 type hashes.
+//!
+//! Field names and order are those of the ROS 2 Jazzy message definitions
+//! (`geometry_msgs/msg/Twist`, `sensor_msgs/msg/LaserScan`,
+//! `sensor_msgs/msg/Range`, `nav_msgs/msg/Odometry`), so their JSON form
+//! (serde) is the message's own. The hashes are the REP-2016 `RIHS01_…`
+//! strings that rmw_zenoh puts in every data key; they are checked against
+//! the `rosbags` package's own computation in `python/tests/test_ros_wire.py`.
+
+use crate::cdr::{CdrError, CdrReader, CdrWriter};
+use serde::{Deserialize, Serialize};
+
+/// A ROS 2 message type with a CDR form.
+pub trait RosMessage: Sized {
+    /// The ROS type name, e.g. `geometry_msgs/msg/Twist`.
+    const ROS_TYPE: &'static str;
+    /// The DDS type name used in rmw_zenoh keys, e.g. `geometry_msgs::msg::dds_::Twist_`.
+    const DDS_TYPE: &'static str;
+    /// The RIHS01 type hash (ROS 2 Jazzy definitions).
+    const TYPE_HASH: &'static str;
+
+    /// Appends the fields.
+    fn write(&self, w: &mut CdrWriter);
+
+    /// Reads the fields.
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError>;
+
+    /// The whole payload, little-endian CDR with its header.
+    fn encode(&self) -> Vec<u8> {
+        let mut w = CdrWriter::new();
+        self.write(&mut w);
+        w.finish()
+    }
+
+    /// Decodes a whole payload; trailing bytes beyond padding are an error.
+    fn decode(bytes: &[u8]) -> Result<Self, CdrError> {
+        let mut r = CdrReader::new(bytes)?;
+        let m = Self::read(&mut r)?;
+        r.finish()?;
+        Ok(m)
+    }
+}
+
+/// `builtin_interfaces/msg/Time`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Time {
+    /// Seconds.
+    pub sec: i32,
+    /// Nanoseconds, `[0, 10⁹)`.
+    pub nanosec: u32,
+}
+
+impl Time {
+    /// A time from seconds (negative and non-finite values give zero).
+    pub fn from_secs_f64(t: f64) -> Time {
+        if !t.is_finite() || t <= 0.0 {
+            return Time::default();
+        }
+        let sec = t.floor();
+        let nanosec = ((t - sec) * 1e9).round().min(999_999_999.0) as u32;
+        Time {
+            sec: sec.min(i32::MAX as f64) as i32,
+            nanosec,
+        }
+    }
+
+    /// The time in seconds.
+    pub fn as_secs_f64(&self) -> f64 {
+        self.sec as f64 + self.nanosec as f64 * 1e-9
+    }
+
+    fn write(&self, w: &mut CdrWriter) {
+        w.i32(self.sec);
+        w.u32(self.nanosec);
+    }
+
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        Ok(Time {
+            sec: r.i32()?,
+            nanosec: r.u32()?,
+        })
+    }
+}
+
+/// `std_msgs/msg/Header`.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Header {
+    /// Acquisition time.
+    pub stamp: Time,
+    /// Coordinate frame.
+    pub frame_id: String,
+}
+
+impl Header {
+    fn write(&self, w: &mut CdrWriter) {
+        self.stamp.write(w);
+        w.string(&self.frame_id);
+    }
+
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        Ok(Header {
+            stamp: Time::read(r)?,
+            frame_id: r.string()?,
+        })
+    }
+}
+
+/// `geometry_msgs/msg/Vector3`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Vector3 {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+impl Vector3 {
+    fn write(&self, w: &mut CdrWriter) {
+        w.f64(self.x);
+        w.f64(self.y);
+        w.f64(self.z);
+    }
+
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        Ok(Vector3 {
+            x: r.f64()?,
+            y: r.f64()?,
+            z: r.f64()?,
+        })
+    }
+}
+
+/// `geometry_msgs/msg/Twist`: velocity in the robot's frame (`base_link`:
+/// x forward, z up), m/s and rad/s (REP 103).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Twist {
+    /// Linear velocity (m/s).
+    pub linear: Vector3,
+    /// Angular velocity (rad/s).
+    pub angular: Vector3,
+}
+
+impl Twist {
+    /// A planar command: forward speed (m/s) and turn rate (rad/s, CCW positive).
+    pub fn planar(forward: f64, turn: f64) -> Twist {
+        Twist {
+            linear: Vector3 {
+                x: forward,
+                ..Vector3::default()
+            },
+            angular: Vector3 {
+                z: turn,
+                ..Vector3::default()
+            },
+        }
+    }
+
+    /// True when every component is exactly zero.
+    pub fn is_zero(&self) -> bool {
+        *self == Twist::default()
+    }
+}
+
+impl RosMessage for Twist {
+    const ROS_TYPE: &'static str = "geometry_msgs/msg/Twist";
+    const DDS_TYPE: &'static str = "geometry_msgs::msg::dds_::Twist_";
+    const TYPE_HASH: &'static str =
+        "RIHS01_9c45bf16fe0983d80e3cfe750d6835843d265a9a6c46bd2e609fcddde6fb8d2a";
+
+    fn write(&self, w: &mut CdrWriter) {
+        self.linear.write(w);
+        self.angular.write(w);
+    }
+
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        Ok(Twist {
+            linear: Vector3::read(r)?,
+            angular: Vector3::read(r)?,
+        })
+    }
+}
+
+/// `sensor_msgs/msg/LaserScan`: ranges (m) at angles
+/// `angle_min + i · angle_increment` (rad, CCW from the scanner's x axis).
+/// A range outside `[range_min, range_max]` (or not finite) is no return
+/// (REP 117: `+∞` nothing within range, `NaN` invalid).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct LaserScan {
+    /// Header (stamp of the first ray, scanner frame).
+    pub header: Header,
+    /// Angle of the first ray (rad).
+    pub angle_min: f32,
+    /// Angle of the last ray (rad).
+    pub angle_max: f32,
+    /// Angle between rays (rad).
+    pub angle_increment: f32,
+    /// Time between rays (s).
+    pub time_increment: f32,
+    /// Time between scans (s).
+    pub scan_time: f32,
+    /// Shortest valid range (m).
+    pub range_min: f32,
+    /// Longest valid range (m).
+    pub range_max: f32,
+    /// Ranges (m).
+    pub ranges: Vec<f32>,
+    /// Intensities (device units), possibly empty.
+    pub intensities: Vec<f32>,
+}
+
+impl RosMessage for LaserScan {
+    const ROS_TYPE: &'static str = "sensor_msgs/msg/LaserScan";
+    const DDS_TYPE: &'static str = "sensor_msgs::msg::dds_::LaserScan_";
+    const TYPE_HASH: &'static str =
+        "RIHS01_64c191398013af96509d518dac71d5164f9382553fce5c1f8cca5be7924bd828";
+
+    fn write(&self, w: &mut CdrWriter) {
+        self.header.write(w);
+        for v in [
+            self.angle_min,
+            self.angle_max,
+            self.angle_increment,
+            self.time_increment,
+            self.scan_time,
+            self.range_min,
+            self.range_max,
+        ] {
+            w.f32(v);
+        }
+        w.f32_seq(&self.ranges);
+        w.f32_seq(&self.intensities);
+    }
+
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        Ok(LaserScan {
+            header: Header::read(r)?,
+            angle_min: r.f32()?,
+            angle_max: r.f32()?,
+            angle_increment: r.f32()?,
+            time_increment: r.f32()?,
+            scan_time: r.f32()?,
+            range_min: r.f32()?,
+            range_max: r.f32()?,
+            ranges: r.f32_seq()?,
+            intensities: r.f32_seq()?,
+        })
+    }
+}
+
+/// `sensor_msgs/msg/Range`: one ultrasound or infrared range (m).
+/// `variance` is new in Jazzy; a Humble payload (without it) decodes with
+/// `variance = 0`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Range {
+    /// Header (stamp, sensor frame).
+    pub header: Header,
+    /// 0 ultrasound, 1 infrared.
+    pub radiation_type: u8,
+    /// Arc of the beam (rad).
+    pub field_of_view: f32,
+    /// Shortest range (m).
+    pub min_range: f32,
+    /// Longest range (m).
+    pub max_range: f32,
+    /// The range (m); `+∞` nothing within `max_range`.
+    pub range: f32,
+    /// Variance of the range (m²), 0 when unknown.
+    pub variance: f32,
+}
+
+impl Range {
+    /// `radiation_type` of an ultrasound sensor.
+    pub const ULTRASOUND: u8 = 0;
+}
+
+impl RosMessage for Range {
+    const ROS_TYPE: &'static str = "sensor_msgs/msg/Range";
+    const DDS_TYPE: &'static str = "sensor_msgs::msg::dds_::Range_";
+    const TYPE_HASH: &'static str =
+        "RIHS01_b42b62562e93cbfe9d42b82fe5994dfa3d63d7d5c90a317981703f7388adff3a";
+
+    fn write(&self, w: &mut CdrWriter) {
+        self.header.write(w);
+        w.u8(self.radiation_type);
+        w.f32(self.field_of_view);
+        w.f32(self.min_range);
+        w.f32(self.max_range);
+        w.f32(self.range);
+        w.f32(self.variance);
+    }
+
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        let header = Header::read(r)?;
+        let radiation_type = r.u8()?;
+        let field_of_view = r.f32()?;
+        let min_range = r.f32()?;
+        let max_range = r.f32()?;
+        let range = r.f32()?;
+        let variance = if r.remaining() >= 4 { r.f32()? } else { 0.0 };
+        Ok(Range {
+            header,
+            radiation_type,
+            field_of_view,
+            min_range,
+            max_range,
+            range,
+            variance,
+        })
+    }
+}
+
+/// `geometry_msgs/msg/Point`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Point {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+    /// z (m).
+    pub z: f64,
+}
+
+/// `geometry_msgs/msg/Quaternion`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Quaternion {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+    /// w.
+    pub w: f64,
+}
+
+impl Default for Quaternion {
+    /// The identity rotation (the ROS default, `w = 1`).
+    fn default() -> Self {
+        Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 1.0,
+        }
+    }
+}
+
+impl Quaternion {
+    /// A rotation of `yaw` rad about z.
+    pub fn from_yaw(yaw: f64) -> Quaternion {
+        let (s, c) = (0.5 * yaw).sin_cos();
+        Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: s,
+            w: c,
+        }
+    }
+
+    /// The rotation's yaw about z (rad, in `(−π, π]`).
+    pub fn yaw(&self) -> f64 {
+        let siny = 2.0 * (self.w * self.z + self.x * self.y);
+        let cosy = 1.0 - 2.0 * (self.y * self.y + self.z * self.z);
+        siny.atan2(cosy)
+    }
+}
+
+/// `geometry_msgs/msg/Pose`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Pose {
+    /// Position (m).
+    pub position: Point,
+    /// Orientation.
+    pub orientation: Quaternion,
+}
+
+/// `geometry_msgs/msg/PoseWithCovariance`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseWithCovariance {
+    /// The pose.
+    pub pose: Pose,
+    /// Row-major 6×6 covariance (x, y, z, rot x, rot y, rot z).
+    pub covariance: Vec<f64>,
+}
+
+impl Default for PoseWithCovariance {
+    fn default() -> Self {
+        Self {
+            pose: Pose::default(),
+            covariance: vec![0.0; 36],
+        }
+    }
+}
+
+/// `geometry_msgs/msg/TwistWithCovariance`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TwistWithCovariance {
+    /// The twist.
+    pub twist: Twist,
+    /// Row-major 6×6 covariance.
+    pub covariance: Vec<f64>,
+}
+
+impl Default for TwistWithCovariance {
+    fn default() -> Self {
+        Self {
+            twist: Twist::default(),
+            covariance: vec![0.0; 36],
+        }
+    }
+}
+
+/// `nav_msgs/msg/Odometry`: the pose in `header.frame_id` (`odom`), the
+/// twist in `child_frame_id` (`base_link`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Odometry {
+    /// Header (stamp, `odom`).
+    pub header: Header,
+    /// The body frame (`base_link`).
+    pub child_frame_id: String,
+    /// Pose in the odometry frame.
+    pub pose: PoseWithCovariance,
+    /// Velocity in the body frame.
+    pub twist: TwistWithCovariance,
+}
+
+fn write_cov(w: &mut CdrWriter, c: &[f64]) {
+    // A fixed float64[36]: exactly 36 elements, no count.
+    for i in 0..36 {
+        w.f64(c.get(i).copied().unwrap_or(0.0));
+    }
+}
+
+fn read_cov(r: &mut CdrReader<'_>) -> Result<Vec<f64>, CdrError> {
+    (0..36).map(|_| r.f64()).collect()
+}
+
+impl RosMessage for Odometry {
+    const ROS_TYPE: &'static str = "nav_msgs/msg/Odometry";
+    const DDS_TYPE: &'static str = "nav_msgs::msg::dds_::Odometry_";
+    const TYPE_HASH: &'static str =
+        "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0";
+
+    fn write(&self, w: &mut CdrWriter) {
+        self.header.write(w);
+        w.string(&self.child_frame_id);
+        let p = &self.pose.pose;
+        for v in [p.position.x, p.position.y, p.position.z] {
+            w.f64(v);
+        }
+        let q = p.orientation;
+        for v in [q.x, q.y, q.z, q.w] {
+            w.f64(v);
+        }
+        write_cov(w, &self.pose.covariance);
+        self.twist.twist.write(w);
+        write_cov(w, &self.twist.covariance);
+    }
+
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        let header = Header::read(r)?;
+        let child_frame_id = r.string()?;
+        let position = Point {
+            x: r.f64()?,
+            y: r.f64()?,
+            z: r.f64()?,
+        };
+        let orientation = Quaternion {
+            x: r.f64()?,
+            y: r.f64()?,
+            z: r.f64()?,
+            w: r.f64()?,
+        };
+        let pose_cov = read_cov(r)?;
+        let twist = Twist::read(r)?;
+        let twist_cov = read_cov(r)?;
+        Ok(Odometry {
+            header,
+            child_frame_id,
+            pose: PoseWithCovariance {
+                pose: Pose {
+                    position,
+                    orientation,
+                },
+                covariance: pose_cov,
+            },
+            twist: TwistWithCovariance {
+                twist,
+                covariance: twist_cov,
+            },
+        })
+    }
+}
+
+/// The message types by short name, for the CLI (`Twist`, `LaserScan`,
+/// `Range`, `Odometry`).
+pub const TYPES: [(&str, &str, &str); 4] = [
+    ("Twist", Twist::ROS_TYPE, Twist::TYPE_HASH),
+    ("LaserScan", LaserScan::ROS_TYPE, LaserScan::TYPE_HASH),
+    ("Range", Range::ROS_TYPE, Range::TYPE_HASH),
+    ("Odometry", Odometry::ROS_TYPE, Odometry::TYPE_HASH),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn twist_is_52_bytes_in_field_order() {
+        let b = Twist::planar(0.2, 0.5).encode();
+        assert_eq!(b.len(), 52);
+        assert_eq!(&b[..4], &[0, 1, 0, 0]);
+        assert_eq!(&b[4..12], &0.2f64.to_le_bytes());
+        assert!(b[12..44].iter().all(|&x| x == 0));
+        assert_eq!(&b[44..], &0.5f64.to_le_bytes());
+        assert_eq!(Twist::decode(&b).unwrap(), Twist::planar(0.2, 0.5));
+    }
+
+    #[test]
+    fn every_message_round_trips() {
+        let scan = LaserScan {
+            header: Header {
+                stamp: Time { sec: 3, nanosec: 7 },
+                frame_id: "base_scan".into(),
+            },
+            angle_min: -1.0,
+            angle_max: 1.0,
+            angle_increment: 0.5,
+            range_max: 3.5,
+            ranges: vec![1.0, f32::INFINITY, 0.25, 2.0, 3.0],
+            ..LaserScan::default()
+        };
+        assert_eq!(LaserScan::decode(&scan.encode()).unwrap(), scan);
+        let range = Range {
+            header: Header::default(),
+            radiation_type: Range::ULTRASOUND,
+            field_of_view: 0.35,
+            min_range: 0.1,
+            max_range: 4.0,
+            range: 1.5,
+            variance: 0.01,
+        };
+        assert_eq!(Range::decode(&range.encode()).unwrap(), range);
+        let mut odom = Odometry {
+            child_frame_id: "base_link".into(),
+            ..Odometry::default()
+        };
+        odom.pose.pose.position.x = 1.25;
+        odom.pose.pose.orientation = Quaternion::from_yaw(0.3);
+        odom.twist.covariance[35] = 0.5;
+        assert_eq!(Odometry::decode(&odom.encode()).unwrap(), odom);
+    }
+
+    #[test]
+    fn a_humble_range_without_variance_decodes() {
+        let full = Range {
+            range: 2.0,
+            ..Range::default()
+        }
+        .encode();
+        let humble = &full[..full.len() - 4];
+        assert_eq!(Range::decode(humble).unwrap().range, 2.0);
+    }
+
+    #[test]
+    fn every_truncation_of_a_scan_is_an_error() {
+        let scan = LaserScan {
+            ranges: vec![1.0; 8],
+            intensities: vec![2.0; 8],
+            ..LaserScan::default()
+        }
+        .encode();
+        for n in 0..scan.len() {
+            assert!(LaserScan::decode(&scan[..n]).is_err(), "prefix of {n}");
+        }
+    }
+
+    #[test]
+    fn yaw_survives_the_quaternion() {
+        for yaw in [-3.0, -1.0, 0.0, 0.7, 3.1] {
+            assert!((Quaternion::from_yaw(yaw).yaw() - yaw).abs() < 1e-12);
+        }
+    }
+}
