@@ -8,9 +8,11 @@ use crate::keys::{Entity, KeyStyle, NodeIdentity, data_key, qualified};
 use crate::msg::RosMessage;
 use sha2::{Digest, Sha256};
 use std::marker::PhantomData;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, TryRecvError};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 use zenoh::Wait;
-use zenoh::handlers::{FifoChannel, FifoChannelHandler};
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::CongestionControl;
@@ -172,7 +174,9 @@ impl RosNode {
         })
     }
 
-    /// Subscribes to `M` on `topic`; samples queue in a FIFO of `capacity`.
+    /// Subscribes to `M` on `topic`. Each sample is stamped with its
+    /// arrival time in Zenoh's receive callback and queued (at most
+    /// `capacity`; when full, the newest is dropped and counted).
     pub fn subscriber<M: RosMessage>(
         &mut self,
         topic: &str,
@@ -182,10 +186,17 @@ impl RosNode {
         let key = data_key::<M>(self.style, &name, false);
         let entity = self.next_entity;
         self.next_entity += 1;
+        let (tx, rx) = std::sync::mpsc::sync_channel(capacity.max(1));
+        let dropped = Arc::new(AtomicU64::new(0));
+        let overflow = Arc::clone(&dropped);
         let sub = self
             .session
             .declare_subscriber(key.clone())
-            .with(FifoChannel::new(capacity.max(1)))
+            .callback(move |s: Sample| {
+                if tx.try_send(received(s)).is_err() {
+                    overflow.fetch_add(1, Ordering::Relaxed);
+                }
+            })
             .wait()
             .map_err(zerr)?;
         if matches!(self.style, KeyStyle::Rmw { .. }) {
@@ -194,7 +205,12 @@ impl RosNode {
                 .topic_token::<M>(entity, Entity::Subscription, &name);
             self.declare_token(t)?;
         }
-        Ok(RosSubscriber { sub, key })
+        Ok(RosSubscriber {
+            _sub: sub,
+            rx,
+            dropped,
+            key,
+        })
     }
 
     /// Other Zenoh sessions (peers and routers) connected to this one.
@@ -290,13 +306,23 @@ pub struct Received {
     pub payload: Vec<u8>,
     /// The attachment, if the sample had one.
     pub attachment: Option<Vec<u8>>,
-    /// When it was taken from the queue.
+    /// When it arrived (in Zenoh's receive callback).
     pub at: Instant,
+}
+
+fn received(s: Sample) -> Received {
+    Received {
+        payload: s.payload().to_bytes().into_owned(),
+        attachment: s.attachment().map(|a| a.to_bytes().into_owned()),
+        at: Instant::now(),
+    }
 }
 
 /// A subscription's queue.
 pub struct RosSubscriber {
-    sub: Subscriber<FifoChannelHandler<Sample>>,
+    _sub: Subscriber<()>,
+    rx: Receiver<Received>,
+    dropped: Arc<AtomicU64>,
     key: String,
 }
 
@@ -308,34 +334,33 @@ impl std::fmt::Debug for RosSubscriber {
     }
 }
 
-fn received(s: Sample) -> Received {
-    Received {
-        payload: s.payload().to_bytes().into_owned(),
-        attachment: s.attachment().map(|a| a.to_bytes().into_owned()),
-        at: Instant::now(),
-    }
-}
-
 impl RosSubscriber {
     /// The key expression.
     pub fn key(&self) -> &str {
         &self.key
     }
 
+    /// Samples dropped because the queue was full.
+    pub fn dropped(&self) -> u64 {
+        self.dropped.load(Ordering::Relaxed)
+    }
+
     /// The next queued sample, if any.
     pub fn try_recv(&self) -> Result<Option<Received>, NodeError> {
-        self.sub
-            .try_recv()
-            .map(|o| o.map(received))
-            .map_err(|_| NodeError::Closed)
+        match self.rx.try_recv() {
+            Ok(r) => Ok(Some(r)),
+            Err(TryRecvError::Empty) => Ok(None),
+            Err(TryRecvError::Disconnected) => Err(NodeError::Closed),
+        }
     }
 
     /// The next sample, waiting at most `timeout`.
     pub fn recv_timeout(&self, timeout: Duration) -> Result<Option<Received>, NodeError> {
-        self.sub
-            .recv_timeout(timeout)
-            .map(|o| o.map(received))
-            .map_err(|_| NodeError::Closed)
+        match self.rx.recv_timeout(timeout) {
+            Ok(r) => Ok(Some(r)),
+            Err(RecvTimeoutError::Timeout) => Ok(None),
+            Err(RecvTimeoutError::Disconnected) => Err(NodeError::Closed),
+        }
     }
 
     /// Everything queued, oldest first.

@@ -32,6 +32,13 @@ pub enum Command {
     Agent(crate::agent::AgentArgs),
     /// Serve the multi-agent animat to DLCS agent processes over Zenoh; `--spawn` starts them too.
     World(crate::agent::WorldArgs),
+    /// Drive a ROS 2 robot over Zenoh (rmw_zenoh, or the DDS bridge) with a scenario's controller.
+    Robot(crate::commands::robot::RobotArgs),
+    /// Serve a scenario's simulated robot as a ROS 2 robot over Zenoh (LaserScan, Odometry, cmd_vel).
+    SimRobot(crate::commands::sim_robot::SimRobotArgs),
+    /// The ROS 2 wire format by hand: encode, decode, keys and type hashes.
+    #[command(subcommand)]
+    Ros(crate::commands::ros::RosCommand),
 }
 
 /// `armyant run`.

@@ -2,8 +2,11 @@
 
 pub mod dcs;
 pub mod list;
+pub mod robot;
+pub mod ros;
 pub mod rules;
 pub mod run;
+pub mod sim_robot;
 pub mod validate;
 
 use crate::{CliError, builtin};

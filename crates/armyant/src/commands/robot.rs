@@ -1,0 +1,534 @@
+//! `armyant robot`: a scenario's controller drives a ROS 2 robot over Zenoh
+//! (`armyant-ros`), and the setup it shares with `armyant sim-robot`.
+//!
+//! The loop: every new `LaserScan` (with the newest `Odometry`) becomes the
+//! controller's sensors through the simulator's own detectors; the
+//! controller's tread command goes out as a `Twist`. Safety: no valid scan
+//! for `--stale-ms`, or a message that does not decode, publishes a zero
+//! `Twist` and says so on stderr; Ctrl-C (or SIGTERM) publishes a zero
+//! `Twist` before exiting. Undecodable messages are counted in the summary
+//! printed on stdout at exit.
+
+use crate::CliError;
+use anyhow::anyhow;
+use armyant_core::{Controller, Environment, Rng, SeedStreams};
+use armyant_envs::animat::{Animat, AnimatSensors, Wheels};
+use armyant_experiment::controllers::AnimatController;
+use armyant_ros::keys::KeyStyle;
+use armyant_ros::msg::{LaserScan, Odometry, RosMessage, Time, Twist};
+use armyant_ros::{AnimatRobot, NodeOptions, RosNode};
+use armyant_scenario::{ControllerConfig, ControllerKind, EnvironmentConfig, Family};
+use armyant_sim::Pose;
+use clap::{Args, ValueEnum};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Which key convention to speak.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Bridge {
+    /// zenoh-bridge-ros2dds on a DDS robot (e.g. Humble): plain `<namespace>/<topic>` keys, no attachment.
+    Dds,
+}
+
+/// Where the robot is and how to talk to it: the options `armyant robot`
+/// and `armyant sim-robot` share.
+#[derive(Debug, Args)]
+pub struct RosArgs {
+    /// ROS namespace of the robot's topics (e.g. `robot1`).
+    #[arg(long, default_value = "")]
+    pub namespace: String,
+    /// ROS domain id (as ROS_DOMAIN_ID); part of every rmw_zenoh key.
+    #[arg(long, default_value_t = 0)]
+    pub domain: u32,
+    /// Speak zenoh-bridge-ros2dds's keys instead of rmw_zenoh's.
+    #[arg(long, value_enum)]
+    pub bridge: Option<Bridge>,
+    /// Metres per world unit of the scenario (0.01: the animat's 40-unit obstacle sectors see 0.4 m).
+    #[arg(long, default_value_t = 0.01)]
+    pub scale: f64,
+    /// Controller steps per second: one simulator step is 1/hz s of robot time.
+    #[arg(long, default_value_t = 1.0)]
+    pub hz: f64,
+    /// Replace the scenario's run seed (the start pose and the controller's random stream).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Repetition whose streams are used (`rep-R`, as in `armyant run`).
+    #[arg(long, default_value_t = 0)]
+    pub rep: usize,
+    /// Start pose in world units and radians, `X,Y,THETA` (default: the one `armyant run` draws for this seed and repetition).
+    #[arg(long, value_name = "X,Y,THETA")]
+    pub start: Option<String>,
+    /// Laser scan topic.
+    #[arg(long, default_value = "scan")]
+    pub scan_topic: String,
+    /// Odometry topic.
+    #[arg(long, default_value = "odom")]
+    pub odom_topic: String,
+    /// Velocity command topic.
+    #[arg(long, default_value = "cmd_vel")]
+    pub cmd_topic: String,
+    /// Override a scenario field (repeatable), as in `armyant run`.
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl RosArgs {
+    /// The key convention.
+    pub fn style(&self) -> KeyStyle {
+        match self.bridge {
+            Some(Bridge::Dds) => KeyStyle::DdsBridge,
+            None => KeyStyle::Rmw {
+                domain: self.domain,
+            },
+        }
+    }
+
+    fn check(&self) -> Result<(), CliError> {
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        if !ok(self.scale) || !ok(self.hz) {
+            return Err(CliError::BadInput(anyhow!(
+                "--scale and --hz must be positive, got {} and {}",
+                self.scale,
+                self.hz
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// `armyant robot`.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// A scenario file or shipped scenario name (the animat: `animat`, `animat-lab`, `animat-qlcs`).
+    pub scenario: String,
+    /// The robot's Zenoh endpoint, e.g. tcp/192.168.1.20:7447 (its rmw_zenohd router, or the bridge).
+    #[arg(long, required = true)]
+    pub connect: Vec<String>,
+    /// The scenario's controller to run (default: its first `rules` controller).
+    #[arg(long)]
+    pub controller: Option<String>,
+    /// A rule file (`.rules`, e.g. a trained runs/<scenario>/<run-id>/rules/lcs/rep-000.rules) run as the controller's fixed rule base.
+    #[arg(long, conflicts_with = "model")]
+    pub rules: Option<PathBuf>,
+    /// A trained model file (XCS population, DCS rule set): not supported for the animat scenarios.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Stop the robot when no valid scan has arrived for this long (ms).
+    #[arg(long, default_value_t = 1000)]
+    pub stale_ms: u64,
+    /// Exit after this many decisions (default: run until Ctrl-C).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Exit when nothing at all has arrived for this long (s; default: never).
+    #[arg(long)]
+    pub idle_exit: Option<f64>,
+    /// Decide on every new scan (by header stamp) however fast they come: for a lock-stepped simulator.
+    #[arg(long)]
+    pub lockstep: bool,
+    /// Write one CSV row per decision: pose, sensors, treads, Twist, latency.
+    #[arg(long)]
+    pub trace: Option<PathBuf>,
+    /// Shared ROS options.
+    #[command(flatten)]
+    pub ros: RosArgs,
+}
+
+/// A scenario's animat and the controller chosen to run in it.
+pub struct AnimatSetup {
+    /// The environment (map, detectors, world).
+    pub env: Animat,
+    /// The start pose (world units).
+    pub start: Pose,
+    /// The controller's configuration.
+    pub controller: ControllerConfig,
+    /// The run seed.
+    pub seed: u64,
+}
+
+fn bad(e: impl Into<anyhow::Error>) -> CliError {
+    CliError::BadInput(e.into())
+}
+
+fn failed(e: impl Into<anyhow::Error>) -> CliError {
+    CliError::Failed(e.into())
+}
+
+/// Parses `X,Y,THETA`.
+fn parse_pose(s: &str) -> Result<Pose, CliError> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| bad(anyhow!("--start {s}: {e}")))?;
+    match v[..] {
+        [x, y, theta] if v.iter().all(|x| x.is_finite()) => Ok(Pose { x, y, theta }),
+        _ => Err(bad(anyhow!(
+            "--start wants X,Y,THETA (three finite numbers), got `{s}`"
+        ))),
+    }
+}
+
+/// Loads the scenario (with `--rules` as the controller's rule base) and
+/// draws the start pose as `armyant run` does for `(seed, rep)`.
+pub fn setup(
+    scenario: &str,
+    ros: &RosArgs,
+    controller: Option<&str>,
+    rules: Option<&PathBuf>,
+) -> Result<AnimatSetup, CliError> {
+    ros.check()?;
+    // First load: find the controller's name; second: apply --rules to it.
+    let first = super::load(scenario, &ros.set)?;
+    let Family::Trials(trials) = &first.scenario.family else {
+        return Err(bad(anyhow!(
+            "{scenario}: `armyant robot` runs the animat scenarios (`[environment] type = \"animat\"`: animat, animat-lab, animat-qlcs); this one is another family"
+        )));
+    };
+    let name = match controller {
+        Some(n) => n.to_string(),
+        None => trials
+            .controllers
+            .iter()
+            .find(|c| matches!(c.kind, ControllerKind::Rules { .. }))
+            .map(|c| c.name.clone())
+            .ok_or_else(|| {
+                bad(anyhow!(
+                    "{scenario} has no `rules` controller; name one with --controller"
+                ))
+            })?,
+    };
+    let loaded = match rules {
+        Some(path) => {
+            let abs =
+                std::path::absolute(path).map_err(|e| bad(anyhow!("{}: {e}", path.display())))?;
+            let mut sets = ros.set.clone();
+            sets.push(format!(
+                "controllers.{name}.rules={}",
+                toml::Value::String(abs.display().to_string())
+            ));
+            super::load(scenario, &sets)?
+        }
+        None => first,
+    };
+    let Family::Trials(trials) = &loaded.scenario.family else {
+        return Err(bad(anyhow!("{scenario}: not an animat scenario")));
+    };
+    let cfg = trials
+        .controllers
+        .iter()
+        .find(|c| c.name == name)
+        .cloned()
+        .ok_or_else(|| {
+            let names: Vec<&str> = trials.controllers.iter().map(|c| c.name.as_str()).collect();
+            bad(anyhow!(
+                "{scenario} has no controller `{name}` (it has: {})",
+                names.join(", ")
+            ))
+        })?;
+    if let ControllerKind::Lcs { .. } | ControllerKind::Qlcs { .. } = cfg.kind
+        && rules.is_none()
+    {
+        return Err(bad(anyhow!(
+            "controller `{name}` learns from random rules: train it with `armyant run {scenario}` and pass its rules file with --rules (a robot runs a fixed rule base)"
+        )));
+    }
+    if let (ControllerKind::Lcs { .. } | ControllerKind::Qlcs { .. }, Some(_)) = (&cfg.kind, rules)
+    {
+        return Err(bad(anyhow!(
+            "--rules goes with a `rules` controller (fixed rules, no learning), and `{name}` is a learning one; use --controller with the scenario's `rules` controller (e.g. `baseline`)"
+        )));
+    }
+    let EnvironmentConfig::Animat { map, params } = &trials.environment;
+    let mut env = Animat::new(params.clone(), map.clone()).map_err(bad)?;
+    let seed = ros.seed.unwrap_or(loaded.scenario.seed);
+    let streams = SeedStreams::new(seed).child(&format!("rep-{}", ros.rep));
+    env.reset(&mut streams.stream("env"));
+    let start = match &ros.start {
+        Some(s) => parse_pose(s)?,
+        None => env.pose(),
+    };
+    Ok(AnimatSetup {
+        env,
+        start,
+        controller: cfg,
+        seed,
+    })
+}
+
+/// Percentile `p` (0–100) of sorted values, nearest rank.
+fn percentile(sorted: &[u64], p: f64) -> u64 {
+    if sorted.is_empty() {
+        return 0;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+/// Ctrl-C and SIGTERM set the returned flag.
+pub fn stop_flag() -> Result<Arc<AtomicBool>, CliError> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = Arc::clone(&flag);
+    ctrlc::set_handler(move || f.store(true, Ordering::SeqCst))
+        .map_err(|e| failed(anyhow!("cannot catch Ctrl-C: {e}")))?;
+    Ok(flag)
+}
+
+#[derive(Debug, Default)]
+struct Counts {
+    scans: u64,
+    odoms: u64,
+    bad_scans: u64,
+    bad_odoms: u64,
+    decisions: u64,
+    stale_stops: u64,
+    duplicates: u64,
+}
+
+/// `armyant robot`.
+pub fn robot(a: RobotArgs) -> Result<(), CliError> {
+    if a.model.is_some() {
+        return Err(bad(anyhow!(
+            "--model (an XCS population or a DCS model) has no robot mapping yet: `armyant robot` runs the animat's rule-based controllers (--rules)"
+        )));
+    }
+    let s = setup(
+        &a.scenario,
+        &a.ros,
+        a.controller.as_deref(),
+        a.rules.as_ref(),
+    )?;
+    let streams = SeedStreams::new(s.seed).child(&format!("rep-{}", a.ros.rep));
+    let name = s.controller.name.clone();
+    let mut init: Rng = streams.stream(&format!("init/{name}"));
+    let mut rng: Rng = streams.stream(&format!("controller/{name}"));
+    let mut controller =
+        AnimatController::build(&name, &s.controller.kind, &mut init).map_err(bad)?;
+    let robot = AnimatRobot::new(&s.env, s.start, a.ros.scale, a.ros.hz);
+    let mut trace = match &a.trace {
+        Some(p) => {
+            let mut f = std::io::BufWriter::new(
+                std::fs::File::create(p).map_err(|e| failed(anyhow!("{}: {e}", p.display())))?,
+            );
+            writeln!(
+                f,
+                "step,stamp,x,y,theta,left_obstacle,right_obstacle,left_goal,right_goal,left,right,linear_x,angular_z,latency_us"
+            )?;
+            Some(f)
+        }
+        None => None,
+    };
+    let stop = stop_flag()?;
+    let mut node = RosNode::open(&NodeOptions {
+        connect: a.connect.clone(),
+        listen: Vec::new(),
+        style: a.ros.style(),
+        namespace: a.ros.namespace.clone(),
+        name: "armyant_robot".into(),
+    })
+    .map_err(failed)?;
+    let mut cmd = node
+        .publisher::<Twist>(&a.ros.cmd_topic)
+        .map_err(|e| bad(anyhow!("{e}")))?;
+    let scans = node
+        .subscriber::<LaserScan>(&a.ros.scan_topic, 64)
+        .map_err(|e| bad(anyhow!("{e}")))?;
+    let odoms = node
+        .subscriber::<Odometry>(&a.ros.odom_topic, 256)
+        .map_err(|e| bad(anyhow!("{e}")))?;
+    let (vmax, wmax) = robot.top_speeds();
+    eprintln!(
+        "robot: controller `{name}` of {}, start ({:.3}, {:.3}, {:.4}) world units; publishing {}; subscribed {} and {}; top speeds {vmax:.3} m/s, {wmax:.3} rad/s",
+        a.scenario,
+        s.start.x,
+        s.start.y,
+        s.start.theta,
+        cmd.key(),
+        scans.key(),
+        odoms.key()
+    );
+    let zero = Twist::default();
+    cmd.publish(&zero).map_err(failed)?;
+    let stale = Duration::from_millis(a.stale_ms.max(1));
+    let period = Duration::from_secs_f64(1.0 / a.ros.hz);
+    let idle = a.idle_exit.map(Duration::from_secs_f64);
+    let mut counts = Counts::default();
+    let mut latencies: Vec<u64> = Vec::new();
+    let mut odom: Option<Odometry> = None;
+    let mut last_scan = Instant::now();
+    let mut last_any = Instant::now();
+    let mut last_decision: Option<Instant> = None;
+    let mut last_stamp: Option<Time> = None;
+    let mut stopped = true;
+    let mut waiting_said = false;
+    let mut last_zero = Instant::now();
+    let mut outcome = Ok(());
+    while !stop.load(Ordering::SeqCst) {
+        if a.steps.is_some_and(|n| counts.decisions >= n) {
+            break;
+        }
+        let got = match scans.recv_timeout(Duration::from_millis(20)) {
+            Ok(g) => g,
+            Err(e) => {
+                outcome = Err(failed(e));
+                break;
+            }
+        };
+        for r in odoms.drain().map_err(failed)? {
+            last_any = r.at;
+            match Odometry::decode(&r.payload) {
+                Ok(o) => {
+                    counts.odoms += 1;
+                    odom = Some(o);
+                }
+                Err(e) => {
+                    counts.bad_odoms += 1;
+                    eprintln!("robot: undecodable Odometry ({e}): stopping");
+                    cmd.publish(&zero).map_err(failed)?;
+                    stopped = true;
+                }
+            }
+        }
+        let now = Instant::now();
+        let Some(r) = got else {
+            if now.duration_since(last_scan) > stale {
+                if !stopped {
+                    counts.stale_stops += 1;
+                    eprintln!(
+                        "robot: no LaserScan for {} ms: stopping (zero Twist)",
+                        a.stale_ms
+                    );
+                    stopped = true;
+                    cmd.publish(&zero).map_err(failed)?;
+                    last_zero = now;
+                } else if now.duration_since(last_zero) > Duration::from_secs(1) {
+                    cmd.publish(&zero).map_err(failed)?;
+                    last_zero = now;
+                }
+            }
+            if idle.is_some_and(|d| now.duration_since(last_any) > d) {
+                eprintln!(
+                    "robot: nothing arrived for {:?}: exiting",
+                    idle.unwrap_or_default()
+                );
+                break;
+            }
+            continue;
+        };
+        last_any = r.at;
+        let scan = match LaserScan::decode(&r.payload) {
+            Ok(s) => s,
+            Err(e) => {
+                counts.bad_scans += 1;
+                eprintln!("robot: undecodable LaserScan ({e}): stopping");
+                cmd.publish(&zero).map_err(failed)?;
+                stopped = true;
+                continue;
+            }
+        };
+        counts.scans += 1;
+        if a.lockstep && last_stamp == Some(scan.header.stamp) {
+            counts.duplicates += 1;
+            continue;
+        }
+        last_scan = r.at;
+        let Some(o) = &odom else {
+            if !waiting_said {
+                eprintln!(
+                    "robot: scans arrive; waiting for Odometry on {}",
+                    odoms.key()
+                );
+                waiting_said = true;
+            }
+            continue;
+        };
+        if !a.lockstep && last_decision.is_some_and(|t| r.at.duration_since(t) < period) {
+            continue;
+        }
+        if stopped && counts.decisions > 0 {
+            eprintln!("robot: valid scans again: resuming");
+        }
+        stopped = false;
+        let pose = robot.world_pose(o);
+        let sensors: AnimatSensors = robot.sense(&scan, pose);
+        let wheels: Wheels = controller.act(&sensors, &mut rng);
+        let twist = robot.twist(wheels);
+        cmd.publish(&twist).map_err(failed)?;
+        let latency = r.at.elapsed().as_micros() as u64;
+        latencies.push(latency);
+        last_decision = Some(r.at);
+        last_stamp = Some(scan.header.stamp);
+        if let Some(f) = trace.as_mut() {
+            writeln!(
+                f,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                counts.decisions,
+                scan.header.stamp.as_secs_f64(),
+                pose.x,
+                pose.y,
+                pose.theta,
+                sensors.left_obstacle as u8,
+                sensors.right_obstacle as u8,
+                sensors.left_goal as u8,
+                sensors.right_goal as u8,
+                wheels.left as u8,
+                wheels.right as u8,
+                twist.linear.x,
+                twist.angular.z,
+                latency
+            )?;
+        }
+        counts.decisions += 1;
+    }
+    // Whatever ended the loop, the robot is left standing still.
+    let _ = cmd.publish(&zero);
+    std::thread::sleep(Duration::from_millis(100));
+    if let Some(f) = trace.as_mut() {
+        f.flush()?;
+    }
+    latencies.sort_unstable();
+    let summary = serde_json::json!({
+        "decisions": counts.decisions,
+        "scans": counts.scans,
+        "odometry": counts.odoms,
+        "undecodable": {"scan": counts.bad_scans, "odometry": counts.bad_odoms},
+        "dropped": {"scan": scans.dropped(), "odometry": odoms.dropped()},
+        "duplicate_scans": counts.duplicates,
+        "stale_stops": counts.stale_stops,
+        "latency_us": {
+            "n": latencies.len(),
+            "median": percentile(&latencies, 50.0),
+            "p99": percentile(&latencies, 99.0),
+            "max": latencies.last().copied().unwrap_or(0),
+        },
+        "interrupted": stop.load(Ordering::SeqCst),
+    });
+    println!("{summary}");
+    eprintln!("robot: stopped (zero Twist sent)");
+    outcome
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_rank_percentiles() {
+        let v: Vec<u64> = (1..=100).collect();
+        assert_eq!(percentile(&v, 50.0), 50);
+        assert_eq!(percentile(&v, 99.0), 99);
+        assert_eq!(percentile(&[7], 99.0), 7);
+        assert_eq!(percentile(&[], 50.0), 0);
+    }
+
+    #[test]
+    fn start_poses_parse() {
+        let p = parse_pose("1, -2.5,0.5").unwrap();
+        assert_eq!((p.x, p.y, p.theta), (1.0, -2.5, 0.5));
+        assert!(parse_pose("1,2").is_err());
+        assert!(parse_pose("1,2,nan").is_err());
+        assert!(parse_pose("a,b,c").is_err());
+    }
+}

@@ -1,0 +1,221 @@
+//! `armyant sim-robot`: the scenario's simulated robot as a ROS 2 robot over
+//! Zenoh. It publishes `LaserScan` (ray casts over the scenario's world) and
+//! `Odometry` (relative to its start, as a real base's) and obeys
+//! `cmd_vel`, in real time or lock-stepped: with `--lockstep` it publishes
+//! step `k`'s odometry and scan (stamp `k/hz` s), waits for a `Twist`,
+//! moves for `1/hz` s, and publishes step `k + 1` (re-sending step `k`
+//! every 100 ms until a command comes, so a late subscriber still gets it).
+
+use super::robot::{RosArgs, setup, stop_flag};
+use crate::CliError;
+use anyhow::anyhow;
+use armyant_ros::msg::{LaserScan, Odometry, RosMessage, Time, Twist};
+use armyant_ros::{AnimatSim, NodeOptions, RosNode, RosPublisher};
+use clap::Args;
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+
+/// `armyant sim-robot`.
+#[derive(Debug, Args)]
+pub struct SimRobotArgs {
+    /// A scenario file or shipped scenario name (the animat: `animat`, `animat-lab`, `animat-qlcs`).
+    pub scenario: String,
+    /// Where to listen, e.g. tcp/127.0.0.1:7447.
+    #[arg(long, required = true)]
+    pub listen: Vec<String>,
+    /// Step only when a command arrives (deterministic; for tests).
+    #[arg(long)]
+    pub lockstep: bool,
+    /// Scans per second in real time (the simulator integrates at this rate).
+    #[arg(long, default_value_t = 10.0)]
+    pub rate: f64,
+    /// Longest range of the simulated scanner (m).
+    #[arg(long, default_value_t = 3.5)]
+    pub range_max: f64,
+    /// Exit after this many commands obeyed (lock-step) or ticks (real time).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Exit when no command has arrived for this long (s; default: never).
+    #[arg(long)]
+    pub idle_exit: Option<f64>,
+    /// Write the pose after every step as CSV (`step,x,y,theta,crashed`; step 0 is the start).
+    #[arg(long)]
+    pub trace: Option<PathBuf>,
+    /// Shared ROS options.
+    #[command(flatten)]
+    pub ros: RosArgs,
+}
+
+fn failed(e: impl Into<anyhow::Error>) -> CliError {
+    CliError::Failed(e.into())
+}
+
+fn wall_time() -> Time {
+    Time::from_secs_f64(
+        SystemTime::now()
+            .duration_since(UNIX_EPOCH)
+            .map(|d| d.as_secs_f64())
+            .unwrap_or(0.0),
+    )
+}
+
+struct Outputs {
+    scan: RosPublisher<LaserScan>,
+    odom: RosPublisher<Odometry>,
+}
+
+impl Outputs {
+    fn publish(&mut self, sim: &AnimatSim, stamp: Time, scan_time: f32) -> Result<(), CliError> {
+        // Odometry first: a robot reading the scan finds the pose of the same step.
+        self.odom.publish(&sim.odometry(stamp)).map_err(failed)?;
+        self.scan
+            .publish(&sim.scan(stamp, scan_time))
+            .map_err(failed)
+    }
+}
+
+/// `armyant sim-robot`.
+pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
+    if !(a.rate.is_finite() && a.rate > 0.0 && a.range_max.is_finite() && a.range_max > 0.0) {
+        return Err(CliError::BadInput(anyhow!(
+            "--rate and --range-max must be positive"
+        )));
+    }
+    let s = setup(&a.scenario, &a.ros, None, None)?;
+    let mut sim = AnimatSim::new(&s.env, s.start, a.ros.scale, a.range_max);
+    let stop = stop_flag()?;
+    let mut node = RosNode::open(&NodeOptions {
+        connect: Vec::new(),
+        listen: a.listen.clone(),
+        style: a.ros.style(),
+        namespace: a.ros.namespace.clone(),
+        name: "armyant_sim_robot".into(),
+    })
+    .map_err(failed)?;
+    let bad_name = |e| CliError::BadInput(anyhow!("{e}"));
+    let mut out = Outputs {
+        scan: node
+            .publisher::<LaserScan>(&a.ros.scan_topic)
+            .map_err(bad_name)?,
+        odom: node
+            .publisher::<Odometry>(&a.ros.odom_topic)
+            .map_err(bad_name)?,
+    };
+    let cmds = node
+        .subscriber::<Twist>(&a.ros.cmd_topic, 256)
+        .map_err(bad_name)?;
+    let mut trace = match &a.trace {
+        Some(p) => {
+            let mut f = std::io::BufWriter::new(
+                std::fs::File::create(p).map_err(|e| failed(anyhow!("{}: {e}", p.display())))?,
+            );
+            writeln!(f, "step,x,y,theta,crashed")?;
+            let p0 = sim.pose();
+            writeln!(f, "0,{},{},{},0", p0.x, p0.y, p0.theta)?;
+            Some(f)
+        }
+        None => None,
+    };
+    let g = sim.grid();
+    eprintln!(
+        "sim-robot: {} at ({:.3}, {:.3}, {:.4}); publishing {} ({} beams from {:.4} rad every {:.6} rad) and {}; obeying {}",
+        a.scenario,
+        s.start.x,
+        s.start.y,
+        s.start.theta,
+        out.scan.key(),
+        g.count,
+        g.angle_min,
+        g.increment,
+        out.odom.key(),
+        cmds.key()
+    );
+    let dt = 1.0 / a.ros.hz;
+    let idle = a.idle_exit.map(Duration::from_secs_f64);
+    let mut steps: u64 = 0;
+    let mut bad_cmds: u64 = 0;
+    let mut last_cmd = Instant::now();
+    if a.lockstep {
+        let stamp = |k: u64| Time::from_secs_f64(k as f64 * dt);
+        out.publish(&sim, stamp(0), dt as f32)?;
+        let mut last_pub = Instant::now();
+        while !stop.load(Ordering::SeqCst) && a.steps.is_none_or(|n| steps < n) {
+            match cmds
+                .recv_timeout(Duration::from_millis(20))
+                .map_err(failed)?
+            {
+                Some(r) => {
+                    last_cmd = r.at;
+                    let Ok(t) = Twist::decode(&r.payload) else {
+                        bad_cmds += 1;
+                        continue;
+                    };
+                    let crashed = sim.apply(&t, dt);
+                    steps += 1;
+                    if let Some(f) = trace.as_mut() {
+                        let p = sim.pose();
+                        writeln!(f, "{steps},{},{},{},{}", p.x, p.y, p.theta, crashed as u8)?;
+                    }
+                    out.publish(&sim, stamp(steps), dt as f32)?;
+                    last_pub = Instant::now();
+                }
+                None => {
+                    if last_pub.elapsed() > Duration::from_millis(100) {
+                        out.publish(&sim, stamp(steps), dt as f32)?;
+                        last_pub = Instant::now();
+                    }
+                }
+            }
+            if idle.is_some_and(|d| last_cmd.elapsed() > d) {
+                break;
+            }
+        }
+    } else {
+        let tick = Duration::from_secs_f64(1.0 / a.rate);
+        let mut twist = Twist::default();
+        let mut next = Instant::now();
+        while !stop.load(Ordering::SeqCst) && a.steps.is_none_or(|n| steps < n) {
+            for r in cmds.drain().map_err(failed)? {
+                last_cmd = r.at;
+                match Twist::decode(&r.payload) {
+                    Ok(t) => twist = t,
+                    Err(_) => bad_cmds += 1,
+                }
+            }
+            let crashed = sim.apply(&twist, 1.0 / a.rate);
+            steps += 1;
+            if let Some(f) = trace.as_mut() {
+                let p = sim.pose();
+                writeln!(f, "{steps},{},{},{},{}", p.x, p.y, p.theta, crashed as u8)?;
+            }
+            out.publish(&sim, wall_time(), (1.0 / a.rate) as f32)?;
+            if idle.is_some_and(|d| last_cmd.elapsed() > d) {
+                break;
+            }
+            next += tick;
+            let now = Instant::now();
+            if next > now {
+                std::thread::sleep(next - now);
+            } else {
+                next = now;
+            }
+        }
+    }
+    if let Some(f) = trace.as_mut() {
+        f.flush()?;
+    }
+    let p = sim.pose();
+    println!(
+        "{}",
+        serde_json::json!({
+            "steps": steps,
+            "crashes": sim.crashes(),
+            "undecodable_commands": bad_cmds,
+            "dropped_commands": cmds.dropped(),
+            "pose": [p.x, p.y, p.theta],
+        })
+    );
+    Ok(())
+}
