@@ -350,7 +350,10 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
         odoms.key()
     );
     let zero = Twist::default();
-    cmd.publish(&zero).map_err(failed)?;
+    // A lock-stepped simulator takes every Twist as a step's command.
+    if !a.lockstep {
+        cmd.publish(&zero).map_err(failed)?;
+    }
     let stale = Duration::from_millis(a.stale_ms.max(1));
     let period = Duration::from_secs_f64(1.0 / a.ros.hz);
     let idle = a.idle_exit.map(Duration::from_secs_f64);
