@@ -1,0 +1,92 @@
+"""Closed loop (issue 18): `armyant robot` against `armyant sim-robot
+--lockstep` on loopback reproduces, step for step, the trajectory that
+`armyant run` records in-process for the same controller and seed — the
+hand-coded animat rules, and learned rule files (strength-based LCS and
+QLCS). In-process the animat senses by ray casts and moves by its treads;
+in the loop every step goes through a LaserScan, an Odometry and a Twist
+over Zenoh, CDR and the scan-to-sensor mapping."""
+
+import csv
+import pathlib
+
+import pytest
+
+from ros_support import armyant, free_port, spawned, summary
+
+SEED = 7
+
+
+def in_process(tmp, name, *sets, scenario="animat", controller="baseline"):
+    """The trajectory of repetition 0, trial 0 of `controller`, from `armyant run`."""
+    out = tmp / name
+    armyant(
+        "run", scenario, "--seed", SEED, "--out", out,
+        "--set", "scenario.seeds=1", "--set", "scenario.trials=1", *sets,
+    )
+    rows = [r for r in csv.DictReader(open(out / "trajectories.csv")) if r["controller"] == controller]
+    assert rows, f"no trajectory for {controller}"
+    trial = rows[0]["trial"]
+    return [(float(r["x"]), float(r["y"])) for r in rows if r["trial"] == trial]
+
+
+def closed_loop(tmp, steps, *robot_extra):
+    port = free_port()
+    sim_trace, robot_trace = tmp / "sim.csv", tmp / "robot.csv"
+    common = ["--seed", SEED]
+    with spawned("sim-robot", "animat", "--listen", f"tcp/127.0.0.1:{port}", "--lockstep",
+                 "--steps", steps, "--idle-exit", 30, "--trace", sim_trace, *common) as sim:
+        with spawned("robot", "animat", "--connect", f"tcp/127.0.0.1:{port}", "--lockstep",
+                     "--steps", steps, "--idle-exit", 30, "--trace", robot_trace,
+                     *common, *robot_extra) as rob:
+            r_out, r_err = rob.communicate(timeout=240)
+            assert rob.returncode == 0, r_err
+        s_out, s_err = sim.communicate(timeout=30)
+        assert sim.returncode == 0, s_err
+    path = [(float(r["x"]), float(r["y"])) for r in csv.DictReader(open(sim_trace))]
+    return path, summary(r_out), summary(s_out), list(csv.DictReader(open(robot_trace)))
+
+
+def assert_same_path(reference, looped):
+    assert len(looped) == len(reference), (len(looped), len(reference))
+    worst = max(abs(a - c) + abs(b - d) for (a, b), (c, d) in zip(reference, looped))
+    assert worst < 1e-6, f"largest |Δx|+|Δy| = {worst}"
+    return worst
+
+
+def check(tmp, reference, *robot_extra):
+    steps = len(reference) - 1
+    looped, rob, sim, trace = closed_loop(tmp, steps, *robot_extra)
+    worst = assert_same_path(reference, looped)
+    travelled = sum(abs(a - c) + abs(b - d) for (a, b), (c, d) in zip(looped, looped[1:]))
+    assert travelled > 100.0, f"the robot hardly moved ({travelled} world units)"
+    assert rob["decisions"] == steps and sim["steps"] == steps
+    assert rob["undecodable"] == {"scan": 0, "odometry": 0} and sim["undecodable_commands"] == 0
+    # The robot saw the pose the simulator was in at every step.
+    for k, row in enumerate(trace):
+        assert abs(float(row["x"]) - looped[k][0]) + abs(float(row["y"]) - looped[k][1]) < 1e-6
+    print(f"\n{steps} steps agree; largest position difference {worst:.2e} world units; "
+          f"robot latency median {rob['latency_us']['median']} µs, p99 {rob['latency_us']['p99']} µs")
+    return steps
+
+
+def test_hand_coded_rules_reproduce_the_in_process_trajectory(tmp_path):
+    ref = in_process(tmp_path, "ref")
+    assert check(tmp_path, ref) >= 20
+
+
+def learned_rules(tmp, scenario, controller, trials):
+    out = tmp / f"train-{scenario}"
+    armyant("run", scenario, "--seed", SEED, "--out", out,
+            "--set", "scenario.seeds=1", "--set", f"scenario.trials={trials}")
+    rules = out / "rules" / controller / "rep-000.rules"
+    assert rules.exists()
+    return rules.resolve()
+
+
+@pytest.mark.parametrize("scenario,controller,trials", [("animat", "lcs", 30), ("animat-qlcs", "qlcs", 30)],
+                         ids=["strength-lcs", "qlcs"])
+def test_a_learned_rule_file_reproduces_the_in_process_trajectory(tmp_path, scenario, controller, trials):
+    rules = learned_rules(tmp_path, scenario, controller, trials)
+    # In-process: the animat scenario's fixed-rules controller given the learned rule base.
+    ref = in_process(tmp_path, "ref", "--set", f'controllers.baseline.rules="{rules}"')
+    check(tmp_path, ref, "--rules", rules)
