@@ -90,3 +90,43 @@ def test_a_learned_rule_file_reproduces_the_in_process_trajectory(tmp_path, scen
     # In-process: the animat scenario's fixed-rules controller given the learned rule base.
     ref = in_process(tmp_path, "ref", "--set", f'controllers.baseline.rules="{rules}"')
     check(tmp_path, ref, "--rules", rules)
+
+
+def test_the_dds_bridge_key_style_closes_the_loop_too(tmp_path):
+    ref = in_process(tmp_path, "ref")[:31]
+    # Both ends in the bridge style (plain keys, no attachment, no liveliness).
+    port = free_port()
+    style = ["--bridge", "dds", "--namespace", "robot1", "--seed", SEED]
+    with spawned("sim-robot", "animat", "--listen", f"tcp/127.0.0.1:{port}", "--lockstep",
+                 "--steps", 30, "--idle-exit", 30, "--trace", tmp_path / "sim.csv", *style) as sim:
+        with spawned("robot", "animat", "--connect", f"tcp/127.0.0.1:{port}", "--lockstep",
+                     "--steps", 30, "--idle-exit", 30, *style) as rob:
+            _, err = rob.communicate(timeout=120)
+            assert rob.returncode == 0, err
+            assert "robot1/cmd_vel" in err and "::msg::" not in err.split("publishing")[1].split(";")[0]
+        sim.communicate(timeout=30)
+    looped = [(float(r["x"]), float(r["y"])) for r in csv.DictReader(open(tmp_path / "sim.csv"))]
+    assert_same_path(ref, looped)
+
+
+def test_real_time_sim_robot_is_driven_by_the_robot(tmp_path):
+    """No lock-step: the simulator integrates at 20 Hz in wall-clock time and
+    the robot decides at 5 Hz on the newest scan for 3 s."""
+    port = free_port()
+    with spawned("sim-robot", "animat", "--listen", f"tcp/127.0.0.1:{port}", "--rate", 20,
+                 "--hz", 5, "--idle-exit", 20, "--trace", tmp_path / "sim.csv") as sim:
+        with spawned("robot", "animat", "--connect", f"tcp/127.0.0.1:{port}", "--hz", 5,
+                     "--steps", 15, "--idle-exit", 20) as rob:
+            out, err = rob.communicate(timeout=60)
+            assert rob.returncode == 0, err
+        sim.terminate()
+        s_out, _ = sim.communicate(timeout=30)
+    s = summary(out)
+    assert s["decisions"] == 15 and s["undecodable"] == {"scan": 0, "odometry": 0}
+    assert s["stale_stops"] == 0
+    rows = list(csv.DictReader(open(tmp_path / "sim.csv")))
+    first, last = rows[0], rows[-1]
+    moved = abs(float(last["x"]) - float(first["x"])) + abs(float(last["y"]) - float(first["y"]))
+    turned = abs(float(last["theta"]) - float(first["theta"]))
+    assert moved > 5.0 or turned > 0.5, (first, last)
+    assert summary(s_out)["undecodable_commands"] == 0
