@@ -233,8 +233,9 @@ def test_the_dds_bridge_style_uses_plain_keys_and_no_attachment():
 
 def test_control_loop_latency_over_loopback(fake):
     """Scan put → Twist received at the fake robot, one Twist per scan
-    (`--hz 1000`: no pacing at 50 scans/s). Prints the figures."""
-    with robot(fake, hz=1000) as p:
+    (`--lockstep`: a decision on every new scan stamp, however close two
+    scans arrive). Prints the figures."""
+    with robot(fake, "--lockstep", hz=1000) as p:
         # Warm up until the robot answers, then time 200 scans.
         assert drive(fake, p, ranges_with(12, 60), lambda tw: len(moving(tw)) >= 1)
         time.sleep(0.2)
@@ -244,7 +245,9 @@ def test_control_loop_latency_over_loopback(fake):
             sent.append(fake.send(ranges_with(12, 60), t=100.0 + k * 0.02))
             time.sleep(0.02)
         assert wait_for(lambda: len(fake.received()) >= start + 200, timeout=5.0)
-        got = [t for t, _, _ in fake.received()[start:start + 200]]
+        time.sleep(0.2)
+        assert len(fake.received()) == start + 200, "one Twist per scan"
+        got = [t for t, _, _ in fake.received()[start:]]
         code, out, err = interrupt(p)
     rtt = sorted((g - s) * 1e6 for s, g in zip(sent, got))
     assert all(r > 0 for r in rtt)
