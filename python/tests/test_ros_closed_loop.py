@@ -130,3 +130,46 @@ def test_real_time_sim_robot_is_driven_by_the_robot(tmp_path):
     turned = abs(float(last["theta"]) - float(first["theta"]))
     assert moved > 5.0 or turned > 0.5, (first, last)
     assert summary(s_out)["undecodable_commands"] == 0
+
+
+def test_sim_robot_counts_garbage_commands_and_keeps_stepping():
+    import json as _json
+    import time
+
+    import zenoh
+
+    from ros_support import TS, T, cdr
+
+    port = free_port()
+    with spawned("sim-robot", "animat", "--listen", f"tcp/127.0.0.1:{port}", "--lockstep",
+                 "--steps", 3, "--idle-exit", 20) as sim:
+        c = zenoh.Config()
+        c.insert_json5("mode", '"peer"')
+        c.insert_json5("connect/endpoints", _json.dumps([f"tcp/127.0.0.1:{port}"]))
+        c.insert_json5("listen/endpoints", "[]")
+        c.insert_json5("scouting/multicast/enabled", "false")
+        s = zenoh.open(c)
+        try:
+            scans = []
+            s.declare_subscriber("0/scan/sensor_msgs::msg::dds_::LaserScan_/*",
+                                 lambda smp: scans.append(smp.payload.to_bytes()))
+            h = TS.hash_rihs01("geometry_msgs/msg/Twist")
+            pub = s.declare_publisher(f"0/cmd_vel/geometry_msgs::msg::dds_::Twist_/{h}")
+            deadline = time.monotonic() + 20
+            while not scans and time.monotonic() < deadline:
+                time.sleep(0.05)
+            assert scans, "no scan from sim-robot"
+            garbage = [b"", b"\x00\x01\x00\x00", b"\x01" * 52, b"\x00\x01\x00\x00" + b"\x00" * 47]
+            for g in garbage:
+                pub.put(g)
+            v = T["geometry_msgs/msg/Vector3"]
+            tw = T["geometry_msgs/msg/Twist"](linear=v(x=0.1, y=0.0, z=0.0), angular=v(x=0.0, y=0.0, z=0.2))
+            for _ in range(3):
+                pub.put(cdr(tw))
+            out, err = sim.communicate(timeout=30)
+        finally:
+            s.close()
+    assert sim.returncode == 0, err
+    got = summary(out)
+    assert got["steps"] == 3 and got["undecodable_commands"] == len(garbage), got
+    assert "panicked" not in err

@@ -195,6 +195,8 @@ def test_garbage_is_counted_and_survived(fake):
         assert drive(fake, p, ranges_with(12, 60), lambda tw: len(moving(tw)) >= 2)
         for g in garbage:
             fake.put(fake.scan_pub, g)
+        fake.put(fake.odom_pub, b"\x00\x01\x00\x00garbage")
+        fake.put(fake.odom_pub, cdr(odometry(x=float("nan"))))
         time.sleep(0.3)
         assert p.poll() is None, p.stderr.read()
         n = len(fake.received())
@@ -204,6 +206,8 @@ def test_garbage_is_counted_and_survived(fake):
         assert code == 0, err
         s = summary(out)
         assert s["undecodable"]["scan"] == len(garbage), s
+        assert s["undecodable"]["odometry"] == 2, s
+        assert "non-finite pose" in err
         assert "undecodable LaserScan" in err and "panicked" not in err
 
 

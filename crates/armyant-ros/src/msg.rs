@@ -427,6 +427,17 @@ pub struct Odometry {
     pub twist: TwistWithCovariance,
 }
 
+impl Odometry {
+    /// True when the pose is usable: finite position and a finite,
+    /// non-zero orientation quaternion.
+    pub fn pose_is_finite(&self) -> bool {
+        let p = self.pose.pose.position;
+        let q = self.pose.pose.orientation;
+        let all = [p.x, p.y, p.z, q.x, q.y, q.z, q.w];
+        all.iter().all(|v| v.is_finite()) && (q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) > 0.0
+    }
+}
+
 fn write_cov(w: &mut CdrWriter, c: &[f64]) {
     // A fixed float64[36]: exactly 36 elements, no count.
     for i in 0..36 {
@@ -576,6 +587,17 @@ mod tests {
         for n in 0..scan.len() {
             assert!(LaserScan::decode(&scan[..n]).is_err(), "prefix of {n}");
         }
+    }
+
+    #[test]
+    fn a_nan_pose_is_not_usable() {
+        let mut o = Odometry::default();
+        assert!(o.pose_is_finite());
+        o.pose.pose.position.x = f64::NAN;
+        assert!(!o.pose_is_finite());
+        let mut z = Odometry::default();
+        z.pose.pose.orientation.w = 0.0;
+        assert!(!z.pose_is_finite());
     }
 
     #[test]

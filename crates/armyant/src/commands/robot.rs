@@ -382,9 +382,15 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
         for r in odoms.drain().map_err(failed)? {
             last_any = r.at;
             match Odometry::decode(&r.payload) {
-                Ok(o) => {
+                Ok(o) if o.pose_is_finite() => {
                     counts.odoms += 1;
                     odom = Some(o);
+                }
+                Ok(_) => {
+                    counts.bad_odoms += 1;
+                    eprintln!("robot: Odometry with a non-finite pose: stopping");
+                    cmd.publish(&zero).map_err(failed)?;
+                    stopped = true;
                 }
                 Err(e) => {
                     counts.bad_odoms += 1;
