@@ -171,3 +171,23 @@ def test_malformed_payloads_are_refused_not_crashed(garbage):
     assert p.returncode == 2, p.stderr
     assert "sensor_msgs/msg/LaserScan" in p.stderr
     assert "panicked" not in p.stderr
+
+
+@pytest.mark.parametrize(
+    "args,says",
+    [
+        (["ssx-fuzzy"], "animat scenarios"),
+        (["animat", "--controller", "lcs"], "learns from random rules"),
+        (["animat", "--controller", "nope"], "no controller `nope`"),
+        (["animat", "--model", "population.json"], "--model"),
+        (["animat", "--rules", "/nonexistent/rep-000.rules"], "rep-000.rules"),
+        (["animat", "--scale", "0"], "--scale and --hz must be positive"),
+        (["animat", "--start", "1,2"], "X,Y,THETA"),
+        (["animat", "--namespace", "bad ns"], "not a valid ROS name"),
+    ],
+    ids=["other-family", "learning", "unknown", "model", "missing-rules", "scale", "start", "namespace"],
+)
+def test_bad_robot_input_exits_2_before_touching_the_network(args, says):
+    p = armyant("robot", *args[:1], "--connect", "tcp/127.0.0.1:9", *args[1:], check=False, timeout=60)
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert says in p.stderr, p.stderr

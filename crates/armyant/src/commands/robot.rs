@@ -95,6 +95,14 @@ impl RosArgs {
                 self.hz
             )));
         }
+        for topic in [&self.scan_topic, &self.odom_topic, &self.cmd_topic] {
+            if armyant_ros::keys::qualified(&self.namespace, topic).is_none() {
+                return Err(CliError::BadInput(anyhow!(
+                    "namespace `{}` with topic `{topic}` is not a valid ROS name (letters, digits, `_`, `/`)",
+                    self.namespace
+                )));
+            }
+        }
         Ok(())
     }
 }
