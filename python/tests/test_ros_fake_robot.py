@@ -180,6 +180,22 @@ def test_a_stale_scan_stops_the_robot(fake):
         assert summary(out)["stale_stops"] == 1
 
 
+def test_stale_odometry_stops_the_robot_too(fake):
+    with robot(fake) as p:
+        assert drive(fake, p, ranges_with(12, 60), lambda tw: len(moving(tw)) >= 2)
+        n = len(fake.received())
+        # Scans go on, odometry stops.
+        end = time.monotonic() + 1.5
+        while time.monotonic() < end:
+            fake.put(fake.scan_pub, cdr(laser_scan(ranges_with(12, 60))))
+            time.sleep(0.05)
+        later = fake.received()[n:]
+        assert later and later[-1][1].linear.x == 0.0 and later[-1][1].angular.z == 0.0
+        code, out, err = interrupt(p)
+        assert "no Odometry for 300 ms" in err
+        assert summary(out)["stale_stops"] == 1
+
+
 def test_garbage_is_counted_and_survived(fake):
     good = cdr(laser_scan(ranges_with(12, 60)))
     garbage = [

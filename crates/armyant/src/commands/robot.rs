@@ -369,6 +369,7 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
     let mut latencies: Vec<u64> = Vec::new();
     let mut odom: Option<Odometry> = None;
     let mut last_scan = Instant::now();
+    let mut last_odom = Instant::now();
     let mut last_any = Instant::now();
     let mut last_decision: Option<Instant> = None;
     let mut last_stamp: Option<Time> = None;
@@ -393,6 +394,7 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
                 Ok(o) if o.pose_is_finite() => {
                     counts.odoms += 1;
                     odom = Some(o);
+                    last_odom = r.at;
                 }
                 Ok(_) => {
                     counts.bad_odoms += 1;
@@ -462,6 +464,18 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
             continue;
         };
         if !a.lockstep && last_decision.is_some_and(|t| r.at.duration_since(t) < period) {
+            continue;
+        }
+        if r.at.saturating_duration_since(last_odom) > stale {
+            if !stopped {
+                counts.stale_stops += 1;
+                eprintln!(
+                    "robot: no Odometry for {} ms: stopping (zero Twist)",
+                    a.stale_ms
+                );
+                stopped = true;
+                cmd.publish(&zero).map_err(failed)?;
+            }
             continue;
         }
         if stopped && counts.decisions > 0 {
