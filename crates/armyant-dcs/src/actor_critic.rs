@@ -318,6 +318,9 @@ impl ActorCritic {
                 .collect(),
             inputs: Vec::new(),
             actions: Vec::new(),
+            links: (0..self.net.len())
+                .map(|i| self.net.links(i).iter().map(|&(j, _)| j).collect())
+                .collect(),
         }
     }
 }
@@ -347,6 +350,43 @@ mod tests {
         let mut net = DcsParams::new(1, 0);
         net.insert_every = 0;
         ActorCritic::new(net, params, &one_rule(0.5)).unwrap()
+    }
+
+    #[test]
+    fn the_exported_rules_compute_what_the_network_computes() {
+        // Grow a 2-input net with links, then compare the rule set's output
+        // with the network's at many inputs: bit for bit.
+        let mut net = DcsParams::new(2, 0);
+        net.insert_distance = 0.3;
+        net.max_units = 20;
+        let prior = FuzzyRule {
+            centre: vec![0.0, 0.0],
+            value: 0.0,
+            action: vec![0.5, 0.0],
+            sigma: vec![0.3, 0.3],
+        };
+        let mut ac = ActorCritic::new(net, ActorCriticParams::new(2), &[prior]).unwrap();
+        let mut rng = SeedStreams::new(3).stream("t");
+        for k in 0..400 {
+            let x = [(k as Real * 0.37).sin(), (k as Real * 0.11).cos()];
+            ac.step(&x, -(x[0] * x[0]), true, &mut rng).unwrap();
+        }
+        let rules = ac.rules();
+        assert!(rules.rules.len() > 3 && rules.links.iter().any(|l| !l.is_empty()));
+        for k in 0..200 {
+            let x = [(k as Real * 0.71).cos() * 1.3, (k as Real * 0.23).sin()];
+            assert_eq!(rules.evaluate(&x).unwrap(), ac.evaluate(&x).unwrap());
+        }
+        assert!(rules.evaluate(&[0.0]).is_err());
+        let empty = RuleSet {
+            rules: Vec::new(),
+            ..rules.clone()
+        };
+        assert!(empty.evaluate(&[0.0, 0.0]).is_err());
+        // A hostile link index is ignored, not a panic.
+        let mut bad = rules.clone();
+        bad.links[0].push(usize::MAX);
+        assert!(bad.evaluate(&[0.1, 0.2]).is_ok());
     }
 
     #[test]

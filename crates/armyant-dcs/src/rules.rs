@@ -3,6 +3,7 @@
 //! [`RuleSet`]). The normalised RBF output is exactly weighted-average
 //! defuzzification (seed §2.3), so the export is the controller itself.
 
+use crate::error::DcsError;
 use armyant_core::Real;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -67,9 +68,83 @@ pub struct RuleSet {
     pub actions: Vec<String>,
     /// One rule per unit.
     pub rules: Vec<SugenoRule>,
+    /// Per rule, the rules its unit is laterally linked to, in the
+    /// network's order: the output at an input is the normalised RBF over
+    /// the best-matching rule and these neighbours, as in the network.
+    /// Empty (older files): every rule takes part.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub links: Vec<Vec<usize>>,
 }
 
 impl RuleSet {
+    /// `(V, μ, σ)` at input `s`, as the network computes it: the rule whose
+    /// centre is nearest (first on ties) and its linked rules, weighted by
+    /// Gaussians of `width` relative to the nearest one and normalised.
+    /// Without `links` every rule takes part (weighted-average
+    /// defuzzification over the whole rule base). A link to a rule that
+    /// does not exist is ignored; a wrong input length or a rule of other
+    /// lengths is an error, never a panic.
+    pub fn evaluate(&self, s: &[Real]) -> Result<(Real, Vec<Real>, Vec<Real>), DcsError> {
+        let first = self.rules.first().ok_or(DcsError::Empty)?;
+        let k = first.action.len();
+        for r in &self.rules {
+            if r.centre.len() != s.len() {
+                return Err(DcsError::Dimension {
+                    what: "input",
+                    expected: r.centre.len(),
+                    got: s.len(),
+                });
+            }
+            if r.action.len() != k || r.sigma.len() != k {
+                return Err(DcsError::Dimension {
+                    what: "rule action",
+                    expected: k,
+                    got: r.action.len().min(r.sigma.len()),
+                });
+            }
+        }
+        let sq = |r: &SugenoRule| -> Real {
+            r.centre
+                .iter()
+                .zip(s)
+                .map(|(c, v)| (c - v) * (c - v))
+                .sum()
+        };
+        let (mut b, mut db) = (0, Real::INFINITY);
+        for (i, r) in self.rules.iter().enumerate() {
+            let d = sq(r);
+            if d < db {
+                (b, db) = (i, d);
+            }
+        }
+        let inv = 1.0 / (2.0 * self.width * self.width);
+        let mut weights = vec![(b, 1.0)];
+        let mut sum = 1.0;
+        let mut add = |j: usize, weights: &mut Vec<(usize, Real)>| {
+            let h = (-(sq(&self.rules[j]) - db) * inv).exp();
+            weights.push((j, h));
+            sum += h;
+        };
+        if self.links.is_empty() {
+            (0..self.rules.len())
+                .filter(|&j| j != b)
+                .for_each(|j| add(j, &mut weights));
+        } else if let Some(row) = self.links.get(b) {
+            row.iter()
+                .filter(|&&j| j < self.rules.len())
+                .for_each(|&j| add(j, &mut weights));
+        }
+        let (mut v, mut mu, mut sigma) = (0.0, vec![0.0; k], vec![0.0; k]);
+        for (i, a) in weights {
+            let a = a / sum;
+            let r = &self.rules[i];
+            v += a * r.value;
+            mu.iter_mut().zip(&r.action).for_each(|(m, x)| *m += a * x);
+            sigma.iter_mut().zip(&r.sigma).for_each(|(m, x)| *m += a * x);
+        }
+        Ok((v, mu, sigma))
+    }
+
     /// The rules as text, one per line:
     /// `R3: IF s1 ≈ 1.20 ∧ … THEN v = 0.31 (σ 0.05, certainty 20.0) ∧ … [V = 0.12]`.
     pub fn to_text(&self) -> String {
@@ -128,6 +203,7 @@ mod tests {
             inputs: vec!["front".into()],
             actions: vec![],
             rules: vec![SugenoRule::new(vec![5.0], 0.0, vec![0.3], vec![0.1])],
+            links: Vec::new(),
         };
         let t = set.to_text();
         assert!(
