@@ -384,6 +384,26 @@ impl Labmate {
         &self.map
     }
 
+    /// The sonar ring ([`Labmate::sense`] reads it and subtracts the
+    /// radius: rays start at the centre, readings are from the rim).
+    pub fn sonar_ring(&self) -> &SonarRing {
+        &self.ring
+    }
+
+    /// The world the sonars see.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Puts the robot at `pose` (a trial starts there, as after
+    /// [`Labmate::replace`]).
+    pub fn set_pose(&mut self, pose: Pose, rng: &mut Rng) {
+        self.pose = Some(pose);
+        self.end = TrialEnd::Running;
+        self.step = 0;
+        self.last = self.sense(pose, rng);
+    }
+
     /// The current pose (`None` before the first reset).
     pub fn pose(&self) -> Option<Pose> {
         self.pose

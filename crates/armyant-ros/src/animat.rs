@@ -174,12 +174,19 @@ impl ScanGrid {
             .iter()
             .flat_map(|d| (0..d.rays).map(move |k| d.center + d.ray_offset(k)))
             .collect();
-        let first = rays.iter().copied().fold(Real::INFINITY, Real::min);
         let spacing = detectors
             .iter()
             .filter(|d| d.rays > 1)
             .map(|d| 2.0 * d.half_width / (d.rays - 1) as Real)
             .fold(Real::INFINITY, Real::min);
+        Self::for_rays(&rays, spacing)
+    }
+
+    /// A full-circle grid on which every ray direction of `rays` lies
+    /// exactly: `spacing` divided by the smallest `m ≤ 64` that puts every
+    /// ray on it; `None` when no such grid exists.
+    pub fn for_rays(rays: &[Real], spacing: Real) -> Option<ScanGrid> {
+        let first = rays.iter().copied().fold(Real::INFINITY, Real::min);
         if !first.is_finite() || !spacing.is_finite() || spacing <= 0.0 {
             return None;
         }

@@ -13,7 +13,10 @@
 //! - [`node`]: a Zenoh session as a ROS node (publishers, subscriptions);
 //! - [`animat`]: the SPIE animat's sensors read from a laser scan and
 //!   odometry with the simulator's own detectors, its drive as a `Twist`,
-//!   and the simulated animat as a ROS robot.
+//!   and the simulated animat as a ROS robot;
+//! - [`labmate`]: the Labmate's sonar fan read from a laser scan (or one
+//!   `Range` per sonar) with the simulator's sonar ring, its jog-mode drive
+//!   as a `Twist`, and the simulated Labmate as a ROS robot.
 //!
 //! The wire facts and their sources are in `docs/robots.md`.
 
@@ -23,6 +26,7 @@ pub mod animat;
 pub mod attachment;
 pub mod cdr;
 pub mod keys;
+pub mod labmate;
 pub mod msg;
 pub mod node;
 
@@ -30,5 +34,6 @@ pub use animat::{AnimatRobot, AnimatSim, ScanGrid, ScanView};
 pub use attachment::{ATTACHMENT_LEN, Attachment, AttachmentError};
 pub use cdr::{CdrError, CdrReader, CdrWriter};
 pub use keys::{KeyStyle, NodeIdentity};
+pub use labmate::{LabmateRobot, LabmateSim};
 pub use msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
 pub use node::{NodeError, NodeOptions, Received, RosNode, RosPublisher, RosSubscriber};

@@ -77,6 +77,65 @@ impl SonarRing {
         non_negative("noise", self.noise)
     }
 
+    /// The direction (rad from the heading) of every ray, beam by beam in
+    /// `angles` order, `rays_per_beam` per beam: the directions
+    /// [`SonarRing::read`] casts.
+    pub fn ray_angles(&self) -> Vec<Real> {
+        let n = self.rays_per_beam.max(1);
+        self.angles
+            .iter()
+            .flat_map(|&a| {
+                (0..n).map(move |k| {
+                    if n == 1 {
+                        a
+                    } else {
+                        a + (-self.beam_half_angle
+                            + 2.0 * self.beam_half_angle * k as Real / (n - 1) as Real)
+                    }
+                })
+            })
+            .collect()
+    }
+
+    /// Reads every beam as [`SonarRing::read`] does, but with the range
+    /// along each ray (direction in rad from the heading) given by
+    /// `distance` (`+∞` for no return) instead of cast in a world: the
+    /// same rays, minimum, noise and clamping, so a real robot's laser scan
+    /// gives a controller the readings the simulator would.
+    ///
+    /// # Panics
+    /// If `out.len() != self.beams()` (a caller bug, not input).
+    pub fn read_from(
+        &self,
+        mut distance: impl FnMut(Real) -> Real,
+        rng: &mut Rng,
+        out: &mut [Real],
+    ) {
+        assert_eq!(out.len(), self.beams(), "one output slot per sonar beam");
+        let rays = self.ray_angles();
+        let n = self.rays_per_beam.max(1);
+        for (slot, beam) in out.iter_mut().zip(rays.chunks_exact(n)) {
+            let mut t = self.max_range;
+            for &a in beam {
+                let d = distance(a);
+                // NaN is no return.
+                if d < t {
+                    t = d;
+                }
+            }
+            *slot = t;
+        }
+        if self.noise > 0.0 {
+            for slot in out.iter_mut() {
+                let z: Real = rng.sample(StandardNormal);
+                *slot *= 1.0 + self.noise * z;
+            }
+        }
+        for slot in out.iter_mut() {
+            *slot = slot.max(self.min_range).min(self.max_range);
+        }
+    }
+
     /// Reads every beam from `pose` into `out` (one value per beam, in
     /// `angles` order). Noise draws come from `rng`, one per beam in order.
     ///
