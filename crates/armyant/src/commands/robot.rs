@@ -70,6 +70,9 @@ pub struct RosArgs {
     /// Velocity command topic.
     #[arg(long, default_value = "cmd_vel")]
     pub cmd_topic: String,
+    /// Labmate: the built-in map of the world (`test`, the unseen one, or `training`).
+    #[arg(long, default_value = "test")]
+    pub map: String,
     /// Override a scenario field (repeatable), as in `armyant run`.
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub set: Vec<String>,
@@ -86,7 +89,7 @@ impl RosArgs {
         }
     }
 
-    fn check(&self) -> Result<(), CliError> {
+    pub(crate) fn check(&self) -> Result<(), CliError> {
         let ok = |v: f64| v.is_finite() && v > 0.0;
         if !ok(self.scale) || !ok(self.hz) {
             return Err(CliError::BadInput(anyhow!(
@@ -113,7 +116,7 @@ pub struct RobotArgs {
     /// A scenario file or shipped scenario name (the animat: `animat`, `animat-lab`, `animat-qlcs`).
     pub scenario: String,
     /// The robot's Zenoh endpoint, e.g. tcp/192.168.1.20:7447 (its rmw_zenohd router, or the bridge).
-    #[arg(long, required = true)]
+    #[arg(long, required_unless_present = "in_process")]
     pub connect: Vec<String>,
     /// The scenario's controller to run (default: its first `rules` controller).
     #[arg(long)]
@@ -121,9 +124,18 @@ pub struct RobotArgs {
     /// A rule file (`.rules`, e.g. a trained runs/<scenario>/<run-id>/rules/lcs/rep-000.rules) run as the controller's fixed rule base.
     #[arg(long, conflicts_with = "model")]
     pub rules: Option<PathBuf>,
-    /// A trained model file (XCS population, DCS rule set): not supported for the animat scenarios.
+    /// A trained DCS model (`rules/rep-NNN.json` of a `[dcs] task = "labmate"` run), run deterministically (the actor's mean action).
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// Labmate: read the sonar fan from one `sensor_msgs/Range` per sonar (topics `<range-prefix>1` … `<range-prefix>8`) instead of the laser scan.
+    #[arg(long)]
+    pub ranges: bool,
+    /// Labmate: topic prefix of the per-sonar `Range` messages.
+    #[arg(long, default_value = "sonar_")]
+    pub range_prefix: String,
+    /// Labmate: no network; drive the simulator's own Labmate with the model for --steps steps (default 200) and write its trajectory (`--trace`, as `sim-robot --trace`): the reference a closed loop is checked against.
+    #[arg(long)]
+    pub in_process: bool,
     /// Stop the robot when no valid scan has arrived for this long (ms).
     #[arg(long, default_value_t = 1000)]
     pub stale_ms: u64,
@@ -165,7 +177,7 @@ fn failed(e: impl Into<anyhow::Error>) -> CliError {
 }
 
 /// Parses `X,Y,THETA`.
-fn parse_pose(s: &str) -> Result<Pose, CliError> {
+pub(crate) fn parse_pose(s: &str) -> Result<Pose, CliError> {
     let v: Vec<f64> = s
         .split(',')
         .map(|p| p.trim().parse::<f64>())
@@ -267,7 +279,7 @@ pub fn setup(
 }
 
 /// Percentile `p` (0–100) of sorted values, nearest rank.
-fn percentile(sorted: &[u64], p: f64) -> u64 {
+pub(crate) fn percentile(sorted: &[u64], p: f64) -> u64 {
     if sorted.is_empty() {
         return 0;
     }
@@ -295,11 +307,52 @@ struct Counts {
     duplicates: u64,
 }
 
+/// Refuses, with the reason, a scenario family that has no robot mapping
+/// (exit 2); `Ok` for the animat and the Labmate.
+pub fn refuse_unmapped(scenario: &str, family: &Family) -> Result<(), CliError> {
+    let why = match family {
+        Family::Trials(_) => return Ok(()),
+        Family::Dcs(_) if super::robot_labmate::labmate_config(family).is_some() => return Ok(()),
+        Family::Dcs(_) => {
+            "a `[dcs]` scenario other than `task = \"labmate\"` (cart-pole, the ring checks) has no robot: only the Labmate's DCS model drives one".to_string()
+        }
+        Family::Xcs(_) => {
+            "XCS runs only the multiplexer and Woods (`[xcs]`), which read no range sensor, so an XCS population has nothing on a ROS robot to map to; no spatial XCS task exists yet".to_string()
+        }
+        Family::Navigation(_) => {
+            "the `[navigation]` controllers (CALVIN and BOB subsumption, the SSX fuzzy navigator) have no robot mapping yet: their course ranges are not mapped from a LaserScan and their cart kinematics are not converted to a Twist (see docs/robots.md, \"Not yet on a robot\")".to_string()
+        }
+        other => format!(
+            "a `[{}]` scenario has no robot to drive",
+            other.name()
+        ),
+    };
+    Err(bad(anyhow!(
+        "{scenario}: {why}. `armyant robot` runs the animat's rule-based controllers (animat, animat-lab, animat-qlcs; --rules) and the Labmate's DCS model (labmate-*; --model)"
+    )))
+}
+
 /// `armyant robot`.
 pub fn robot(a: RobotArgs) -> Result<(), CliError> {
+    a.ros.check()?;
+    let loaded = super::load(&a.scenario, &a.ros.set)?;
+    refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
+    if let Some(c) = super::robot_labmate::labmate_config(&loaded.scenario.family) {
+        let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+        return if a.in_process {
+            super::robot_labmate::in_process(&a, c, seed)
+        } else {
+            super::robot_labmate::robot(&a, c, seed)
+        };
+    }
     if a.model.is_some() {
         return Err(bad(anyhow!(
-            "--model (an XCS population or a DCS model) has no robot mapping yet: `armyant robot` runs the animat's rule-based controllers (--rules)"
+            "--model is a DCS model for the Labmate scenarios; the animat runs a rule file (--rules)"
+        )));
+    }
+    if a.in_process || a.ranges {
+        return Err(bad(anyhow!(
+            "--in-process and --ranges are for the Labmate scenarios"
         )));
     }
     let s = setup(

@@ -5,12 +5,16 @@
 //! step `k`'s odometry and scan (stamp `k/hz` s), waits for a `Twist`,
 //! moves for `1/hz` s, and publishes step `k + 1` (re-sending step `k`
 //! every 100 ms until a command comes, so a late subscriber still gets it).
+//! A Labmate scenario (`[dcs] task = "labmate"`) also publishes one
+//! `sensor_msgs/Range` per sonar (`sonar_1` … `sonar_8`, readings from the
+//! rim) and steps the scenario's `dt`.
 
 use super::robot::{RosArgs, setup, stop_flag};
 use crate::CliError;
 use anyhow::anyhow;
-use armyant_ros::msg::{LaserScan, Odometry, RosMessage, Time, Twist};
-use armyant_ros::{AnimatSim, NodeOptions, RosNode, RosPublisher};
+use armyant_ros::msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
+use armyant_ros::{AnimatSim, LabmateSim, NodeOptions, RosNode, RosPublisher};
+use armyant_sim::Pose;
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
@@ -61,18 +65,66 @@ fn wall_time() -> Time {
     )
 }
 
+/// The simulated robot of the scenario.
+enum Sim {
+    Animat(AnimatSim),
+    Labmate(LabmateSim),
+}
+
+impl Sim {
+    fn pose(&self) -> Pose {
+        match self {
+            Sim::Animat(s) => s.pose(),
+            Sim::Labmate(s) => s.pose(),
+        }
+    }
+
+    fn crashes(&self) -> u32 {
+        match self {
+            Sim::Animat(s) => s.crashes(),
+            Sim::Labmate(s) => s.crashes(),
+        }
+    }
+
+    fn apply(&mut self, t: &Twist, dt: f64) -> bool {
+        match self {
+            Sim::Animat(s) => s.apply(t, dt),
+            Sim::Labmate(s) => s.apply(t, dt),
+        }
+    }
+
+    fn grid(&self) -> armyant_ros::ScanGrid {
+        match self {
+            Sim::Animat(s) => s.grid(),
+            Sim::Labmate(s) => s.grid(),
+        }
+    }
+}
+
 struct Outputs {
     scan: RosPublisher<LaserScan>,
     odom: RosPublisher<Odometry>,
+    ranges: Vec<RosPublisher<Range>>,
 }
 
 impl Outputs {
-    fn publish(&mut self, sim: &AnimatSim, stamp: Time, scan_time: f32) -> Result<(), CliError> {
-        // Odometry first: a robot reading the scan finds the pose of the same step.
-        self.odom.publish(&sim.odometry(stamp)).map_err(failed)?;
-        self.scan
-            .publish(&sim.scan(stamp, scan_time))
-            .map_err(failed)
+    fn publish(&mut self, sim: &Sim, stamp: Time, scan_time: f32) -> Result<(), CliError> {
+        // Odometry first: a robot reading the scan finds the pose of the
+        // same step; the sonars before the scan, so a robot deciding on the
+        // scan has them too.
+        match sim {
+            Sim::Animat(s) => {
+                self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
+                self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
+            }
+            Sim::Labmate(s) => {
+                self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
+                for (p, r) in self.ranges.iter_mut().zip(s.ranges(stamp)) {
+                    p.publish(&r).map_err(failed)?;
+                }
+                self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
+            }
+        }
     }
 }
 
@@ -83,8 +135,29 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
             "--rate and --range-max must be positive"
         )));
     }
-    let s = setup(&a.scenario, &a.ros, None, None)?;
-    let mut sim = AnimatSim::new(&s.env, s.start, a.ros.scale, a.range_max);
+    a.ros.check()?;
+    let loaded = super::load(&a.scenario, &a.ros.set)?;
+    super::robot::refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
+    let (mut sim, start, dt) =
+        match super::robot_labmate::labmate_config(&loaded.scenario.family) {
+            Some(c) => {
+                let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+                let s = super::robot_labmate::setup(c, &a.ros, seed)?;
+                (
+                    Sim::Labmate(LabmateSim::new(&s.env, s.start, a.range_max)),
+                    s.start,
+                    s.dt,
+                )
+            }
+            None => {
+                let s = setup(&a.scenario, &a.ros, None, None)?;
+                (
+                    Sim::Animat(AnimatSim::new(&s.env, s.start, a.ros.scale, a.range_max)),
+                    s.start,
+                    1.0 / a.ros.hz,
+                )
+            }
+        };
     let stop = stop_flag()?;
     let mut node = RosNode::open(&NodeOptions {
         connect: Vec::new(),
@@ -102,7 +175,16 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
         odom: node
             .publisher::<Odometry>(&a.ros.odom_topic)
             .map_err(bad_name)?,
+        ranges: Vec::new(),
     };
+    if let Sim::Labmate(l) = &sim {
+        for i in 1..=l.sonars() {
+            out.ranges.push(
+                node.publisher::<Range>(&format!("sonar_{i}"))
+                    .map_err(bad_name)?,
+            );
+        }
+    }
     let cmds = node
         .subscriber::<Twist>(&a.ros.cmd_topic, 256)
         .map_err(bad_name)?;
@@ -122,9 +204,9 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
     eprintln!(
         "sim-robot: {} at ({:.3}, {:.3}, {:.4}); publishing {} ({} beams from {:.4} rad every {:.6} rad) and {}; obeying {}",
         a.scenario,
-        s.start.x,
-        s.start.y,
-        s.start.theta,
+        start.x,
+        start.y,
+        start.theta,
         out.scan.key(),
         g.count,
         g.angle_min,
@@ -132,7 +214,9 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
         out.odom.key(),
         cmds.key()
     );
-    let dt = 1.0 / a.ros.hz;
+    if let Some(r) = out.ranges.first() {
+        eprintln!("sim-robot: one Range per sonar: {} … ({})", r.key(), out.ranges.len());
+    }
     let idle = a.idle_exit.map(Duration::from_secs_f64);
     let mut steps: u64 = 0;
     let mut bad_cmds: u64 = 0;
