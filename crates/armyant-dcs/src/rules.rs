@@ -104,11 +104,7 @@ impl RuleSet {
             }
         }
         let sq = |r: &SugenoRule| -> Real {
-            r.centre
-                .iter()
-                .zip(s)
-                .map(|(c, v)| (c - v) * (c - v))
-                .sum()
+            r.centre.iter().zip(s).map(|(c, v)| (c - v) * (c - v)).sum()
         };
         let (mut b, mut db) = (0, Real::INFINITY);
         for (i, r) in self.rules.iter().enumerate() {
@@ -140,7 +136,10 @@ impl RuleSet {
             let r = &self.rules[i];
             v += a * r.value;
             mu.iter_mut().zip(&r.action).for_each(|(m, x)| *m += a * x);
-            sigma.iter_mut().zip(&r.sigma).for_each(|(m, x)| *m += a * x);
+            sigma
+                .iter_mut()
+                .zip(&r.sigma)
+                .for_each(|(m, x)| *m += a * x);
         }
         Ok((v, mu, sigma))
     }

@@ -61,7 +61,8 @@ impl LabmateRobot {
         let mut out = vec![0.0; self.ring.beams()];
         // Noise 0: the ring draws nothing from the generator.
         let mut rng = SeedStreams::new(0).stream("unused");
-        self.ring.read_from(|a| view.range_at(a), &mut rng, &mut out);
+        self.ring
+            .read_from(|a| view.range_at(a), &mut rng, &mut out);
         out.iter_mut().for_each(|x| *x -= self.params.radius);
         out
     }
@@ -73,11 +74,7 @@ impl LabmateRobot {
     pub fn sonar_from_range(&self, r: &Range) -> Real {
         let (lo, hi) = (self.params.min_range, self.params.max_range);
         let x = r.range as Real;
-        if x.is_nan() {
-            lo
-        } else {
-            x.max(lo).min(hi)
-        }
+        if x.is_nan() { lo } else { x.max(lo).min(hi) }
     }
 
     /// The `Twist` for the action `[u_v, u_ω]` (non-finite components are
@@ -112,7 +109,8 @@ pub fn sonar_grid(ring: &SonarRing) -> ScanGrid {
             .filter(|d| *d > 1e-9)
             .fold(Real::INFINITY, Real::min)
     };
-    ScanGrid::for_rays(&rays, spacing).unwrap_or_else(|| ScanGrid::around(0.0, 1.0_f64.to_radians()))
+    ScanGrid::for_rays(&rays, spacing)
+        .unwrap_or_else(|| ScanGrid::around(0.0, 1.0_f64.to_radians()))
 }
 
 /// The simulated Labmate as a ROS robot.
@@ -264,10 +262,7 @@ impl LabmateSim {
         let (v, w) = (finite(twist.linear.x), finite(twist.angular.z));
         let ht = self.params.half_track;
         let next = differential_step(self.pose, v - w * ht, v + w * ht, ht, dt);
-        if self
-            .world
-            .disc_collides(next.x, next.y, self.params.radius)
-        {
+        if self.world.disc_collides(next.x, next.y, self.params.radius) {
             self.crashes += 1;
             true
         } else {
@@ -303,7 +298,10 @@ mod tests {
     #[test]
     fn scan_and_range_sonars_agree_with_the_simulators_along_a_drive() {
         for sonar in [SonarModel::realistic(), SonarModel::ideal()] {
-            let quiet = SonarModel { noise: 0.0, ..sonar };
+            let quiet = SonarModel {
+                noise: 0.0,
+                ..sonar
+            };
             let mut e = env(quiet);
             let mut rng = SeedStreams::new(7).stream("env");
             e.replace(&mut rng).unwrap();
@@ -322,11 +320,17 @@ mod tests {
                     .collect();
                 for i in 0..8 {
                     // f32 on the wire: agreement to a micrometre.
-                    assert!((from_scan[i] - truth[i]).abs() < 1e-5, "{k} {i} {from_scan:?} {truth:?}");
+                    assert!(
+                        (from_scan[i] - truth[i]).abs() < 1e-5,
+                        "{k} {i} {from_scan:?} {truth:?}"
+                    );
                     assert!((from_ranges[i] - truth[i]).abs() < 1e-5, "{k} {i}");
                 }
                 near += usize::from(truth.iter().any(|&x| x < 1.0));
-                let u = [0.6 + 0.4 * (k as Real * 0.05).sin(), (k as Real * 0.13).sin()];
+                let u = [
+                    0.6 + 0.4 * (k as Real * 0.05).sin(),
+                    (k as Real * 0.13).sin(),
+                ];
                 sim.apply(&robot.twist(&u), 0.5);
             }
             assert!(near > 20, "the drive met no obstacle: {near}");

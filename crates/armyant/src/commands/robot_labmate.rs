@@ -55,7 +55,10 @@ pub fn setup(config: &DcsConfig, ros: &RosArgs, seed: u64) -> Result<LabmateSetu
         Sonar::Realistic => SonarModel::realistic(),
     };
     let params = LabmateParams {
-        sonar: SonarModel { noise: 0.0, ..sonar },
+        sonar: SonarModel {
+            noise: 0.0,
+            ..sonar
+        },
         speed_bonus: config.speed_bonus,
         straight_bonus: config.straight_bonus,
         phi_exponent: config.phi_exponent,
@@ -147,7 +150,10 @@ pub fn in_process(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), Cl
         // The Labmate stops on contact: a blocked move leaves the pose.
         let crashed = p == before && !robot.twist(&u).is_zero();
         crashes += u64::from(crashed);
-        rows.push_str(&format!("{k},{},{},{},{}\n", p.x, p.y, p.theta, crashed as u8));
+        rows.push_str(&format!(
+            "{k},{},{},{},{}\n",
+            p.x, p.y, p.theta, crashed as u8
+        ));
     }
     let p = s.env.pose().unwrap_or_default();
     let summary =
@@ -222,7 +228,9 @@ pub fn robot(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), CliErro
     })
     .map_err(failed)?;
     let bad_name = |e| bad(anyhow!("{e}"));
-    let mut cmd = node.publisher::<Twist>(&a.ros.cmd_topic).map_err(bad_name)?;
+    let mut cmd = node
+        .publisher::<Twist>(&a.ros.cmd_topic)
+        .map_err(bad_name)?;
     let scans = if a.ranges {
         None
     } else {
@@ -296,8 +304,7 @@ pub fn robot(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), CliErro
                     match LaserScan::decode(&r.payload) {
                         Ok(scan) => {
                             counts.scans += 1;
-                            reading =
-                                Some((scan.header.stamp, robot.sonar_from_scan(&scan), r.at));
+                            reading = Some((scan.header.stamp, robot.sonar_from_scan(&scan), r.at));
                         }
                         Err(e) => {
                             counts.bad += 1;
@@ -321,7 +328,10 @@ pub fn robot(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), CliErro
                         }
                         Err(e) => {
                             counts.bad += 1;
-                            eprintln!("robot: undecodable Range on sonar {} ({e}): stopping", i + 1);
+                            eprintln!(
+                                "robot: undecodable Range on sonar {} ({e}): stopping",
+                                i + 1
+                            );
                             cmd.publish(&zero).map_err(failed)?;
                             stopped = true;
                         }

@@ -138,26 +138,25 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
     a.ros.check()?;
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     super::robot::refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
-    let (mut sim, start, dt) =
-        match super::robot_labmate::labmate_config(&loaded.scenario.family) {
-            Some(c) => {
-                let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
-                let s = super::robot_labmate::setup(c, &a.ros, seed)?;
-                (
-                    Sim::Labmate(LabmateSim::new(&s.env, s.start, a.range_max)),
-                    s.start,
-                    s.dt,
-                )
-            }
-            None => {
-                let s = setup(&a.scenario, &a.ros, None, None)?;
-                (
-                    Sim::Animat(AnimatSim::new(&s.env, s.start, a.ros.scale, a.range_max)),
-                    s.start,
-                    1.0 / a.ros.hz,
-                )
-            }
-        };
+    let (mut sim, start, dt) = match super::robot_labmate::labmate_config(&loaded.scenario.family) {
+        Some(c) => {
+            let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+            let s = super::robot_labmate::setup(c, &a.ros, seed)?;
+            (
+                Sim::Labmate(LabmateSim::new(&s.env, s.start, a.range_max)),
+                s.start,
+                s.dt,
+            )
+        }
+        None => {
+            let s = setup(&a.scenario, &a.ros, None, None)?;
+            (
+                Sim::Animat(AnimatSim::new(&s.env, s.start, a.ros.scale, a.range_max)),
+                s.start,
+                1.0 / a.ros.hz,
+            )
+        }
+    };
     let stop = stop_flag()?;
     let mut node = RosNode::open(&NodeOptions {
         connect: Vec::new(),
@@ -215,7 +214,11 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
         cmds.key()
     );
     if let Some(r) = out.ranges.first() {
-        eprintln!("sim-robot: one Range per sonar: {} … ({})", r.key(), out.ranges.len());
+        eprintln!(
+            "sim-robot: one Range per sonar: {} … ({})",
+            r.key(),
+            out.ranges.len()
+        );
     }
     let idle = a.idle_exit.map(Duration::from_secs_f64);
     let mut steps: u64 = 0;
