@@ -370,7 +370,7 @@ mod tests {
         };
         let mut sim = LabmateSim::new(&e, start, 3.5);
         let fwd = Twist::planar(0.4, 0.0);
-        let crashed = (0..20).map(|_| sim.apply(&fwd, 0.5)).any(|c| c);
+        let crashed = (0..20).any(|_| sim.apply(&fwd, 0.5));
         assert!(crashed && sim.crashes() > 0);
         assert!(sim.pose().x < 12.0 - 0.38 + 1e-9);
     }
