@@ -808,6 +808,32 @@ pub struct CaveReading {
     pub beams: [Real; CAVE_BEAMS],
 }
 
+/// The cave robot's acoustic fan: [`CAVE_BEAMS`] beams from −90° to +90°,
+/// a 0.24 rad cone of three rays each, ranges from the centre.
+pub fn cave_sonar(p: &CaveParams) -> SonarRing {
+    SonarRing {
+        angles: (0..CAVE_BEAMS)
+            .map(|k| -FRAC_PI_2 + std::f64::consts::PI * k as Real / (CAVE_BEAMS - 1) as Real)
+            .collect(),
+        max_range: p.max_range,
+        min_range: 0.05,
+        beam_half_angle: 0.12,
+        rays_per_beam: 3,
+        noise: 0.0,
+    }
+}
+
+/// The nearest echo of the fan's `ranges` (from the centre): its beam
+/// (the first on ties) and its range from the rim; `None` when nothing
+/// echoes within the cut-off. [`Cave::sense`] adds bias and noise to it.
+pub fn nearest_echo(ranges: &[Real], p: &CaveParams) -> Option<(usize, Real)> {
+    let (k, &r) = ranges
+        .iter()
+        .enumerate()
+        .fold((0, &Real::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+    (r < p.max_range).then(|| (k, (r - p.radius).max(0.0)))
+}
+
 /// Control period of the cave robot (s).
 pub const CAVE_DT: Real = 0.2;
 /// Beams of the acoustic fan, from −90° (right) to +90° (left).
@@ -924,16 +950,7 @@ impl Cave {
     /// A new run on the cave of the seed behind `streams`.
     pub fn new(p: &CaveParams, streams: &SeedStreams) -> Cave {
         let (world, rocks, start, goal) = cave_map(p, &mut streams.stream("cave"));
-        let sonar = SonarRing {
-            angles: (0..CAVE_BEAMS)
-                .map(|k| -FRAC_PI_2 + std::f64::consts::PI * k as Real / (CAVE_BEAMS - 1) as Real)
-                .collect(),
-            max_range: p.max_range,
-            min_range: 0.05,
-            beam_half_angle: 0.12,
-            rays_per_beam: 3,
-            noise: 0.0,
-        };
+        let sonar = cave_sonar(p);
         Cave {
             p: *p,
             world,
@@ -974,21 +991,16 @@ impl Cave {
         }
         self.sonar
             .read(&self.world, pose, &mut self.noise, &mut self.ranges);
-        let (k, &r) = self
-            .ranges
-            .iter()
-            .enumerate()
-            .fold((0, &Real::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
-        let rim = (r - self.p.radius).max(0.0);
-        let (range, bearing) = if r >= self.p.max_range {
-            (Real::INFINITY, 0.0)
-        } else {
-            let z1: Real = StandardNormal.sample(&mut self.noise);
-            let z2: Real = StandardNormal.sample(&mut self.noise);
-            (
-                (rim * (1.0 + self.p.range_bias) * (1.0 + self.p.range_noise * z1)).max(0.0),
-                self.sonar.angles[k] + self.p.bearing_noise_deg.to_radians() * z2,
-            )
+        let (range, bearing) = match nearest_echo(&self.ranges, &self.p) {
+            None => (Real::INFINITY, 0.0),
+            Some((k, rim)) => {
+                let z1: Real = StandardNormal.sample(&mut self.noise);
+                let z2: Real = StandardNormal.sample(&mut self.noise);
+                (
+                    (rim * (1.0 + self.p.range_bias) * (1.0 + self.p.range_noise * z1)).max(0.0),
+                    self.sonar.angles[k] + self.p.bearing_noise_deg.to_radians() * z2,
+                )
+            }
         };
         let mut beams = [0.0; CAVE_BEAMS];
         beams.copy_from_slice(&self.ranges);
