@@ -14,6 +14,9 @@
 //! - [`animat`]: the SPIE animat's sensors read from a laser scan and
 //!   odometry with the simulator's own detectors, its drive as a `Twist`,
 //!   and the simulated animat as a ROS robot;
+//! - [`cave`]: what the SSX fuzzy navigator and the cave's subsumption
+//!   network read (the cave's acoustic fan, the goal), from a laser scan
+//!   and odometry, and their synchro-drive command as a `Twist`;
 //! - [`labmate`]: the Labmate's sonar fan read from a laser scan (or one
 //!   `Range` per sonar) with the simulator's sonar ring, its jog-mode drive
 //!   as a `Twist`, and the simulated Labmate as a ROS robot.
@@ -24,6 +27,7 @@
 
 pub mod animat;
 pub mod attachment;
+pub mod cave;
 pub mod cdr;
 pub mod keys;
 pub mod labmate;
@@ -32,6 +36,7 @@ pub mod node;
 
 pub use animat::{AnimatRobot, AnimatSim, ScanGrid, ScanView};
 pub use attachment::{ATTACHMENT_LEN, Attachment, AttachmentError};
+pub use cave::{CaveRobot, CaveSenses};
 pub use cdr::{CdrError, CdrReader, CdrWriter};
 pub use keys::{KeyStyle, NodeIdentity};
 pub use labmate::{LabmateRobot, LabmateSim};
