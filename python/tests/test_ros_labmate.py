@@ -262,7 +262,8 @@ def test_a_stale_scan_stops_the_labmate_robot(tmp_path, fake):
 
 @pytest.mark.parametrize("args, says", [
     (["course-calvin"], "CALVIN and BOB subsumption"),
-    (["ssx-fuzzy"], "SSX fuzzy navigator"),
+    (["course-bob"], "a LaserScan cannot give painted lines"),
+    (["navigation-compare", "--controller", "lcs"], "learns during the run"),
     (["mux6"], "XCS runs only the multiplexer and Woods"),
     (["cartpole-dcs"], "only the Labmate's DCS model"),
     (["labmate-smoke"], "--model"),
@@ -283,3 +284,63 @@ def test_a_file_that_is_not_a_labmate_model_is_refused(tmp_path):
     p = armyant("robot", "labmate-smoke", "--model", bad, "--connect", "tcp/127.0.0.1:9",
                 check=False, timeout=30)
     assert p.returncode == 2 and "8 sonar inputs" in p.stderr, p.stderr
+
+
+# --- the SSX cave navigators -------------------------------------------------
+
+CAVE_RADIUS = 0.3
+
+
+def cave_robot(fake, *extra):
+    return spawned("robot", "ssx-fuzzy", "--connect", fake.endpoint, "--stale-ms", 300, *extra)
+
+
+def drive_cave(fake, proc, ranges, n, timeout=20.0):
+    start = len(fake.received())
+    end = time.monotonic() + timeout
+    t = 0.0
+    while time.monotonic() < end and len(fake.received()) < start + n:
+        assert proc.poll() is None, proc.stderr.read()
+        fake.send(ranges, t)
+        t += 0.05
+        time.sleep(0.05)
+    return [tw for _, tw, _ in fake.received()[start:] if tw.linear.x != 0.0 or tw.angular.z != 0.0]
+
+
+@pytest.mark.parametrize("controller", ["fuzzy", "subsumption"])
+@pytest.mark.parametrize("side", ["left", "right", "ahead", "open"])
+def test_a_cave_navigator_turns_away_from_a_near_echo(fake, controller, side):
+    """An echo 0.3 m from the rim on the left (the 90° beam) veers the robot
+    right, on the right left; dead ahead both rule bases turn left (SSX: "ahead
+    and near → hard left"; subsumption: away from a bearing under 0.2 rad is
+    left); nothing near, with the goal ahead: straight on."""
+    ranges = {"left": scan_with(82, 98, CAVE_RADIUS + 0.3),
+              "right": scan_with(-98, -82, CAVE_RADIUS + 0.3),
+              "ahead": scan_with(-8, 8, CAVE_RADIUS + 0.3),
+              "open": scan_with(1000, 1000, 1.0)}[side]
+    with cave_robot(fake, "--controller", controller) as p:
+        got = drive_cave(fake, p, ranges, 4)
+        code, out, err = interrupt(p)
+        assert code == 0, err
+    assert got, "no Twist"
+    w = [tw.angular.z for tw in got]
+    assert all(0.0 <= tw.linear.x <= 0.5 + 1e-9 and abs(tw.angular.z) <= 1.5 + 1e-9 for tw in got)
+    if side == "left":
+        assert all(x < -0.1 for x in w), w
+    elif side in ("right", "ahead"):
+        assert all(x > 0.1 for x in w), w
+    else:
+        # Nothing near, the goal dead ahead: straight on, faster than when avoiding.
+        assert all(abs(x) < 0.1 for x in w) and got[-1].linear.x > 0.2, got
+    assert fake.received()[-1][1].linear.x == 0.0, "Ctrl-C must leave a zero Twist"
+    assert summary(out)["undecodable"] == {"scan": 0, "odometry": 0}
+
+
+def test_a_cave_navigator_stops_on_a_stale_scan(fake):
+    with cave_robot(fake) as p:
+        assert drive_cave(fake, p, scan_with(15, 35, 0.6), 2)
+        last = time.monotonic()
+        assert wait_for(lambda: any(t > last + 0.25 and tw.linear.x == 0.0 and tw.angular.z == 0.0
+                                    for t, tw, _ in fake.received()), timeout=5.0)
+        code, out, err = interrupt(p)
+    assert "no LaserScan for 300 ms" in err and summary(out)["stale_stops"] == 1

@@ -3,6 +3,7 @@
 pub mod dcs;
 pub mod list;
 pub mod robot;
+pub mod robot_cave;
 pub mod robot_labmate;
 pub mod ros;
 pub mod rules;

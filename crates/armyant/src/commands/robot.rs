@@ -136,6 +136,9 @@ pub struct RobotArgs {
     /// Labmate: no network; drive the simulator's own Labmate with the model for --steps steps (default 200) and write its trajectory (`--trace`, as `sim-robot --trace`): the reference a closed loop is checked against.
     #[arg(long)]
     pub in_process: bool,
+    /// Cave (SSX) scenarios: the goal, `X,Y` metres in the odometry frame (default: the simulated cave's goal seen from its start, 24.04 m straight ahead).
+    #[arg(long, value_name = "X,Y")]
+    pub goal: Option<String>,
     /// Stop the robot when no valid scan has arrived for this long (ms).
     #[arg(long, default_value_t = 1000)]
     pub stale_ms: u64,
@@ -319,8 +322,11 @@ pub fn refuse_unmapped(scenario: &str, family: &Family) -> Result<(), CliError> 
         Family::Xcs(_) => {
             "XCS runs only the multiplexer and Woods (`[xcs]`), which read no range sensor, so an XCS population has nothing on a ROS robot to map to; no spatial XCS task exists yet".to_string()
         }
+        Family::Navigation(_) if super::robot_cave::cave_config(family).is_some() => {
+            return Ok(());
+        }
         Family::Navigation(_) => {
-            "the `[navigation]` controllers (CALVIN and BOB subsumption, the SSX fuzzy navigator) have no robot mapping yet: their course ranges are not mapped from a LaserScan and their cart kinematics are not converted to a Twist (see docs/robots.md, \"Not yet on a robot\")".to_string()
+            "the obstacle-course vehicles (CALVIN and BOB subsumption) steer by their path-following layers, which read side and forward cameras and downward line detectors: a LaserScan cannot give painted lines, so they do not run on a robot (their ultrasonic obstacle layer alone would be an untested controller); the SSX fuzzy navigator and the cave's subsumption network do (ssx-fuzzy, navigation-compare)".to_string()
         }
         other => format!(
             "a `[{}]` scenario has no robot to drive",
@@ -328,7 +334,7 @@ pub fn refuse_unmapped(scenario: &str, family: &Family) -> Result<(), CliError> 
         ),
     };
     Err(bad(anyhow!(
-        "{scenario}: {why}. `armyant robot` runs the animat's rule-based controllers (animat, animat-lab, animat-qlcs; --rules) and the Labmate's DCS model (labmate-*; --model)"
+        "{scenario}: {why}. `armyant robot` runs the animat's rule-based controllers (animat, animat-lab, animat-qlcs; --rules), the Labmate's DCS model (labmate-*; --model) and the cave navigators (ssx-fuzzy, navigation-compare; --controller fuzzy|subsumption)"
     )))
 }
 
@@ -337,6 +343,9 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
     a.ros.check()?;
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
+    if let Some(c) = super::robot_cave::cave_config(&loaded.scenario.family) {
+        return super::robot_cave::robot(&a, c);
+    }
     if let Some(c) = super::robot_labmate::labmate_config(&loaded.scenario.family) {
         let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
         return if a.in_process {

@@ -138,6 +138,12 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
     a.ros.check()?;
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     super::robot::refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
+    if super::robot_cave::cave_config(&loaded.scenario.family).is_some() {
+        return Err(CliError::BadInput(anyhow!(
+            "{}: sim-robot does not simulate the SSX caves yet (`armyant robot` drives their navigators on a robot; test them against a scan of your own)",
+            a.scenario
+        )));
+    }
     let (mut sim, start, dt) = match super::robot_labmate::labmate_config(&loaded.scenario.family) {
         Some(c) => {
             let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
