@@ -176,7 +176,7 @@ def test_malformed_payloads_are_refused_not_crashed(garbage):
 @pytest.mark.parametrize(
     "args,says",
     [
-        (["ssx-fuzzy"], "animat scenarios"),
+        (["heartbeat"], "has no robot to drive"),
         (["animat", "--controller", "lcs"], "learns from random rules"),
         (["animat", "--controller", "nope"], "no controller `nope`"),
         (["animat", "--model", "population.json"], "--model"),
