@@ -113,7 +113,7 @@ impl RosArgs {
 /// `armyant robot`.
 #[derive(Debug, Args)]
 pub struct RobotArgs {
-    /// A scenario file or shipped scenario name (the animat: `animat`, `animat-lab`, `animat-qlcs`).
+    /// A scenario file or shipped scenario name: the animat (`animat`, `animat-lab`, `animat-qlcs`), the Labmate (`labmate-*`, with --model) or the SSX caves (`ssx-fuzzy`, `navigation-compare`).
     pub scenario: String,
     /// The robot's Zenoh endpoint, e.g. tcp/192.168.1.20:7447 (its rmw_zenohd router, or the bridge).
     #[arg(long, required_unless_present = "in_process")]

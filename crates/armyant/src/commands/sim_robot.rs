@@ -24,7 +24,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 /// `armyant sim-robot`.
 #[derive(Debug, Args)]
 pub struct SimRobotArgs {
-    /// A scenario file or shipped scenario name (the animat: `animat`, `animat-lab`, `animat-qlcs`).
+    /// A scenario file or shipped scenario name: the animat (`animat`, `animat-lab`, `animat-qlcs`) or the Labmate (`labmate-*`: also one Range per sonar).
     pub scenario: String,
     /// Where to listen, e.g. tcp/127.0.0.1:7447.
     #[arg(long, required = true)]
