@@ -976,6 +976,16 @@ impl Cave {
         self.pose
     }
 
+    /// The cave (rocks inside walls).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The goal (m).
+    pub fn goal(&self) -> (Real, Real) {
+        self.goal
+    }
+
     /// Listens: the nearest echo of the fan, from the robot's rim, with
     /// bias and relative noise, its bearing with noise, and the goal's
     /// bearing and distance. `None` once the goal is reached (within

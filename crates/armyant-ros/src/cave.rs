@@ -13,11 +13,11 @@
 //!   rate) is the cave robot's synchro drive: `linear.x = speed · top
 //!   speed`, `angular.z = turn · top turn rate`.
 
-use crate::animat::ScanView;
-use crate::msg::{LaserScan, Odometry, Twist};
+use crate::animat::{ScanGrid, ScanView};
+use crate::msg::{Header, LaserScan, Odometry, Quaternion, Time, Twist};
 use armyant_core::{Real, SeedStreams};
-use armyant_envs::course::{CaveParams, cave_sonar, nearest_echo};
-use armyant_sim::{SonarRing, wrap_angle};
+use armyant_envs::course::{Cave, CaveParams, cave_sonar, nearest_echo};
+use armyant_sim::{Pose, SonarRing, World, synchro_step, wrap_angle};
 
 /// What the cave navigators read on one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,6 +54,7 @@ impl CaveRobot {
     /// start is (1.5, 1.5) heading 45°, the goal `size − 1.5` on both axes,
     /// so it lies straight ahead.
     pub fn default_goal(params: &CaveParams) -> (Real, Real) {
+        // (size − 3)·√2 along the start heading.
         let d = (params.size - 3.0) * std::f64::consts::SQRT_2;
         (d, 0.0)
     }
@@ -101,6 +102,122 @@ impl CaveRobot {
     /// The fastest forward speed (m/s) and turn rate (rad/s) it commands.
     pub fn top_speeds(&self) -> (Real, Real) {
         (self.params.speed, self.params.turn_rate)
+    }
+}
+
+/// The simulated cave robot as a ROS robot: a fine full-circle scan (the
+/// fan's rays lie on no common grid, so each ray reads the nearest of
+/// 0.1° beams), odometry from its start, and the cave's drive.
+#[derive(Debug, Clone)]
+pub struct CaveSim {
+    world: World,
+    params: CaveParams,
+    start: Pose,
+    pose: Pose,
+    grid: ScanGrid,
+    range_max: Real,
+    twist: Twist,
+    crashes: u32,
+}
+
+impl CaveSim {
+    /// The robot of `cave` at its start; `range_max` (m, from the centre)
+    /// bounds the scan.
+    pub fn new(cave: &Cave, params: &CaveParams, range_max: Real) -> Self {
+        Self {
+            world: cave.world().clone(),
+            params: *params,
+            start: cave.pose(),
+            pose: cave.pose(),
+            grid: ScanGrid::around(0.0, 0.1_f64.to_radians()),
+            range_max,
+            twist: Twist::default(),
+            crashes: 0,
+        }
+    }
+
+    /// The pose (m, rad; the cave's frame).
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// Moves into rock or wall so far.
+    pub fn crashes(&self) -> u32 {
+        self.crashes
+    }
+
+    /// The scan's beams.
+    pub fn grid(&self) -> ScanGrid {
+        self.grid
+    }
+
+    /// A scan from the body's centre (metres, `base_scan`).
+    pub fn scan(&self, stamp: Time, scan_time: f32) -> LaserScan {
+        let ranges = (0..self.grid.count)
+            .map(|i| {
+                let a = self.pose.theta + self.grid.angle(i);
+                match self
+                    .world
+                    .cast_ray(self.pose.x, self.pose.y, a, self.range_max)
+                {
+                    Some(t) => t as f32,
+                    None => f32::INFINITY,
+                }
+            })
+            .collect();
+        LaserScan {
+            header: Header {
+                stamp,
+                frame_id: "base_scan".into(),
+            },
+            angle_min: self.grid.angle_min as f32,
+            angle_max: self.grid.angle(self.grid.count - 1) as f32,
+            angle_increment: self.grid.increment as f32,
+            time_increment: 0.0,
+            scan_time,
+            range_min: 0.0,
+            range_max: self.range_max as f32,
+            ranges,
+            intensities: Vec::new(),
+        }
+    }
+
+    /// Odometry relative to the start (`odom` → `base_link`).
+    pub fn odometry(&self, stamp: Time) -> Odometry {
+        let (s, c) = self.start.theta.sin_cos();
+        let (dx, dy) = (self.pose.x - self.start.x, self.pose.y - self.start.y);
+        let mut o = Odometry {
+            header: Header {
+                stamp,
+                frame_id: "odom".into(),
+            },
+            child_frame_id: "base_link".into(),
+            ..Odometry::default()
+        };
+        o.pose.pose.position.x = c * dx + s * dy;
+        o.pose.pose.position.y = -s * dx + c * dy;
+        o.pose.pose.orientation =
+            Quaternion::from_yaw(wrap_angle(self.pose.theta - self.start.theta));
+        o.twist.twist = self.twist;
+        o
+    }
+
+    /// Obeys `twist` for `dt` s as the cave robot moves: a synchro-drive
+    /// step; a move into rock or wall is rejected and the robot turns in
+    /// place instead. Non-finite commands are zero. Returns true on a hit.
+    pub fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
+        let finite = |v: Real| if v.is_finite() { v } else { 0.0 };
+        self.twist = *twist;
+        let (v, w) = (finite(twist.linear.x), finite(twist.angular.z));
+        let next = synchro_step(self.pose, v, w, dt);
+        let hit = self.world.disc_collides(next.x, next.y, self.params.radius);
+        self.pose = if hit {
+            synchro_step(self.pose, 0.0, w, dt)
+        } else {
+            next
+        };
+        self.crashes += u32::from(hit);
+        hit
     }
 }
 

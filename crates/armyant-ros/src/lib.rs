@@ -36,7 +36,7 @@ pub mod node;
 
 pub use animat::{AnimatRobot, AnimatSim, ScanGrid, ScanView};
 pub use attachment::{ATTACHMENT_LEN, Attachment, AttachmentError};
-pub use cave::{CaveRobot, CaveSenses};
+pub use cave::{CaveRobot, CaveSenses, CaveSim};
 pub use cdr::{CdrError, CdrReader, CdrWriter};
 pub use keys::{KeyStyle, NodeIdentity};
 pub use labmate::{LabmateRobot, LabmateSim};

@@ -344,7 +344,8 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
     if let Some(c) = super::robot_cave::cave_config(&loaded.scenario.family) {
-        return super::robot_cave::robot(&a, c);
+        let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+        return super::robot_cave::robot(&a, c, seed);
     }
     if let Some(c) = super::robot_labmate::labmate_config(&loaded.scenario.family) {
         let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);

@@ -13,7 +13,8 @@ use crate::CliError;
 use anyhow::anyhow;
 use armyant_control::fuzzy::{SelfTuner, Ssx, SsxParams, SsxSenses};
 use armyant_control::subsumption::{Network, cave};
-use armyant_envs::course::CaveParams;
+use armyant_core::SeedStreams;
+use armyant_envs::course::{Cave, CaveParams, cave_sonar, nearest_echo};
 use armyant_ros::msg::{LaserScan, Odometry, RosMessage, Twist};
 use armyant_ros::{CaveRobot, CaveSenses, NodeOptions, RosNode};
 use armyant_scenario::Family;
@@ -65,6 +66,25 @@ impl Driver {
     }
 }
 
+/// The cave robot's settings of `config`.
+pub fn cave_params(config: &NavigationConfig) -> CaveParams {
+    CaveParams {
+        rocks: config.rocks,
+        range_noise: config.range_noise,
+        range_bias: config.range_bias,
+        bearing_noise_deg: config.bearing_noise_deg,
+        ..CaveParams::default()
+    }
+}
+
+/// The cave `armyant run` draws for map `rep` of `seed`.
+pub fn cave(config: &NavigationConfig, seed: u64, rep: usize) -> Cave {
+    Cave::new(
+        &cave_params(config),
+        &SeedStreams::new(seed).child(&format!("cave/{rep}")),
+    )
+}
+
 fn parse_goal(s: &str) -> Result<(f64, f64), CliError> {
     let v: Vec<f64> = s
         .split(',')
@@ -79,16 +99,9 @@ fn parse_goal(s: &str) -> Result<(f64, f64), CliError> {
     }
 }
 
-/// `armyant robot` on a cave scenario.
-pub fn robot(a: &RobotArgs, config: &NavigationConfig) -> Result<(), CliError> {
-    if a.rules.is_some() || a.model.is_some() || a.ranges || a.in_process {
-        return Err(bad(anyhow!(
-            "{}: the cave navigators take no --rules, --model, --ranges or --in-process (choose one with --controller fuzzy|subsumption)",
-            a.scenario
-        )));
-    }
+fn driver(a: &RobotArgs, config: &NavigationConfig) -> Result<(String, Driver), CliError> {
     let name = a.controller.clone().unwrap_or_else(|| "fuzzy".into());
-    let mut driver = match name.as_str() {
+    let driver = match name.as_str() {
         "fuzzy" => Driver::Fuzzy(Box::new(
             Ssx::new(SsxParams {
                 rule_base: config.rule_base.clone(),
@@ -123,13 +136,72 @@ pub fn robot(a: &RobotArgs, config: &NavigationConfig) -> Result<(), CliError> {
             )));
         }
     };
-    let params = CaveParams {
-        rocks: config.rocks,
-        range_noise: config.range_noise,
-        range_bias: config.range_bias,
-        bearing_noise_deg: config.bearing_noise_deg,
-        ..CaveParams::default()
-    };
+    Ok((name, driver))
+}
+
+/// The in-process trajectory: the simulator's own cave robot (its fan on
+/// its world without noise, its own step) driven by the
+/// controller until the goal or the time limit (or `--steps`), written as
+/// `step,x,y,theta,crashed` like `sim-robot --trace`.
+pub fn in_process(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), CliError> {
+    let (_, mut driver) = driver(a, config)?;
+    let mut cave = cave(config, seed, a.ros.rep);
+    let params = cave_params(config);
+    let sonar = cave_sonar(&params);
+    let steps = a.steps.unwrap_or(u64::MAX);
+    let mut rows = String::from("step,x,y,theta,crashed\n");
+    let p0 = cave.pose();
+    rows.push_str(&format!("0,{},{},{},0\n", p0.x, p0.y, p0.theta));
+    let mut k = 0u64;
+    while k < steps {
+        let Some(r) = cave.sense() else { break };
+        // The fan's raw ranges, without the simulator's noise (a robot's
+        // scanner brings its own): the nearest echo by the simulator's rule.
+        let (obstacle_range, obstacle_bearing) = match nearest_echo(&r.beams, &params) {
+            Some((k, rim)) => (rim, sonar.angles[k]),
+            None => (f64::INFINITY, 0.0),
+        };
+        let s = CaveSenses {
+            obstacle_range,
+            obstacle_bearing,
+            goal_bearing: r.goal_bearing,
+            goal_distance: r.goal_distance,
+        };
+        let (speed, turn) = driver.act(&s);
+        let hit = cave.apply(speed, turn);
+        k += 1;
+        let p = cave.pose();
+        rows.push_str(&format!("{k},{},{},{},{}\n", p.x, p.y, p.theta, hit as u8));
+    }
+    let score = cave.score();
+    let summary =
+        serde_json::json!({"steps": k, "reached": score.reached, "collisions": score.collisions});
+    match &a.trace {
+        Some(path) => {
+            std::fs::write(path, rows).map_err(|e| failed(anyhow!("{}: {e}", path.display())))?;
+            println!("{summary}");
+        }
+        None => {
+            print!("{rows}");
+            eprintln!("{summary}");
+        }
+    }
+    Ok(())
+}
+
+/// `armyant robot` on a cave scenario.
+pub fn robot(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), CliError> {
+    if a.rules.is_some() || a.model.is_some() || a.ranges {
+        return Err(bad(anyhow!(
+            "{}: the cave navigators take no --rules, --model or --ranges (choose one with --controller fuzzy|subsumption)",
+            a.scenario
+        )));
+    }
+    if a.in_process {
+        return in_process(a, config, seed);
+    }
+    let (name, mut driver) = driver(a, config)?;
+    let params = cave_params(config);
     let goal = match &a.goal {
         Some(g) => parse_goal(g)?,
         None => CaveRobot::default_goal(&params),

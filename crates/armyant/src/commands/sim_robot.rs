@@ -13,7 +13,7 @@ use super::robot::{RosArgs, setup, stop_flag};
 use crate::CliError;
 use anyhow::anyhow;
 use armyant_ros::msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
-use armyant_ros::{AnimatSim, LabmateSim, NodeOptions, RosNode, RosPublisher};
+use armyant_ros::{AnimatSim, CaveSim, LabmateSim, NodeOptions, RosNode, RosPublisher};
 use armyant_sim::Pose;
 use clap::Args;
 use std::io::Write;
@@ -69,6 +69,7 @@ fn wall_time() -> Time {
 enum Sim {
     Animat(AnimatSim),
     Labmate(LabmateSim),
+    Cave(CaveSim),
 }
 
 impl Sim {
@@ -76,6 +77,7 @@ impl Sim {
         match self {
             Sim::Animat(s) => s.pose(),
             Sim::Labmate(s) => s.pose(),
+            Sim::Cave(s) => s.pose(),
         }
     }
 
@@ -83,6 +85,7 @@ impl Sim {
         match self {
             Sim::Animat(s) => s.crashes(),
             Sim::Labmate(s) => s.crashes(),
+            Sim::Cave(s) => s.crashes(),
         }
     }
 
@@ -90,6 +93,7 @@ impl Sim {
         match self {
             Sim::Animat(s) => s.apply(t, dt),
             Sim::Labmate(s) => s.apply(t, dt),
+            Sim::Cave(s) => s.apply(t, dt),
         }
     }
 
@@ -97,6 +101,7 @@ impl Sim {
         match self {
             Sim::Animat(s) => s.grid(),
             Sim::Labmate(s) => s.grid(),
+            Sim::Cave(s) => s.grid(),
         }
     }
 }
@@ -114,6 +119,10 @@ impl Outputs {
         // scan has them too.
         match sim {
             Sim::Animat(s) => {
+                self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
+                self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
+            }
+            Sim::Cave(s) => {
                 self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
                 self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
             }
@@ -138,13 +147,21 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
     a.ros.check()?;
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     super::robot::refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
-    if super::robot_cave::cave_config(&loaded.scenario.family).is_some() {
-        return Err(CliError::BadInput(anyhow!(
-            "{}: sim-robot does not simulate the SSX caves yet (`armyant robot` drives their navigators on a robot; test them against a scan of your own)",
-            a.scenario
-        )));
-    }
-    let (mut sim, start, dt) = match super::robot_labmate::labmate_config(&loaded.scenario.family) {
+    let family = &loaded.scenario.family;
+    let (mut sim, start, dt) = match super::robot_labmate::labmate_config(family) {
+        None if super::robot_cave::cave_config(family).is_some() => {
+            let c = super::robot_cave::cave_config(family)
+                .ok_or_else(|| CliError::BadInput(anyhow!("not a cave scenario")))?;
+            let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+            let cave = super::robot_cave::cave(c, seed, a.ros.rep);
+            let params = super::robot_cave::cave_params(c);
+            let start = cave.pose();
+            (
+                Sim::Cave(CaveSim::new(&cave, &params, a.range_max)),
+                start,
+                armyant_envs::course::CAVE_DT,
+            )
+        }
         Some(c) => {
             let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
             let s = super::robot_labmate::setup(c, &a.ros, seed)?;
