@@ -344,3 +344,56 @@ def test_a_cave_navigator_stops_on_a_stale_scan(fake):
                                     for t, tw, _ in fake.received()), timeout=5.0)
         code, out, err = interrupt(p)
     assert "no LaserScan for 300 ms" in err and summary(out)["stale_stops"] == 1
+
+
+def cave_loop(tmp, controller, steps):
+    port = free_port()
+    sim_trace = tmp / f"sim-{controller}.csv"
+    with spawned("sim-robot", "navigation-compare", "--listen", f"tcp/127.0.0.1:{port}", "--lockstep",
+                 "--steps", steps, "--idle-exit", 30, "--trace", sim_trace) as sim:
+        with spawned("robot", "navigation-compare", "--controller", controller, "--connect",
+                     f"tcp/127.0.0.1:{port}", "--lockstep", "--steps", steps, "--idle-exit", 30) as rob:
+            r_out, r_err = rob.communicate(timeout=300)
+            assert rob.returncode == 0, r_err
+        s_out, s_err = sim.communicate(timeout=30)
+        assert sim.returncode == 0, s_err
+    return trace(sim_trace), summary(r_out), summary(s_out)
+
+
+def cave_reference(tmp, controller):
+    out = tmp / f"in-process-{controller}.csv"
+    s = summary(armyant("robot", "navigation-compare", "--controller", controller, "--in-process",
+                        "--trace", out).stdout)
+    assert s["reached"] and s["collisions"] == 0, s
+    return trace(out)
+
+
+def test_the_cave_subsumption_network_reproduces_its_in_process_run_to_the_goal(tmp_path):
+    ref = cave_reference(tmp_path, "subsumption")
+    steps = len(ref) - 1
+    looped, rob, sim = cave_loop(tmp_path, "subsumption", steps)
+    assert len(looped) == len(ref)
+    worst = max(abs(a[0] - b[0]) + abs(a[1] - b[1]) for a, b in zip(ref, looped))
+    assert worst < 1e-6, f"largest |Δx|+|Δy| = {worst} m"
+    assert rob["decisions"] == steps and rob["undecodable"] == {"scan": 0, "odometry": 0}
+    gx, gy = 18.5, 18.5
+    assert np.hypot(looped[-1][0] - gx, looped[-1][1] - gy) < 0.5, looped[-1]
+    print(f"\ncave subsumption: {steps} steps to the goal agree, largest position difference {worst:.2e} m; "
+          f"robot latency median {rob['latency_us']['median']} µs, p99 {rob['latency_us']['p99']} µs")
+
+
+def test_the_ssx_navigator_reaches_the_caves_goal_over_the_wire(tmp_path):
+    """Not step for step: the nearest echo's beam is a discontinuous choice, and
+    at the cave's symmetric start (a corner, heading along its diagonal) the
+    two beams either side of ahead tie; the wire's f32 ranges and the scan's
+    0.1° beams break the tie the other way from the simulator's f64 casts, so
+    the paths part after a few steps. Both reach the goal without contact."""
+    ref = cave_reference(tmp_path, "fuzzy")
+    looped, rob, sim = cave_loop(tmp_path, "fuzzy", 1200)
+    d = [np.hypot(x - 18.5, y - 18.5) for x, y, _, _ in looped]
+    reached = next((k for k, v in enumerate(d) if v < 0.5), None)
+    assert reached is not None, f"the goal was not reached (nearest {min(d):.2f} m)"
+    assert sum(r[3] for r in looped[:reached + 1]) == 0, "contacts on the way"
+    agree = next(k for k, (a, b) in enumerate(zip(ref, looped)) if abs(a[0] - b[0]) + abs(a[1] - b[1]) > 1e-6)
+    print(f"\ncave SSX fuzzy: goal reached over the wire at step {reached} (in-process: {len(ref) - 1}), "
+          f"no contact; the paths agree for the first {agree} steps")
