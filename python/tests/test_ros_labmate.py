@@ -397,3 +397,36 @@ def test_the_ssx_navigator_reaches_the_caves_goal_over_the_wire(tmp_path):
     agree = next(k for k, (a, b) in enumerate(zip(ref, looped)) if abs(a[0] - b[0]) + abs(a[1] - b[1]) > 1e-6)
     print(f"\ncave SSX fuzzy: goal reached over the wire at step {reached} (in-process: {len(ref) - 1}), "
           f"no contact; the paths agree for the first {agree} steps")
+
+
+@pytest.mark.parametrize("scenario, sonars, max_range", [("labmate-smoke", 8, MAX_R), ("ssx-fuzzy", 9, 3.0 - 0.3)])
+def test_sim_robot_publishes_one_range_per_sonar(scenario, sonars, max_range):
+    """Where the robot has a sonar ring (the Labmate's eight, the cave's nine
+    acoustic beams), `sim-robot` publishes one `sensor_msgs/Range` per sonar,
+    read here with rosbags."""
+    port = free_port()
+    c = zenoh.Config()
+    c.insert_json5("mode", '"peer"')
+    c.insert_json5("connect/endpoints", json.dumps([f"tcp/127.0.0.1:{port}"]))
+    c.insert_json5("scouting/multicast/enabled", "false")
+    got = {}
+    with spawned("sim-robot", scenario, "--listen", f"tcp/127.0.0.1:{port}", "--lockstep",
+                 "--idle-exit", 10) as sim:
+        time.sleep(0.3)
+        s = zenoh.open(c)
+        try:
+            subs = [s.declare_subscriber(
+                key(f"sonar_{i}", "sensor_msgs/msg/Range"),
+                lambda sample, i=i: got.__setitem__(
+                    i, TS.deserialize_cdr(sample.payload.to_bytes(), "sensor_msgs/msg/Range")))
+                for i in range(1, sonars + 2)]
+            assert wait_for(lambda: len(got) >= sonars, timeout=10.0), (sorted(got), sim.poll())
+            time.sleep(0.3)
+            del subs
+        finally:
+            s.close()
+    assert sorted(got) == list(range(1, sonars + 1)), "one Range per sonar, no more"
+    for i, r in got.items():
+        assert r.header.frame_id == f"sonar_{i}" and r.radiation_type == 0
+        assert r.max_range == pytest.approx(max_range, abs=1e-6)
+        assert r.range > 0 and (np.isinf(r.range) or r.range <= max_range + 1e-6)

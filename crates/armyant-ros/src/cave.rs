@@ -14,7 +14,7 @@
 //!   speed`, `angular.z = turn · top turn rate`.
 
 use crate::animat::{ScanGrid, ScanView};
-use crate::msg::{Header, LaserScan, Odometry, Quaternion, Time, Twist};
+use crate::msg::{Header, LaserScan, Odometry, Quaternion, Range, Time, Twist};
 use armyant_core::{Real, SeedStreams};
 use armyant_envs::course::{Cave, CaveParams, cave_sonar, nearest_echo};
 use armyant_sim::{Pose, SonarRing, World, synchro_step, wrap_angle};
@@ -182,6 +182,36 @@ impl CaveSim {
         }
     }
 
+    /// One `Range` per beam of the acoustic fan (frame `sonar_<i>`,
+    /// 1-based from the right, on the rim): the simulator's noise-free
+    /// reading from the rim; `+∞` when nothing echoes within the cut-off.
+    pub fn ranges(&self, stamp: Time) -> Vec<Range> {
+        let sonar = cave_sonar(&self.params);
+        let mut out = vec![0.0; sonar.beams()];
+        let mut rng = SeedStreams::new(0).stream("unused");
+        sonar.read(&self.world, self.pose, &mut rng, &mut out);
+        let p = &self.params;
+        out.iter()
+            .enumerate()
+            .map(|(i, &x)| Range {
+                header: Header {
+                    stamp,
+                    frame_id: format!("sonar_{}", i + 1),
+                },
+                radiation_type: Range::ULTRASOUND,
+                field_of_view: (2.0 * sonar.beam_half_angle) as f32,
+                min_range: (sonar.min_range - p.radius).max(0.0) as f32,
+                max_range: (p.max_range - p.radius) as f32,
+                range: if x >= p.max_range {
+                    f32::INFINITY
+                } else {
+                    (x - p.radius).max(0.0) as f32
+                },
+                variance: 0.0,
+            })
+            .collect()
+    }
+
     /// Odometry relative to the start (`odom` → `base_link`).
     pub fn odometry(&self, stamp: Time) -> Odometry {
         let (s, c) = self.start.theta.sin_cos();
@@ -339,5 +369,38 @@ mod tests {
         assert!(robot.twist(Real::NAN, Real::NAN).is_zero());
         let empty = robot.sense(&LaserScan::default(), &odom);
         assert_eq!(empty.obstacle_range, Real::INFINITY);
+    }
+
+    #[test]
+    fn the_simulated_caves_ranges_give_the_nearest_echo_of_its_scan() {
+        let p = CaveParams::default();
+        let cave = Cave::new(&p, &SeedStreams::new(4).child("cave/0"));
+        let mut sim = CaveSim::new(&cave, &p, 3.5);
+        let robot = CaveRobot::new(&p, CaveRobot::default_goal(&p));
+        let mut seen = 0;
+        for k in 0..150 {
+            let ranges = sim.ranges(Time::default());
+            assert_eq!(ranges.len(), 9);
+            let nearest = ranges
+                .iter()
+                .map(|r| r.range as Real)
+                .fold(Real::INFINITY, Real::min);
+            let s = robot.sense(
+                &sim.scan(Time::default(), 0.2),
+                &sim.odometry(Time::default()),
+            );
+            if nearest.is_finite() {
+                assert!(
+                    (nearest - s.obstacle_range).abs() < 0.05,
+                    "{k}: {nearest} {s:?}"
+                );
+                seen += 1;
+            } else {
+                assert_eq!(s.obstacle_range, Real::INFINITY);
+            }
+            let turn = if k % 40 < 20 { 0.3 } else { -0.4 };
+            sim.apply(&robot.twist(1.0, turn), 0.2);
+        }
+        assert!(seen > 10, "{seen}");
     }
 }

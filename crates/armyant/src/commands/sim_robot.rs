@@ -124,6 +124,9 @@ impl Outputs {
             }
             Sim::Cave(s) => {
                 self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
+                for (p, r) in self.ranges.iter_mut().zip(s.ranges(stamp)) {
+                    p.publish(&r).map_err(failed)?;
+                }
                 self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
             }
             Sim::Labmate(s) => {
@@ -199,13 +202,16 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
             .map_err(bad_name)?,
         ranges: Vec::new(),
     };
-    if let Sim::Labmate(l) = &sim {
-        for i in 1..=l.sonars() {
-            out.ranges.push(
-                node.publisher::<Range>(&format!("sonar_{i}"))
-                    .map_err(bad_name)?,
-            );
-        }
+    let sonars = match &sim {
+        Sim::Labmate(l) => l.sonars(),
+        Sim::Cave(_) => armyant_envs::course::CAVE_BEAMS,
+        Sim::Animat(_) => 0,
+    };
+    for i in 1..=sonars {
+        out.ranges.push(
+            node.publisher::<Range>(&format!("sonar_{i}"))
+                .map_err(bad_name)?,
+        );
     }
     let cmds = node
         .subscriber::<Twist>(&a.ros.cmd_topic, 256)
