@@ -37,6 +37,7 @@ use std::f64::consts::FRAC_PI_2;
 #[doc(no_inline)]
 pub use crate::cave::{
     CAVE_BEAMS, CAVE_DT, Cave, CaveParams, CaveReading, CaveScore, MAX_CAVE_ROCKS, cave_map,
+    cave_sonar, nearest_echo,
 };
 
 /// Sampling step of the centreline (m).

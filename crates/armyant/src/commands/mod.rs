@@ -4,8 +4,13 @@ pub mod dcs;
 pub mod list;
 pub mod replay;
 pub mod report;
+pub mod robot;
+pub mod robot_cave;
+pub mod robot_labmate;
+pub mod ros;
 pub mod rules;
 pub mod run;
+pub mod sim_robot;
 pub mod validate;
 
 use crate::{CliError, builtin};
