@@ -24,6 +24,23 @@ def test_run_returns_the_metrics_and_load_run_reads_it_back(tmp_path):
     assert "[environment]" in again.scenario_toml
 
 
+def test_world_json_round_trips_through_load_run(tmp_path):
+    import json
+
+    r = armyant.run("animat", overrides={"scenario.seeds": 1, "scenario.trials": 1}, out=tmp_path / "w",
+                    binary=BIN)
+    text = (r.path / "world.json").read_text()
+    assert r.world == json.loads(text)
+    # The same document written back reads as the same world.
+    (tmp_path / "copy.json").write_text(json.dumps(r.world))
+    assert json.loads((tmp_path / "copy.json").read_text()) == r.world
+    shapes = r.world.get("shapes") or r.world.get("obstacles") or []
+    assert shapes, f"world.json names no shapes: {sorted(r.world)}"
+    # A family without a spatial world has none.
+    x = armyant.run("mux6", overrides={"scenario.seeds": 1}, out=tmp_path / "m", binary=BIN)
+    assert x.world is None
+
+
 def test_run_with_a_bad_override_raises_scenario_error(tmp_path):
     with pytest.raises(armyant.ScenarioError, match="max_steps"):
         armyant.run("animat", overrides={"environment.max_steps": -1}, out=tmp_path / "x", binary=BIN)

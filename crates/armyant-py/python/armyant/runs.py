@@ -15,7 +15,9 @@ class Run:
     """A run folder read back: ``path``, ``meta`` (meta.json), ``summary``
     (summary.json), ``metrics`` (summary's ``metrics``: ``"<controller>.<metric>"``
     → number), ``tables`` (every ``*.csv`` as a list of dict rows, by file
-    stem, e.g. ``tables["metrics"]``) and ``scenario_toml``."""
+    stem, e.g. ``tables["metrics"]``), ``scenario_toml`` and ``world`` (world.json:
+    the run's shapes, goals, beacons, robot bodies and sensor layouts; ``None``
+    for a family without a spatial world)."""
 
     def __init__(self, path):
         self.path = pathlib.Path(path)
@@ -31,6 +33,8 @@ class Run:
                 self.tables[f.stem] = list(csv.DictReader(fh))
         toml = self.path / "scenario.resolved.toml"
         self.scenario_toml = toml.read_text() if toml.is_file() else None
+        world = self.path / "world.json"
+        self.world = json.loads(world.read_text()) if world.is_file() else None
 
     def __repr__(self):
         return f"Run({str(self.path)!r}, {len(self.metrics)} metrics, tables {sorted(self.tables)})"
