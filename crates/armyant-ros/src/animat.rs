@@ -165,6 +165,46 @@ pub struct ScanGrid {
 }
 
 impl ScanGrid {
+    /// A `LaserScan` of `world` seen from `pose` on this grid (frame
+    /// `base_scan`): each beam's first hit within `range_max` metres, in
+    /// metres (`metres_per_unit` converts the world's units), `+∞` where
+    /// nothing is hit.
+    pub fn scan(
+        &self,
+        world: &World,
+        pose: Pose,
+        range_max: Real,
+        metres_per_unit: Real,
+        stamp: Time,
+        scan_time: f32,
+    ) -> LaserScan {
+        let max_units = range_max / metres_per_unit;
+        let ranges = (0..self.count)
+            .map(|i| {
+                let a = pose.theta + self.angle(i);
+                match world.cast_ray(pose.x, pose.y, a, max_units) {
+                    Some(t) => (t * metres_per_unit) as f32,
+                    None => f32::INFINITY,
+                }
+            })
+            .collect();
+        LaserScan {
+            header: Header {
+                stamp,
+                frame_id: "base_scan".into(),
+            },
+            angle_min: self.angle_min as f32,
+            angle_max: self.angle(self.count - 1) as f32,
+            angle_increment: self.increment as f32,
+            time_increment: 0.0,
+            scan_time,
+            range_min: 0.0,
+            range_max: range_max as f32,
+            ranges,
+            intensities: Vec::new(),
+        }
+    }
+
     /// A full-circle grid on which every ray of `detectors` lies exactly
     /// (the ray spacing divided by the smallest `m ≤ 64` that puts every ray
     /// on it), so the robot's nearest-beam lookup reads the very rays the
@@ -268,31 +308,14 @@ impl AnimatSim {
 
     /// A scan of the world from the current pose (metres, `base_scan`).
     pub fn scan(&self, stamp: Time, scan_time: f32) -> LaserScan {
-        let max_units = self.range_max / self.scale;
-        let ranges = (0..self.grid.count)
-            .map(|i| {
-                let a = self.pose.theta + self.grid.angle(i);
-                match self.world.cast_ray(self.pose.x, self.pose.y, a, max_units) {
-                    Some(t) => (t * self.scale) as f32,
-                    None => f32::INFINITY,
-                }
-            })
-            .collect();
-        LaserScan {
-            header: Header {
-                stamp,
-                frame_id: "base_scan".into(),
-            },
-            angle_min: self.grid.angle_min as f32,
-            angle_max: self.grid.angle(self.grid.count - 1) as f32,
-            angle_increment: self.grid.increment as f32,
-            time_increment: 0.0,
+        self.grid.scan(
+            &self.world,
+            self.pose,
+            self.range_max,
+            self.scale,
+            stamp,
             scan_time,
-            range_min: 0.0,
-            range_max: self.range_max as f32,
-            ranges,
-            intensities: Vec::new(),
-        }
+        )
     }
 
     /// Odometry: the pose relative to the start (metres, `odom` →

@@ -153,33 +153,14 @@ impl CaveSim {
 
     /// A scan from the body's centre (metres, `base_scan`).
     pub fn scan(&self, stamp: Time, scan_time: f32) -> LaserScan {
-        let ranges = (0..self.grid.count)
-            .map(|i| {
-                let a = self.pose.theta + self.grid.angle(i);
-                match self
-                    .world
-                    .cast_ray(self.pose.x, self.pose.y, a, self.range_max)
-                {
-                    Some(t) => t as f32,
-                    None => f32::INFINITY,
-                }
-            })
-            .collect();
-        LaserScan {
-            header: Header {
-                stamp,
-                frame_id: "base_scan".into(),
-            },
-            angle_min: self.grid.angle_min as f32,
-            angle_max: self.grid.angle(self.grid.count - 1) as f32,
-            angle_increment: self.grid.increment as f32,
-            time_increment: 0.0,
+        self.grid.scan(
+            &self.world,
+            self.pose,
+            self.range_max,
+            1.0,
+            stamp,
             scan_time,
-            range_min: 0.0,
-            range_max: self.range_max as f32,
-            ranges,
-            intensities: Vec::new(),
-        }
+        )
     }
 
     /// One `Range` per beam of the acoustic fan (frame `sonar_<i>`,
