@@ -41,6 +41,14 @@ fn help_of_the_program_and_of_every_subcommand() {
         ("help_dcs_rules", &["dcs", "rules", "--help"]),
         ("help_world", &["world", "--help"]),
         ("help_agent", &["agent", "--help"]),
+        ("help_replay", &["replay", "--help"]),
+        ("help_report", &["report", "--help"]),
+        ("help_robot", &["robot", "--help"]),
+        ("help_sim_robot", &["sim-robot", "--help"]),
+        ("help_ros", &["ros", "--help"]),
+        ("help_ros_encode", &["ros", "encode", "--help"]),
+        ("help_ros_decode", &["ros", "decode", "--help"]),
+        ("help_ros_keys", &["ros", "keys", "--help"]),
     ] {
         let (code, out, err) = armyant(args, tmp.path());
         assert_eq!(code, Some(0), "{args:?}: {err}");
