@@ -19,23 +19,10 @@
 //!
 //! `scenarios/dlcs-animat.toml` runs the seed's Figure 2 settings (two
 //! agents, GA and BBA off, classifier passing only, `S_TX = S_RX = 80 %` of
-//! the current maximum, caps 1, interval 1) over 100 seeds. Taken
-//! literally — every accepted rule replaces a weak one, duplicates
-//! included ([`DlcsParams::accept_duplicates`]) — both rule lists converge
-//! to copies of one goal-steering rule, as the seed says; in armyant's
-//! animat such a rule drives the robot into the first wall and stops it
-//! there, so DLCS agents reached the goal in 0.5 % of runs against 2.5 %
-//! for isolated LCSs: the seed's result does not reproduce. Without
-//! duplicates, 3.5 % against 2.5 % (not significant). See the scenario
-//! file for the numbers.
-//!
-//! ## Scale
-//!
-//! `benches/scale.rs`, 1,000 agents in one process on a `LocalBus`
-//! (shared 2-core machine): 733 ms per swarm step with every agent
-//! broadcasting its best rule every cycle (about 10⁶ authenticated
-//! deliveries per step: 1.4 steps/s), 13 ms with `T_classifier = 100`
-//! (77 steps/s).
+//! the current maximum, caps 1, interval 1); whether sharing beats
+//! isolation there, the swarm-step cost at scale (`benches/scale.rs`) and
+//! the Zenoh throughput are measured in `docs/results/dlcs.md` (one home
+//! per number).
 #![warn(missing_docs)]
 
 pub mod agent;

@@ -34,37 +34,16 @@
 //!
 //! # Which coupling form
 //!
-//! All four forms are kept; `scenarios/heartbeat-sweep*.toml` plot them
-//! over the seed's range 0.1 … 1.0 from start A, start B and two random
-//! starts (N = 3, ω² = 1.2, 1.3, 1.4). What they show:
-//!
-//! * [`CouplingForm::Literal`] (`+Σ λ_ij x_j`, the seed's summing junction
-//!   as written) reproduces `reference/heartbeat.md` to 1e-5 (tested) but
-//!   not the seed's range: a splay branch rising 1.167 → 1.298 for
-//!   λ = 0.2 … 0.5 coexists with an in-phase branch falling 0.795 → 0.213,
-//!   and every start overflows from λ ≈ 0.65.
-//! * [`CouplingForm::Diffusive`] (`Σ λ_ij (x_j − x_i)`) is the form the
-//!   project uses to reproduce the seed: from three of the four starts it
-//!   entrains above every free frequency for λ ≥ 0.2 and rises smoothly,
-//!   ω = 1.326, 1.439, 1.637, 1.811, 2.045 at λ = 0.2, 0.3, 0.5, 0.7, 1.0
-//!   (ratio to the mean natural ω: slope 0.82 per unit coupling, r² = 0.996),
-//!   never overflows, and matches the seed's own numbers: its Table II
-//!   entrained/natural ratios for oscillator 1 at λ = 0.3, 0.5, 0.7 are
-//!   1.385, 1.566, 1.716; this form gives 1.380, 1.570, 1.737. It is still
-//!   multistable: from start B (a near in-phase start) it locks in phase at
-//!   ≈ 1.09, the mean natural frequency, *below* the fastest free oscillator
-//!   — the state a speed-control trip point reads as "not coupled".
-//! * [`CouplingForm::Subtractive`] (`−Σ λ_ij x_j`, the literal form with
-//!   inhibitory coupling — the sign of the seed's own Fig. 3 and load-error
-//!   examples, −0.3) has a rising branch ω ≈ 1.122 + 0.697 λ over 0.3 … 1.0
-//!   and no overflow (differential stiffness ω² − λ > 0), but from start A
-//!   and random starts it falls onto a slower branch (0.83 → 0.54) at larger
-//!   λ. With four oscillators (Fig. 3) it is the form that locks all four
-//!   above every natural frequency.
-//! * [`CouplingForm::Normalised`] (λ/(N − 1)) is the literal form at half the
-//!   coupling for N = 3: no overflow up to 1.0, the splay branch rises
-//!   1.135 → 1.298 but only clears the fastest free frequency from λ ≈ 0.4,
-//!   and start B still falls.
+//! All four forms are kept. [`CouplingForm::Literal`] (`+Σ λ_ij x_j`, the
+//! seed's summing junction as written) reproduces `reference/heartbeat.md`
+//! (tested) but is multistable and overflows within the seed's coupling
+//! range; [`CouplingForm::Diffusive`] (`Σ λ_ij (x_j − x_i)`) is the form
+//! the shipped scenarios use to reproduce the seed's entrainment above
+//! every free frequency; [`CouplingForm::Subtractive`] (`−Σ λ_ij x_j`) is
+//! the sign of the seed's own examples; [`CouplingForm::Normalised`] scales
+//! the literal coupling by `1/(N − 1)`. The measured branches, ratios and
+//! the comparison with the seed's Table II are in `docs/results/heartbeat.md`
+//! (one home per number).
 //!
 //! # Example
 //!
