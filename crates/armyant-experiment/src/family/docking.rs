@@ -188,7 +188,7 @@ pub fn trial(
 }
 
 /// [`trial`], recording every step into `trace` when given (replay, issue 17).
-pub fn trial_traced(
+pub(crate) fn trial_traced(
     c: &mut dyn Composition,
     env: &mut Docking,
     env_rng: &mut armyant_core::Rng,
@@ -260,7 +260,7 @@ fn learn(
 }
 
 /// The three modules of the DOL, fresh, drawing from `module/<variant>/…`.
-pub fn dol_modules(
+pub(crate) fn dol_modules(
     config: &DockingConfig,
     streams: &SeedStreams,
     thinker_variant: (&str, &str),
@@ -299,7 +299,7 @@ pub fn dol_modules(
 /// bits, the beacon thinker the detector bits; the combiner's input is the
 /// translation proposal then the rotation proposal, and its action is a
 /// full command (rotation high bits, translation low).
-pub fn docking_mediator() -> Mediator {
+pub(crate) fn docking_mediator() -> Mediator {
     Mediator::new(6, vec![RANGE_BITS.to_vec(), BEACON_BITS.to_vec()])
         .expect("the docking splits name sensor bits 0..6")
 }

@@ -32,7 +32,7 @@ use armyant_scenario::family::heartbeat::{Experiment, HeartbeatConfig, form_name
 use entrainment::entrainment;
 use load_error::load_error;
 use pallet::pallet;
-pub use pallet::{ROBOT_RADIUS, pallet_wall};
+pub(crate) use pallet::{ROBOT_RADIUS, pallet_wall};
 use rand::Rng as _;
 use rayon::prelude::*;
 use speed::speed_control;

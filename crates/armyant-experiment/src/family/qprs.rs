@@ -150,7 +150,7 @@ fn episode(
 }
 
 /// Trains and tests one learner on one seed.
-pub fn run_learner(
+pub(crate) fn run_learner(
     config: &QprsConfig,
     representation: Representation,
     episodes: usize,

@@ -83,7 +83,7 @@ fn params(balance_steps: usize) -> CartPoleParams {
 
 /// `pole.c`'s 162 boxes: x in 3 bins (±0.8 m), ẋ in 3 (±0.5 m/s), θ in 6
 /// (0, ±1°, ±6°), θ̇ in 3 (±50°/s).
-pub fn pole_box(s: &CartPoleState) -> usize {
+pub(crate) fn pole_box(s: &CartPoleState) -> usize {
     let (one, six, fifty) = (1f64.to_radians(), 6f64.to_radians(), 50f64.to_radians());
     let bin3 = |v: Real, t: Real| {
         if v < -t {
@@ -146,7 +146,7 @@ fn scaled(s: &CartPoleState) -> [Real; 4] {
 
 /// Centres (in the scaled state) of `pole.c`'s 162 boxes: the middle of
 /// each bin, the outer bins taken as wide as the next inner one.
-pub fn box_centres() -> Vec<Vec<Real>> {
+pub(crate) fn box_centres() -> Vec<Vec<Real>> {
     let x = [-1.6, 0.0, 1.6];
     let xd = [-1.0, 0.0, 1.0];
     let th = [-9.0, -3.5, -0.5, 0.5, 3.5, 9.0].map(|d: Real| d.to_radians());

@@ -9,7 +9,7 @@ use armyant_sim::{Pose, Shape, Swarm, World};
 /// entrained command (≈ 16) at ≈ 0.16 m/s, a small robot's carrying pace.
 const METRES_PER_COMMAND: Real = 0.01;
 /// Robot radius and half track (m), a small Army Ant.
-pub const ROBOT_RADIUS: Real = 0.1;
+pub(crate) const ROBOT_RADIUS: Real = 0.1;
 /// See [`ROBOT_RADIUS`].
 const HALF_TRACK: Real = 0.08;
 /// Spacing of the robots under the pallet (m), rows of two abreast.
@@ -24,7 +24,7 @@ const SLOWED: Real = 0.97;
 
 /// The pallet's obstacle: a wall 1 m thick and 6 m long whose face is
 /// `obstacle_distance` ahead of the front robots' start.
-pub fn pallet_wall(c: &HeartbeatConfig) -> Shape {
+pub(crate) fn pallet_wall(c: &HeartbeatConfig) -> Shape {
     Shape::Rect {
         x: c.obstacle_distance + 0.5,
         y: 0.0,

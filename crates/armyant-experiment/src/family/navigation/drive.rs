@@ -76,7 +76,7 @@ pub struct CourseStep {
 
 /// Runs `driver` down the course `p` with the network settings `vp` (its
 /// lane width is taken from the course). Randomness as in [`Course::new`].
-pub fn run_course(
+pub(crate) fn run_course(
     p: &CourseParams,
     vp: VehicleParams,
     driver: Driver,
@@ -177,7 +177,7 @@ fn senses(r: &CaveReading) -> SsxSenses {
 /// the classifier system's selection draws from `streams.stream("lcs")`).
 /// A learning classifier system is paid each step: progress toward the goal
 /// as a fraction of a full-speed step, −1 when it bumps.
-pub fn run_cave(p: &CaveParams, driver: &mut CaveDriver, streams: &SeedStreams) -> CaveRun {
+pub(crate) fn run_cave(p: &CaveParams, driver: &mut CaveDriver, streams: &SeedStreams) -> CaveRun {
     let mut cave = Cave::new(p, streams);
     let mut rng = streams.stream("lcs");
     let mut dominant = Vec::new();
