@@ -346,7 +346,10 @@ impl DcsRecord {
 }
 
 /// Runs `task = "labmate"`.
-pub(crate) fn run_labmate(ctx: &RunCtx<'_>, config: &DcsConfig) -> Result<LabmateRecord, ExperimentError> {
+pub(crate) fn run_labmate(
+    ctx: &RunCtx<'_>,
+    config: &DcsConfig,
+) -> Result<LabmateRecord, ExperimentError> {
     let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();

@@ -190,7 +190,11 @@ pub fn rep_streams(seed: u64, rep: usize) -> SeedStreams {
 
 /// Agent `i`'s random initial rule list in repetition `streams`: the same
 /// in every mode and in every process.
-pub(crate) fn initial_rules(config: &DlcsConfig, streams: &SeedStreams, i: usize) -> Vec<Classifier> {
+pub(crate) fn initial_rules(
+    config: &DlcsConfig,
+    streams: &SeedStreams,
+    i: usize,
+) -> Vec<Classifier> {
     random_population(
         &config.lcs,
         &mut streams.stream(&format!("rules/agent-{i}")),
