@@ -53,6 +53,12 @@ fn assert_same(a: &DlcsRecord, b: &DlcsRecord) {
         fb.iter().map(|f| &f.0).collect::<Vec<_>>()
     );
     for ((name, x), (_, y)) in fa.iter().zip(&fb) {
+        // The replay's per-step trace is recorded in process only: a mode
+        // run by agents over a transport reports trials and paths, not
+        // every step (the replay then draws `trajectories.csv`).
+        if name == "steps.csv" {
+            continue;
+        }
         assert!(x == y, "{name} differs");
     }
 }
