@@ -7,24 +7,28 @@
 //! for `--stale-ms`, or a message that does not decode, publishes a zero
 //! `Twist` and says so on stderr; Ctrl-C (or SIGTERM) publishes a zero
 //! `Twist` before exiting. Undecodable messages are counted in the summary
-//! printed on stdout at exit.
+//! printed on stdout at exit. The loop itself is `armyant_ros::drive`,
+//! shared with the cave and Labmate controllers; this file prints what it
+//! reports.
 
 use crate::CliError;
 use anyhow::anyhow;
 use armyant_core::{Controller, Environment, Rng, SeedStreams};
 use armyant_envs::animat::{Animat, AnimatSensors, Wheels};
 use armyant_experiment::controllers::AnimatController;
+use armyant_ros::drive::{self, Control, Drive, DriveError, DriveOptions, Event, Reading};
 use armyant_ros::keys::KeyStyle;
-use armyant_ros::msg::{LaserScan, Odometry, RosMessage, Time, Twist};
-use armyant_ros::{AnimatRobot, NodeOptions, RosNode};
+use armyant_ros::msg::Twist;
+use armyant_ros::{AnimatRobot, NodeOptions};
 use armyant_scenario::{ControllerConfig, ControllerKind, EnvironmentConfig, Family};
 use armyant_sim::Pose;
 use clap::{Args, ValueEnum};
-use std::io::Write;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Which key convention to speak.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -299,17 +303,6 @@ pub fn stop_flag() -> Result<Arc<AtomicBool>, CliError> {
     Ok(flag)
 }
 
-#[derive(Debug, Default)]
-struct Counts {
-    scans: u64,
-    odoms: u64,
-    bad_scans: u64,
-    bad_odoms: u64,
-    decisions: u64,
-    stale_stops: u64,
-    duplicates: u64,
-}
-
 /// Refuses, with the reason, a scenario family that has no robot mapping
 /// (exit 2); `Ok` for the animat and the Labmate.
 pub fn refuse_unmapped(scenario: &str, family: &Family) -> Result<(), CliError> {
@@ -374,234 +367,230 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
     let streams = SeedStreams::new(s.seed).child(&format!("rep-{}", a.ros.rep));
     let name = s.controller.name.clone();
     let mut init: Rng = streams.stream(&format!("init/{name}"));
-    let mut rng: Rng = streams.stream(&format!("controller/{name}"));
-    let mut controller =
-        AnimatController::build(&name, &s.controller.kind, &mut init).map_err(bad)?;
+    let rng: Rng = streams.stream(&format!("controller/{name}"));
+    let controller = AnimatController::build(&name, &s.controller.kind, &mut init).map_err(bad)?;
     let robot = AnimatRobot::new(&s.env, s.start, a.ros.scale, a.ros.hz);
-    let mut trace = match &a.trace {
-        Some(p) => {
-            let mut f = std::io::BufWriter::new(
-                std::fs::File::create(p).map_err(|e| failed(anyhow!("{}: {e}", p.display())))?,
-            );
-            writeln!(
-                f,
-                "step,stamp,x,y,theta,left_obstacle,right_obstacle,left_goal,right_goal,left,right,linear_x,angular_z,latency_us"
-            )?;
-            Some(f)
-        }
-        None => None,
+    let mut control = AnimatControl {
+        robot,
+        controller,
+        rng,
+        last: None,
     };
+    let mut trace = open_trace(a.trace.as_ref(), AnimatControl::TRACE_COLUMNS)?;
     let stop = stop_flag()?;
-    let mut node = RosNode::open(&NodeOptions {
+    let mut drive = open_drive(
+        &a,
+        DriveOptions {
+            odom_topic: Some(a.ros.odom_topic.clone()),
+            ..drive_options(&a)
+        },
+    )?;
+    let (vmax, wmax) = control.robot.top_speeds();
+    let odom_key = drive.odom_key().unwrap_or_default().to_string();
+    eprintln!(
+        "robot: controller `{name}` of {}, start ({:.3}, {:.3}, {:.4}) world units; publishing {}; subscribed {} and {odom_key}; top speeds {vmax:.3} m/s, {wmax:.3} rad/s",
+        a.scenario,
+        s.start.x,
+        s.start.y,
+        s.start.theta,
+        drive.cmd_key(),
+        drive.scan_key().unwrap_or_default(),
+    );
+    let run = drive.run(&mut control, trace_writer(&mut trace), &stop, |e| match e {
+        Event::NonFiniteOdometry => {
+            eprintln!("robot: Odometry with a non-finite pose: stopping")
+        }
+        Event::UndecodableOdometry(e) => {
+            eprintln!("robot: undecodable Odometry ({e}): stopping")
+        }
+        Event::WaitingForOdometry => {
+            eprintln!("robot: scans arrive; waiting for Odometry on {odom_key}")
+        }
+        e => say_common(&e, a.stale_ms, "LaserScan", "scans"),
+    });
+    finish(run, Loop::Animat)
+}
+
+/// The animat's controller on a robot.
+struct AnimatControl {
+    robot: AnimatRobot,
+    controller: AnimatController,
+    rng: Rng,
+    /// The last decision: pose, sensors, treads.
+    last: Option<(Pose, AnimatSensors, Wheels)>,
+}
+
+impl Control for AnimatControl {
+    const TRACE_COLUMNS: &str =
+        "x,y,theta,left_obstacle,right_obstacle,left_goal,right_goal,left,right";
+
+    fn decide(&mut self, r: &Reading<'_>) -> Twist {
+        let (Some(scan), Some(o)) = (r.scan, r.odometry) else {
+            return Twist::default();
+        };
+        let pose = self.robot.world_pose(o);
+        let sensors: AnimatSensors = self.robot.sense(scan, pose);
+        let wheels: Wheels = self.controller.act(&sensors, &mut self.rng);
+        self.last = Some((pose, sensors, wheels));
+        self.robot.twist(wheels)
+    }
+
+    fn trace_fields(&self) -> String {
+        let Some((pose, sensors, wheels)) = &self.last else {
+            return String::new();
+        };
+        format!(
+            "{},{},{},{},{},{},{},{},{}",
+            pose.x,
+            pose.y,
+            pose.theta,
+            sensors.left_obstacle as u8,
+            sensors.right_obstacle as u8,
+            sensors.left_goal as u8,
+            sensors.right_goal as u8,
+            wheels.left as u8,
+            wheels.right as u8,
+        )
+    }
+}
+
+/// Creates `--trace` with the header of `columns`.
+pub(crate) fn open_trace(
+    path: Option<&PathBuf>,
+    columns: &str,
+) -> Result<Option<BufWriter<File>>, CliError> {
+    match path {
+        Some(p) => {
+            let mut f = BufWriter::new(
+                File::create(p).map_err(|e| failed(anyhow!("{}: {e}", p.display())))?,
+            );
+            writeln!(f, "{}", drive::trace_header(columns))?;
+            Ok(Some(f))
+        }
+        None => Ok(None),
+    }
+}
+
+/// The open trace as the loop's writer.
+pub(crate) fn trace_writer(trace: &mut Option<BufWriter<File>>) -> Option<&mut dyn Write> {
+    trace.as_mut().map(|f| f as &mut dyn Write)
+}
+
+/// The loop's options from the arguments: no odometry, period 1/hz.
+pub(crate) fn drive_options(a: &RobotArgs) -> DriveOptions {
+    DriveOptions {
+        cmd_topic: a.ros.cmd_topic.clone(),
+        scan_topic: a.ros.scan_topic.clone(),
+        odom_topic: None,
+        range_topics: None,
+        stale_ms: a.stale_ms,
+        period: Duration::from_secs_f64(1.0 / a.ros.hz),
+        lockstep: a.lockstep,
+        steps: a.steps,
+        idle_exit: a.idle_exit.map(Duration::from_secs_f64),
+        undecodable_is_silence: false,
+    }
+}
+
+/// Opens the robot's node (`armyant_robot`) and the loop's topics.
+pub(crate) fn open_drive(a: &RobotArgs, opts: DriveOptions) -> Result<Drive, CliError> {
+    let node = NodeOptions {
         connect: a.connect.clone(),
         listen: Vec::new(),
         style: a.ros.style(),
         namespace: a.ros.namespace.clone(),
         name: "armyant_robot".into(),
+    };
+    Drive::open(&node, opts).map_err(|e| match e {
+        DriveError::Topic(e) => bad(anyhow!("{e}")),
+        e => failed(e),
     })
-    .map_err(failed)?;
-    let mut cmd = node
-        .publisher::<Twist>(&a.ros.cmd_topic)
-        .map_err(|e| bad(anyhow!("{e}")))?;
-    let scans = node
-        .subscriber::<LaserScan>(&a.ros.scan_topic, 64)
-        .map_err(|e| bad(anyhow!("{e}")))?;
-    let odoms = node
-        .subscriber::<Odometry>(&a.ros.odom_topic, 256)
-        .map_err(|e| bad(anyhow!("{e}")))?;
-    let (vmax, wmax) = robot.top_speeds();
-    eprintln!(
-        "robot: controller `{name}` of {}, start ({:.3}, {:.3}, {:.4}) world units; publishing {}; subscribed {} and {}; top speeds {vmax:.3} m/s, {wmax:.3} rad/s",
-        a.scenario,
-        s.start.x,
-        s.start.y,
-        s.start.theta,
-        cmd.key(),
-        scans.key(),
-        odoms.key()
-    );
-    let zero = Twist::default();
-    // A lock-stepped simulator takes every Twist as a step's command.
-    if !a.lockstep {
-        cmd.publish(&zero).map_err(failed)?;
+}
+
+/// Says on stderr what every robot loop says alike: undecodable scans and
+/// sonars, a stale input (`input`: what is missing), a stale odometry, the
+/// resumption (of valid `again`) and the idle exit.
+pub(crate) fn say_common(e: &Event, stale_ms: u64, input: &str, again: &str) {
+    match e {
+        Event::Resumed => eprintln!("robot: valid {again} again: resuming"),
+        Event::UndecodableScan(e) => eprintln!("robot: undecodable LaserScan ({e}): stopping"),
+        Event::UndecodableRange { sonar, error } => {
+            eprintln!("robot: undecodable Range on sonar {sonar} ({error}): stopping")
+        }
+        Event::StaleInput => {
+            eprintln!("robot: no {input} for {stale_ms} ms: stopping (zero Twist)")
+        }
+        Event::StaleOdometry => {
+            eprintln!("robot: no Odometry for {stale_ms} ms: stopping (zero Twist)")
+        }
+        Event::IdleExit(d) => eprintln!("robot: nothing arrived for {d:?}: exiting"),
+        _ => {}
     }
-    let stale = Duration::from_millis(a.stale_ms.max(1));
-    let period = Duration::from_secs_f64(1.0 / a.ros.hz);
-    let idle = a.idle_exit.map(Duration::from_secs_f64);
-    let mut counts = Counts::default();
-    let mut latencies: Vec<u64> = Vec::new();
-    let mut odom: Option<Odometry> = None;
-    let mut last_scan = Instant::now();
-    let mut last_odom = Instant::now();
-    let mut last_any = Instant::now();
-    let mut last_decision: Option<Instant> = None;
-    let mut last_stamp: Option<Time> = None;
-    let mut stopped = true;
-    let mut waiting_said = false;
-    let mut last_zero = Instant::now();
-    let mut outcome = Ok(());
-    while !stop.load(Ordering::SeqCst) {
-        if a.steps.is_some_and(|n| counts.decisions >= n) {
-            break;
-        }
-        let got = match scans.recv_timeout(Duration::from_millis(20)) {
-            Ok(g) => g,
-            Err(e) => {
-                outcome = Err(failed(e));
-                break;
-            }
-        };
-        for r in odoms.drain().map_err(failed)? {
-            last_any = r.at;
-            match Odometry::decode(&r.payload) {
-                Ok(o) if o.pose_is_finite() => {
-                    counts.odoms += 1;
-                    odom = Some(o);
-                    last_odom = r.at;
-                }
-                Ok(_) => {
-                    counts.bad_odoms += 1;
-                    eprintln!("robot: Odometry with a non-finite pose: stopping");
-                    cmd.publish(&zero).map_err(failed)?;
-                    stopped = true;
-                }
-                Err(e) => {
-                    counts.bad_odoms += 1;
-                    eprintln!("robot: undecodable Odometry ({e}): stopping");
-                    cmd.publish(&zero).map_err(failed)?;
-                    stopped = true;
-                }
-            }
-        }
-        let now = Instant::now();
-        let Some(r) = got else {
-            if now.duration_since(last_scan) > stale {
-                if !stopped {
-                    counts.stale_stops += 1;
-                    eprintln!(
-                        "robot: no LaserScan for {} ms: stopping (zero Twist)",
-                        a.stale_ms
-                    );
-                    stopped = true;
-                    cmd.publish(&zero).map_err(failed)?;
-                    last_zero = now;
-                } else if now.duration_since(last_zero) > Duration::from_secs(1) {
-                    cmd.publish(&zero).map_err(failed)?;
-                    last_zero = now;
-                }
-            }
-            if idle.is_some_and(|d| now.duration_since(last_any) > d) {
-                eprintln!(
-                    "robot: nothing arrived for {:?}: exiting",
-                    idle.unwrap_or_default()
-                );
-                break;
-            }
-            continue;
-        };
-        last_any = r.at;
-        let scan = match LaserScan::decode(&r.payload) {
-            Ok(s) => s,
-            Err(e) => {
-                counts.bad_scans += 1;
-                eprintln!("robot: undecodable LaserScan ({e}): stopping");
-                cmd.publish(&zero).map_err(failed)?;
-                stopped = true;
-                continue;
-            }
-        };
-        counts.scans += 1;
-        if a.lockstep && last_stamp == Some(scan.header.stamp) {
-            counts.duplicates += 1;
-            continue;
-        }
-        last_scan = r.at;
-        let Some(o) = &odom else {
-            if !waiting_said {
-                eprintln!(
-                    "robot: scans arrive; waiting for Odometry on {}",
-                    odoms.key()
-                );
-                waiting_said = true;
-            }
-            continue;
-        };
-        if !a.lockstep && last_decision.is_some_and(|t| r.at.duration_since(t) < period) {
-            continue;
-        }
-        if r.at.saturating_duration_since(last_odom) > stale {
-            if !stopped {
-                counts.stale_stops += 1;
-                eprintln!(
-                    "robot: no Odometry for {} ms: stopping (zero Twist)",
-                    a.stale_ms
-                );
-                stopped = true;
-                cmd.publish(&zero).map_err(failed)?;
-            }
-            continue;
-        }
-        if stopped && counts.decisions > 0 {
-            eprintln!("robot: valid scans again: resuming");
-        }
-        stopped = false;
-        let pose = robot.world_pose(o);
-        let sensors: AnimatSensors = robot.sense(&scan, pose);
-        let wheels: Wheels = controller.act(&sensors, &mut rng);
-        let twist = robot.twist(wheels);
-        cmd.publish(&twist).map_err(failed)?;
-        let latency = r.at.elapsed().as_micros() as u64;
-        latencies.push(latency);
-        last_decision = Some(r.at);
-        last_stamp = Some(scan.header.stamp);
-        if let Some(f) = trace.as_mut() {
-            writeln!(
-                f,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                counts.decisions,
-                scan.header.stamp.as_secs_f64(),
-                pose.x,
-                pose.y,
-                pose.theta,
-                sensors.left_obstacle as u8,
-                sensors.right_obstacle as u8,
-                sensors.left_goal as u8,
-                sensors.right_goal as u8,
-                wheels.left as u8,
-                wheels.right as u8,
-                twist.linear.x,
-                twist.angular.z,
-                latency
-            )?;
-        }
-        counts.decisions += 1;
-    }
-    // Whatever ended the loop, the robot is left standing still.
-    let _ = cmd.publish(&zero);
-    std::thread::sleep(Duration::from_millis(100));
-    if let Some(f) = trace.as_mut() {
-        f.flush()?;
-    }
-    latencies.sort_unstable();
-    let summary = serde_json::json!({
-        "decisions": counts.decisions,
-        "scans": counts.scans,
-        "odometry": counts.odoms,
-        "undecodable": {"scan": counts.bad_scans, "odometry": counts.bad_odoms},
-        "dropped": {"scan": scans.dropped(), "odometry": odoms.dropped()},
-        "duplicate_scans": counts.duplicates,
-        "stale_stops": counts.stale_stops,
-        "latency_us": {
-            "n": latencies.len(),
-            "median": percentile(&latencies, 50.0),
-            "p99": percentile(&latencies, 99.0),
-            "max": latencies.last().copied().unwrap_or(0),
-        },
-        "interrupted": stop.load(Ordering::SeqCst),
+}
+
+/// Which robot loop ran: what its summary holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Loop {
+    /// The animat.
+    Animat,
+    /// The cave navigators.
+    Cave,
+    /// The Labmate.
+    Labmate,
+}
+
+/// Prints the loop's summary line on stdout and the stop on stderr, and
+/// returns the loop's error.
+pub(crate) fn finish(run: Result<drive::Summary, DriveError>, kind: Loop) -> Result<(), CliError> {
+    let n = run.map_err(failed)?;
+    let lat = &n.latencies_us;
+    let mut latency = serde_json::json!({
+        "n": lat.len(),
+        "median": percentile(lat, 50.0),
+        "p99": percentile(lat, 99.0),
     });
+    if kind != Loop::Cave {
+        latency["max"] = serde_json::json!(lat.last().copied().unwrap_or(0));
+    }
+    let summary = match kind {
+        Loop::Animat => serde_json::json!({
+            "decisions": n.decisions,
+            "scans": n.scans,
+            "odometry": n.odometry,
+            "undecodable": {"scan": n.bad_scans, "odometry": n.bad_odometry},
+            "dropped": {"scan": n.dropped_scans, "odometry": n.dropped_odometry},
+            "duplicate_scans": n.duplicates,
+            "stale_stops": n.stale_stops,
+            "latency_us": latency,
+            "interrupted": n.interrupted,
+        }),
+        Loop::Cave => serde_json::json!({
+            "decisions": n.decisions,
+            "scans": n.scans,
+            "odometry": n.odometry,
+            "undecodable": {"scan": n.bad_scans, "odometry": n.bad_odometry},
+            "stale_stops": n.stale_stops,
+            "latency_us": latency,
+            "interrupted": n.interrupted,
+        }),
+        Loop::Labmate => serde_json::json!({
+            "decisions": n.decisions,
+            "scans": n.scans,
+            "ranges": n.ranges,
+            "undecodable": n.bad_scans + n.bad_ranges,
+            "dropped": n.dropped_scans + n.dropped_ranges,
+            "duplicate_readings": n.duplicates,
+            "stale_stops": n.stale_stops,
+            "latency_us": latency,
+            "interrupted": n.interrupted,
+        }),
+    };
     println!("{summary}");
     eprintln!("robot: stopped (zero Twist sent)");
-    outcome
+    match n.error {
+        Some(e) => Err(failed(e)),
+        None => Ok(()),
+    }
 }
 
 #[cfg(test)]

@@ -8,20 +8,22 @@
 //! The course scenarios (CALVIN, BOB) are refused: their path-following
 //! layers read cameras and line detectors, which a laser scan cannot give.
 
-use super::robot::{RobotArgs, percentile, stop_flag};
+use super::robot::{
+    Loop, RobotArgs, drive_options, finish, open_drive, open_trace, say_common, stop_flag,
+    trace_writer,
+};
 use crate::CliError;
 use anyhow::anyhow;
 use armyant_control::fuzzy::{SelfTuner, Ssx, SsxParams, SsxSenses};
 use armyant_control::subsumption::{Network, cave};
 use armyant_core::SeedStreams;
 use armyant_envs::course::{Cave, CaveParams, cave_sonar, nearest_echo};
-use armyant_ros::msg::{LaserScan, Odometry, RosMessage, Twist};
-use armyant_ros::{CaveRobot, CaveSenses, NodeOptions, RosNode};
+use armyant_ros::drive::{Control, DriveOptions, Event, Reading};
+use armyant_ros::msg::Twist;
+use armyant_ros::{CaveRobot, CaveSenses};
 use armyant_scenario::Family;
 use armyant_scenario::family::navigation::{NavigationConfig, Task};
-use std::io::Write;
-use std::sync::atomic::Ordering;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn bad(e: impl Into<anyhow::Error>) -> CliError {
     CliError::BadInput(e.into())
@@ -200,200 +202,78 @@ pub fn robot(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), 
     if a.in_process {
         return in_process(a, config, seed);
     }
-    let (name, mut driver) = driver(a, config)?;
+    let (name, driver) = driver(a, config)?;
     let params = cave_params(config);
     let goal = match &a.goal {
         Some(g) => parse_goal(g)?,
         None => CaveRobot::default_goal(&params),
     };
     let robot = CaveRobot::new(&params, goal);
-    let mut trace = match &a.trace {
-        Some(p) => {
-            let mut f = std::io::BufWriter::new(
-                std::fs::File::create(p).map_err(|e| failed(anyhow!("{}: {e}", p.display())))?,
-            );
-            writeln!(
-                f,
-                "step,stamp,obstacle_range,obstacle_bearing,goal_bearing,goal_distance,speed,turn,linear_x,angular_z,latency_us"
-            )?;
-            Some(f)
-        }
-        None => None,
+    let mut control = CaveControl {
+        robot,
+        driver,
+        last: None,
     };
+    let mut trace = open_trace(a.trace.as_ref(), CaveControl::TRACE_COLUMNS)?;
     let stop = stop_flag()?;
-    let mut node = RosNode::open(&NodeOptions {
-        connect: a.connect.clone(),
-        listen: Vec::new(),
-        style: a.ros.style(),
-        namespace: a.ros.namespace.clone(),
-        name: "armyant_robot".into(),
-    })
-    .map_err(failed)?;
-    let bad_name = |e| bad(anyhow!("{e}"));
-    let mut cmd = node
-        .publisher::<Twist>(&a.ros.cmd_topic)
-        .map_err(bad_name)?;
-    let scans = node
-        .subscriber::<LaserScan>(&a.ros.scan_topic, 64)
-        .map_err(bad_name)?;
-    let odoms = node
-        .subscriber::<Odometry>(&a.ros.odom_topic, 256)
-        .map_err(bad_name)?;
-    let (vmax, wmax) = robot.top_speeds();
+    let mut drive = open_drive(
+        a,
+        DriveOptions {
+            odom_topic: Some(a.ros.odom_topic.clone()),
+            period: Duration::from_secs_f64(armyant_envs::course::CAVE_DT),
+            ..drive_options(a)
+        },
+    )?;
+    let (vmax, wmax) = control.robot.top_speeds();
     eprintln!(
         "robot: cave controller `{name}` of {}, goal ({:.2}, {:.2}) m in the odometry frame; publishing {}; subscribed {} and {}; top speeds {vmax:.3} m/s, {wmax:.3} rad/s",
         a.scenario,
         goal.0,
         goal.1,
-        cmd.key(),
-        scans.key(),
-        odoms.key()
+        drive.cmd_key(),
+        drive.scan_key().unwrap_or_default(),
+        drive.odom_key().unwrap_or_default(),
     );
-    let zero = Twist::default();
-    if !a.lockstep {
-        cmd.publish(&zero).map_err(failed)?;
-    }
-    let stale = Duration::from_millis(a.stale_ms.max(1));
-    let period = Duration::from_secs_f64(armyant_envs::course::CAVE_DT);
-    let idle = a.idle_exit.map(Duration::from_secs_f64);
-    let (mut n_scans, mut n_odoms, mut bad_scans, mut bad_odoms) = (0u64, 0u64, 0u64, 0u64);
-    let (mut decisions, mut stale_stops) = (0u64, 0u64);
-    let mut latencies: Vec<u64> = Vec::new();
-    let mut odom: Option<Odometry> = None;
-    let (mut last_scan, mut last_odom, mut last_any) =
-        (Instant::now(), Instant::now(), Instant::now());
-    let mut last_decision: Option<Instant> = None;
-    let mut last_stamp = None;
-    let mut stopped = true;
-    let mut last_zero = Instant::now();
-    let mut outcome = Ok(());
-    while !stop.load(Ordering::SeqCst) {
-        if a.steps.is_some_and(|n| decisions >= n) {
-            break;
+    let run = drive.run(&mut control, trace_writer(&mut trace), &stop, |e| match e {
+        Event::NonFiniteOdometry | Event::UndecodableOdometry(_) => {
+            eprintln!("robot: undecodable or non-finite Odometry: stopping")
         }
-        let got = match scans.recv_timeout(Duration::from_millis(20)) {
-            Ok(g) => g,
-            Err(e) => {
-                outcome = Err(failed(e));
-                break;
-            }
+        // The cave's loop exits silently and says nothing more.
+        Event::WaitingForOdometry | Event::Resumed | Event::IdleExit(_) => {}
+        e => say_common(&e, a.stale_ms, "LaserScan", "scans"),
+    });
+    finish(run, Loop::Cave)
+}
+
+/// A cave navigator on a robot.
+struct CaveControl {
+    robot: CaveRobot,
+    driver: Driver,
+    /// The last decision: senses, speed and turn.
+    last: Option<(CaveSenses, f64, f64)>,
+}
+
+impl Control for CaveControl {
+    const TRACE_COLUMNS: &str =
+        "obstacle_range,obstacle_bearing,goal_bearing,goal_distance,speed,turn";
+
+    fn decide(&mut self, r: &Reading<'_>) -> Twist {
+        let (Some(scan), Some(o)) = (r.scan, r.odometry) else {
+            return Twist::default();
         };
-        for r in odoms.drain().map_err(failed)? {
-            last_any = r.at;
-            match Odometry::decode(&r.payload) {
-                Ok(o) if o.pose_is_finite() => {
-                    n_odoms += 1;
-                    odom = Some(o);
-                    last_odom = r.at;
-                }
-                _ => {
-                    bad_odoms += 1;
-                    eprintln!("robot: undecodable or non-finite Odometry: stopping");
-                    cmd.publish(&zero).map_err(failed)?;
-                    stopped = true;
-                }
-            }
-        }
-        let now = Instant::now();
-        let Some(r) = got else {
-            if now.duration_since(last_scan) > stale {
-                if !stopped {
-                    stale_stops += 1;
-                    eprintln!(
-                        "robot: no LaserScan for {} ms: stopping (zero Twist)",
-                        a.stale_ms
-                    );
-                    stopped = true;
-                    cmd.publish(&zero).map_err(failed)?;
-                    last_zero = now;
-                } else if now.duration_since(last_zero) > Duration::from_secs(1) {
-                    cmd.publish(&zero).map_err(failed)?;
-                    last_zero = now;
-                }
-            }
-            if idle.is_some_and(|d| now.duration_since(last_any) > d) {
-                break;
-            }
-            continue;
-        };
-        last_any = r.at;
-        let scan = match LaserScan::decode(&r.payload) {
-            Ok(s) => s,
-            Err(e) => {
-                bad_scans += 1;
-                eprintln!("robot: undecodable LaserScan ({e}): stopping");
-                cmd.publish(&zero).map_err(failed)?;
-                stopped = true;
-                continue;
-            }
-        };
-        n_scans += 1;
-        if a.lockstep && last_stamp == Some(scan.header.stamp) {
-            continue;
-        }
-        last_scan = r.at;
-        let Some(o) = &odom else { continue };
-        if !a.lockstep && last_decision.is_some_and(|t| r.at.duration_since(t) < period) {
-            continue;
-        }
-        if r.at.saturating_duration_since(last_odom) > stale {
-            if !stopped {
-                stale_stops += 1;
-                eprintln!(
-                    "robot: no Odometry for {} ms: stopping (zero Twist)",
-                    a.stale_ms
-                );
-                stopped = true;
-                cmd.publish(&zero).map_err(failed)?;
-            }
-            continue;
-        }
-        stopped = false;
-        let s = robot.sense(&scan, o);
-        let (speed, turn) = driver.act(&s);
-        let twist = robot.twist(speed, turn);
-        cmd.publish(&twist).map_err(failed)?;
-        let latency = r.at.elapsed().as_micros() as u64;
-        latencies.push(latency);
-        last_decision = Some(r.at);
-        last_stamp = Some(scan.header.stamp);
-        if let Some(f) = trace.as_mut() {
-            writeln!(
-                f,
-                "{decisions},{},{},{},{},{},{speed},{turn},{},{},{latency}",
-                scan.header.stamp.as_secs_f64(),
-                s.obstacle_range,
-                s.obstacle_bearing,
-                s.goal_bearing,
-                s.goal_distance,
-                twist.linear.x,
-                twist.angular.z,
-            )?;
-        }
-        decisions += 1;
+        let s = self.robot.sense(scan, o);
+        let (speed, turn) = self.driver.act(&s);
+        self.last = Some((s, speed, turn));
+        self.robot.twist(speed, turn)
     }
-    let _ = cmd.publish(&zero);
-    std::thread::sleep(Duration::from_millis(100));
-    if let Some(f) = trace.as_mut() {
-        f.flush()?;
+
+    fn trace_fields(&self) -> String {
+        let Some((s, speed, turn)) = &self.last else {
+            return String::new();
+        };
+        format!(
+            "{},{},{},{},{speed},{turn}",
+            s.obstacle_range, s.obstacle_bearing, s.goal_bearing, s.goal_distance,
+        )
     }
-    latencies.sort_unstable();
-    println!(
-        "{}",
-        serde_json::json!({
-            "decisions": decisions,
-            "scans": n_scans,
-            "odometry": n_odoms,
-            "undecodable": {"scan": bad_scans, "odometry": bad_odoms},
-            "stale_stops": stale_stops,
-            "latency_us": {
-                "n": latencies.len(),
-                "median": percentile(&latencies, 50.0),
-                "p99": percentile(&latencies, 99.0),
-            },
-            "interrupted": stop.load(Ordering::SeqCst),
-        })
-    );
-    eprintln!("robot: stopped (zero Twist sent)");
-    outcome
 }

@@ -4,21 +4,23 @@
 //! simulator's sonar ring, taking the learned actor's mean action `μ(s)`
 //! (no exploration, no learning), as the run's test trials do.
 
-use super::robot::{RobotArgs, RosArgs, percentile, stop_flag};
+use super::robot::{
+    Loop, RobotArgs, RosArgs, drive_options, finish, open_drive, open_trace, say_common, stop_flag,
+    trace_writer,
+};
 use crate::CliError;
 use anyhow::anyhow;
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dcs::RuleSet;
 use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, SonarModel};
-use armyant_ros::msg::{LaserScan, Range, RosMessage, Time, Twist};
-use armyant_ros::{LabmateRobot, NodeOptions, RosNode, RosSubscriber};
+use armyant_ros::LabmateRobot;
+use armyant_ros::drive::{Control, DriveOptions, Reading};
+use armyant_ros::msg::Twist;
 use armyant_scenario::Family;
 use armyant_scenario::family::dcs::{DcsConfig, DcsTask, Sonar};
 use armyant_sim::Pose;
-use std::io::Write;
 use std::path::Path;
-use std::sync::atomic::Ordering;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn bad(e: impl Into<anyhow::Error>) -> CliError {
     CliError::BadInput(e.into())
@@ -171,22 +173,6 @@ pub fn in_process(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), Cl
     Ok(())
 }
 
-#[derive(Debug, Default)]
-struct Counts {
-    scans: u64,
-    ranges: u64,
-    bad: u64,
-    decisions: u64,
-    stale_stops: u64,
-    duplicates: u64,
-}
-
-/// The newest `Range` of each sonar.
-struct Sonars {
-    subs: Vec<RosSubscriber>,
-    last: Vec<Option<(Range, Instant)>>,
-}
-
 /// `armyant robot` on a Labmate scenario.
 pub fn robot(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), CliError> {
     if a.rules.is_some() {
@@ -205,247 +191,80 @@ pub fn robot(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), CliErro
     let rules = load_model(model)?;
     let s = setup(config, &a.ros, seed)?;
     let robot = LabmateRobot::new(&s.env);
-    let mut trace = match &a.trace {
-        Some(p) => {
-            let mut f = std::io::BufWriter::new(
-                std::fs::File::create(p).map_err(|e| failed(anyhow!("{}: {e}", p.display())))?,
-            );
-            writeln!(
-                f,
-                "step,stamp,s1,s2,s3,s4,s5,s6,s7,s8,u_v,u_omega,linear_x,angular_z,latency_us"
-            )?;
-            Some(f)
-        }
-        None => None,
+    let n_sonars = robot.sonars();
+    let n_rules = rules.rules.len();
+    let mut control = LabmateControl {
+        robot,
+        rules,
+        last: None,
     };
+    let mut trace = open_trace(a.trace.as_ref(), LabmateControl::TRACE_COLUMNS)?;
     let stop = stop_flag()?;
-    let mut node = RosNode::open(&NodeOptions {
-        connect: a.connect.clone(),
-        listen: Vec::new(),
-        style: a.ros.style(),
-        namespace: a.ros.namespace.clone(),
-        name: "armyant_robot".into(),
-    })
-    .map_err(failed)?;
-    let bad_name = |e| bad(anyhow!("{e}"));
-    let mut cmd = node
-        .publisher::<Twist>(&a.ros.cmd_topic)
-        .map_err(bad_name)?;
-    let scans = if a.ranges {
-        None
-    } else {
-        Some(
-            node.subscriber::<LaserScan>(&a.ros.scan_topic, 64)
-                .map_err(bad_name)?,
-        )
-    };
-    let mut sonars = Sonars {
-        subs: Vec::new(),
-        last: vec![None; robot.sonars()],
-    };
-    if a.ranges {
-        for i in 1..=robot.sonars() {
-            sonars.subs.push(
-                node.subscriber::<Range>(&format!("{}{i}", a.range_prefix), 64)
-                    .map_err(bad_name)?,
-            );
-        }
-    }
-    let input = match &scans {
-        Some(sub) => sub.key().to_string(),
+    let range_topics = a.ranges.then(|| {
+        (1..=n_sonars)
+            .map(|i| format!("{}{i}", a.range_prefix))
+            .collect()
+    });
+    let mut drive = open_drive(
+        a,
+        DriveOptions {
+            range_topics,
+            period: Duration::from_secs_f64(s.dt),
+            undecodable_is_silence: true,
+            ..drive_options(a)
+        },
+    )?;
+    let input = match drive.scan_key() {
+        Some(key) => key.to_string(),
         None => format!(
-            "{} Range topics {}1…{}{}",
-            robot.sonars(),
-            a.range_prefix,
-            a.range_prefix,
-            robot.sonars()
+            "{n_sonars} Range topics {}1…{}{n_sonars}",
+            a.range_prefix, a.range_prefix,
         ),
     };
-    let (vmax, wmax) = robot.top_speeds();
+    let (vmax, wmax) = control.robot.top_speeds();
     eprintln!(
-        "robot: DCS model {} ({} rules) of {}, period {} s; publishing {}; reading the sonar fan from {input}; top speeds {vmax:.3} m/s, {wmax:.3} rad/s",
+        "robot: DCS model {} ({n_rules} rules) of {}, period {} s; publishing {}; reading the sonar fan from {input}; top speeds {vmax:.3} m/s, {wmax:.3} rad/s",
         model.display(),
-        rules.rules.len(),
         a.scenario,
         s.dt,
-        cmd.key(),
+        drive.cmd_key(),
     );
-    let zero = Twist::default();
-    if !a.lockstep {
-        cmd.publish(&zero).map_err(failed)?;
-    }
-    let stale = Duration::from_millis(a.stale_ms.max(1));
-    let period = Duration::from_secs_f64(s.dt);
-    let idle = a.idle_exit.map(Duration::from_secs_f64);
-    let mut counts = Counts::default();
-    let mut latencies: Vec<u64> = Vec::new();
-    let mut last_input = Instant::now();
-    let mut last_any = Instant::now();
-    let mut last_decision: Option<Instant> = None;
-    let mut last_stamp: Option<Time> = None;
-    let mut stopped = true;
-    let mut last_zero = Instant::now();
-    let mut outcome = Ok(());
-    while !stop.load(Ordering::SeqCst) {
-        if a.steps.is_some_and(|n| counts.decisions >= n) {
-            break;
-        }
-        // One reading of the fan: (stamp, readings, arrival of its newest part).
-        let mut reading: Option<(Time, Vec<Real>, Instant)> = None;
-        if let Some(sub) = &scans {
-            match sub.recv_timeout(Duration::from_millis(20)) {
-                Err(e) => {
-                    outcome = Err(failed(e));
-                    break;
-                }
-                Ok(None) => {}
-                Ok(Some(r)) => {
-                    last_any = r.at;
-                    match LaserScan::decode(&r.payload) {
-                        Ok(scan) => {
-                            counts.scans += 1;
-                            reading = Some((scan.header.stamp, robot.sonar_from_scan(&scan), r.at));
-                        }
-                        Err(e) => {
-                            counts.bad += 1;
-                            eprintln!("robot: undecodable LaserScan ({e}): stopping");
-                            cmd.publish(&zero).map_err(failed)?;
-                            stopped = true;
-                        }
-                    }
-                }
-            }
-        } else {
-            let mut fresh = false;
-            for (i, sub) in sonars.subs.iter().enumerate() {
-                for r in sub.drain().map_err(failed)? {
-                    last_any = r.at;
-                    match Range::decode(&r.payload) {
-                        Ok(m) => {
-                            counts.ranges += 1;
-                            sonars.last[i] = Some((m, r.at));
-                            fresh = true;
-                        }
-                        Err(e) => {
-                            counts.bad += 1;
-                            eprintln!(
-                                "robot: undecodable Range on sonar {} ({e}): stopping",
-                                i + 1
-                            );
-                            cmd.publish(&zero).map_err(failed)?;
-                            stopped = true;
-                        }
-                    }
-                }
-            }
-            if !fresh {
-                std::thread::sleep(Duration::from_millis(2));
-            }
-            if fresh && sonars.last.iter().all(Option::is_some) {
-                let parts: Vec<&(Range, Instant)> = sonars.last.iter().flatten().collect();
-                let stamp = parts[0].0.header.stamp;
-                let newest = parts.iter().map(|p| p.1).max().unwrap_or_else(Instant::now);
-                let oldest = parts.iter().map(|p| p.1).min().unwrap_or_else(Instant::now);
-                let same = parts.iter().all(|p| p.0.header.stamp == stamp);
-                // Lock-step: a complete set of one step; real time: all fresh.
-                let complete = if a.lockstep {
-                    same
-                } else {
-                    newest.duration_since(oldest) <= stale
-                };
-                if complete {
-                    let values = parts.iter().map(|p| robot.sonar_from_range(&p.0)).collect();
-                    reading = Some((stamp, values, newest));
-                }
-            }
-        }
-        let now = Instant::now();
-        let Some((stamp, values, at)) = reading else {
-            if now.duration_since(last_input) > stale {
-                if !stopped {
-                    counts.stale_stops += 1;
-                    eprintln!(
-                        "robot: no sonar reading for {} ms: stopping (zero Twist)",
-                        a.stale_ms
-                    );
-                    stopped = true;
-                    cmd.publish(&zero).map_err(failed)?;
-                    last_zero = now;
-                } else if now.duration_since(last_zero) > Duration::from_secs(1) {
-                    cmd.publish(&zero).map_err(failed)?;
-                    last_zero = now;
-                }
-            }
-            if idle.is_some_and(|d| now.duration_since(last_any) > d) {
-                eprintln!(
-                    "robot: nothing arrived for {:?}: exiting",
-                    idle.unwrap_or_default()
-                );
-                break;
-            }
-            continue;
-        };
-        if a.lockstep && last_stamp == Some(stamp) {
-            counts.duplicates += 1;
-            continue;
-        }
-        last_input = at;
-        if !a.lockstep && last_decision.is_some_and(|t| at.duration_since(t) < period) {
-            continue;
-        }
-        if stopped && counts.decisions > 0 {
-            eprintln!("robot: valid readings again: resuming");
-        }
-        stopped = false;
-        let u = act(&rules, &values);
-        let twist = robot.twist(&u);
-        cmd.publish(&twist).map_err(failed)?;
-        let latency = at.elapsed().as_micros() as u64;
-        latencies.push(latency);
-        last_decision = Some(at);
-        last_stamp = Some(stamp);
-        if let Some(f) = trace.as_mut() {
-            let cells: Vec<String> = values.iter().map(|v| v.to_string()).collect();
-            writeln!(
-                f,
-                "{},{},{},{},{},{},{},{}",
-                counts.decisions,
-                stamp.as_secs_f64(),
-                cells.join(","),
-                u[0],
-                u[1],
-                twist.linear.x,
-                twist.angular.z,
-                latency
-            )?;
-        }
-        counts.decisions += 1;
-    }
-    let _ = cmd.publish(&zero);
-    std::thread::sleep(Duration::from_millis(100));
-    if let Some(f) = trace.as_mut() {
-        f.flush()?;
-    }
-    latencies.sort_unstable();
-    let dropped: u64 = scans.iter().map(|s| s.dropped()).sum::<u64>()
-        + sonars.subs.iter().map(|s| s.dropped()).sum::<u64>();
-    let summary = serde_json::json!({
-        "decisions": counts.decisions,
-        "scans": counts.scans,
-        "ranges": counts.ranges,
-        "undecodable": counts.bad,
-        "dropped": dropped,
-        "duplicate_readings": counts.duplicates,
-        "stale_stops": counts.stale_stops,
-        "latency_us": {
-            "n": latencies.len(),
-            "median": percentile(&latencies, 50.0),
-            "p99": percentile(&latencies, 99.0),
-            "max": latencies.last().copied().unwrap_or(0),
-        },
-        "interrupted": stop.load(Ordering::SeqCst),
+    let run = drive.run(&mut control, trace_writer(&mut trace), &stop, |e| {
+        say_common(&e, a.stale_ms, "sonar reading", "readings")
     });
-    println!("{summary}");
-    eprintln!("robot: stopped (zero Twist sent)");
-    outcome
+    finish(run, Loop::Labmate)
+}
+
+/// A DCS model on a Labmate robot.
+struct LabmateControl {
+    robot: LabmateRobot,
+    rules: RuleSet,
+    /// The last decision: the sonar readings and the action.
+    last: Option<(Vec<Real>, [Real; 2])>,
+}
+
+impl Control for LabmateControl {
+    const TRACE_COLUMNS: &str = "s1,s2,s3,s4,s5,s6,s7,s8,u_v,u_omega";
+
+    fn decide(&mut self, r: &Reading<'_>) -> Twist {
+        let values: Vec<Real> = match r.scan {
+            Some(scan) => self.robot.sonar_from_scan(scan),
+            None => r
+                .ranges
+                .iter()
+                .map(|m| self.robot.sonar_from_range(m))
+                .collect(),
+        };
+        let u = act(&self.rules, &values);
+        self.last = Some((values, u));
+        self.robot.twist(&u)
+    }
+
+    fn trace_fields(&self) -> String {
+        let Some((values, u)) = &self.last else {
+            return String::new();
+        };
+        let cells: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+        format!("{},{},{}", cells.join(","), u[0], u[1])
+    }
 }
