@@ -164,6 +164,33 @@ pub struct ScanGrid {
     pub count: usize,
 }
 
+/// Odometry of a simulated robot (`odom` → `base_link`): `pose` relative
+/// to `start` in metres (`metres_per_unit` converts the world's units), the
+/// heading relative to the start's, and the twist being obeyed.
+pub(crate) fn relative_odometry(
+    start: Pose,
+    pose: Pose,
+    twist: Twist,
+    metres_per_unit: Real,
+    stamp: Time,
+) -> Odometry {
+    let (s, c) = start.theta.sin_cos();
+    let (dx, dy) = (pose.x - start.x, pose.y - start.y);
+    let mut o = Odometry {
+        header: Header {
+            stamp,
+            frame_id: "odom".into(),
+        },
+        child_frame_id: "base_link".into(),
+        ..Odometry::default()
+    };
+    o.pose.pose.position.x = (c * dx + s * dy) * metres_per_unit;
+    o.pose.pose.position.y = (-s * dx + c * dy) * metres_per_unit;
+    o.pose.pose.orientation = Quaternion::from_yaw(wrap_angle(pose.theta - start.theta));
+    o.twist.twist = twist;
+    o
+}
+
 impl ScanGrid {
     /// A `LaserScan` of `world` seen from `pose` on this grid (frame
     /// `base_scan`): each beam's first hit within `range_max` metres, in
@@ -321,22 +348,7 @@ impl AnimatSim {
     /// Odometry: the pose relative to the start (metres, `odom` →
     /// `base_link`), and the twist being obeyed.
     pub fn odometry(&self, stamp: Time) -> Odometry {
-        let (s, c) = self.start.theta.sin_cos();
-        let (dx, dy) = (self.pose.x - self.start.x, self.pose.y - self.start.y);
-        let mut o = Odometry {
-            header: Header {
-                stamp,
-                frame_id: "odom".into(),
-            },
-            child_frame_id: "base_link".into(),
-            ..Odometry::default()
-        };
-        o.pose.pose.position.x = (c * dx + s * dy) * self.scale;
-        o.pose.pose.position.y = (-s * dx + c * dy) * self.scale;
-        o.pose.pose.orientation =
-            Quaternion::from_yaw(wrap_angle(self.pose.theta - self.start.theta));
-        o.twist.twist = self.twist;
-        o
+        relative_odometry(self.start, self.pose, self.twist, self.scale, stamp)
     }
 
     /// Obeys `twist` for `dt` s: an exact arc at `linear.x` (m/s) and

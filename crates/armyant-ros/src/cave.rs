@@ -13,8 +13,8 @@
 //!   rate) is the cave robot's synchro drive: `linear.x = speed · top
 //!   speed`, `angular.z = turn · top turn rate`.
 
-use crate::animat::{ScanGrid, ScanView};
-use crate::msg::{Header, LaserScan, Odometry, Quaternion, Range, Time, Twist};
+use crate::animat::{ScanGrid, ScanView, relative_odometry};
+use crate::msg::{Header, LaserScan, Odometry, Range, Time, Twist};
 use armyant_core::{Real, SeedStreams};
 use armyant_envs::course::{Cave, CaveParams, cave_sonar, nearest_echo};
 use armyant_sim::{Pose, SonarRing, World, synchro_step, wrap_angle};
@@ -195,22 +195,7 @@ impl CaveSim {
 
     /// Odometry relative to the start (`odom` → `base_link`).
     pub fn odometry(&self, stamp: Time) -> Odometry {
-        let (s, c) = self.start.theta.sin_cos();
-        let (dx, dy) = (self.pose.x - self.start.x, self.pose.y - self.start.y);
-        let mut o = Odometry {
-            header: Header {
-                stamp,
-                frame_id: "odom".into(),
-            },
-            child_frame_id: "base_link".into(),
-            ..Odometry::default()
-        };
-        o.pose.pose.position.x = c * dx + s * dy;
-        o.pose.pose.position.y = -s * dx + c * dy;
-        o.pose.pose.orientation =
-            Quaternion::from_yaw(wrap_angle(self.pose.theta - self.start.theta));
-        o.twist.twist = self.twist;
-        o
+        relative_odometry(self.start, self.pose, self.twist, 1.0, stamp)
     }
 
     /// Obeys `twist` for `dt` s as the cave robot moves: a synchro-drive

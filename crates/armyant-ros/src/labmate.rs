@@ -19,11 +19,11 @@
 //! A robot's sonars and scanner bring their own noise, so both sides read
 //! the sonar ring noise-free (the scenario's cone is kept).
 
-use crate::animat::{ScanGrid, ScanView};
-use crate::msg::{Header, LaserScan, Odometry, Quaternion, Range, Time, Twist};
+use crate::animat::{ScanGrid, ScanView, relative_odometry};
+use crate::msg::{Header, LaserScan, Odometry, Range, Time, Twist};
 use armyant_core::{Real, SeedStreams};
 use armyant_envs::labmate::{Labmate, LabmateParams};
-use armyant_sim::{Pose, SonarRing, World, differential_step, wrap_angle};
+use armyant_sim::{Pose, SonarRing, World, differential_step};
 
 /// The sonar ring of `env` without noise (ranges from the centre).
 fn quiet_ring(env: &Labmate) -> SonarRing {
@@ -214,22 +214,7 @@ impl LabmateSim {
     /// Odometry: the pose relative to the start (`odom` → `base_link`), and
     /// the twist being obeyed.
     pub fn odometry(&self, stamp: Time) -> Odometry {
-        let (s, c) = self.start.theta.sin_cos();
-        let (dx, dy) = (self.pose.x - self.start.x, self.pose.y - self.start.y);
-        let mut o = Odometry {
-            header: Header {
-                stamp,
-                frame_id: "odom".into(),
-            },
-            child_frame_id: "base_link".into(),
-            ..Odometry::default()
-        };
-        o.pose.pose.position.x = c * dx + s * dy;
-        o.pose.pose.position.y = -s * dx + c * dy;
-        o.pose.pose.orientation =
-            Quaternion::from_yaw(wrap_angle(self.pose.theta - self.start.theta));
-        o.twist.twist = self.twist;
-        o
+        relative_odometry(self.start, self.pose, self.twist, 1.0, stamp)
     }
 
     /// Obeys `twist` for `dt` s with the Labmate's drive: wheel speeds
