@@ -59,6 +59,6 @@ pub mod world;
 
 pub use family::trials::{TrajectoryRecord, TrialRow, TrialsRecord, run_trials};
 pub use family::{FamilyRun, RunResult, jobs, run};
-pub use output::{Meta, StagedRun, stage};
+pub use output::{Claim, Meta, StagedRun, stage};
 pub use recorded::Recorded;
 pub use run::{ExperimentError, RunCtx, RunOptions};

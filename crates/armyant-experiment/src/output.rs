@@ -10,9 +10,12 @@
 //!   rules/<controller>/rep-NNN.rules   learned (or fixed) rule bases
 //!   plots/                   added by the caller before commit
 //! ```
-//! Everything is written under a hidden `.<run-id>.partial` folder beside
-//! the destination and renamed into place by [`StagedRun::commit`], so an
-//! interrupted run never leaves a folder that looks complete.
+//! A run first claims its destination ([`Claim`]: an atomic lock file
+//! beside it), so two runs at once never share a folder and a taken or
+//! unwritable destination fails before anything is computed. Everything is
+//! then written under a private hidden `.<run-id>.<pid>-<nanos>.partial`
+//! folder and renamed into place by [`StagedRun::commit`], so an interrupted
+//! run never leaves a folder that looks complete.
 
 use crate::recorded::Recorded;
 use serde::Serialize;
@@ -40,6 +43,12 @@ pub struct Meta {
     pub started: String,
     /// Worker threads asked for (results do not depend on it).
     pub threads: Option<usize>,
+    /// Machine-dependent measurements of the run ([`Recorded::timing`],
+    /// e.g. `xcs.pairs_per_cpu_s`): here, not in `summary.json`, so that
+    /// every other file is the same bytes for a seed on any machine and
+    /// thread count.
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub timing: std::collections::BTreeMap<String, armyant_core::Real>,
 }
 
 /// SHA-256 hex of a resolved scenario and its seed.
@@ -53,17 +62,88 @@ pub fn config_hash(resolved_toml: &str, seed: u64) -> String {
     })
 }
 
-/// A run folder being written.
+/// A destination reserved for one run, before anything is computed.
+///
+/// Claiming creates a hidden lock file `.<name>.claim` beside the
+/// destination with `O_EXCL` (atomic: of two runs claiming the same folder
+/// one fails with [`OutputError::Busy`]) and a private staging folder
+/// `.<name>.<pid>-<nanos>.partial` that no other run names. Dropping a claim
+/// (an error, a panic while plotting) removes both, so nothing is left
+/// behind; [`Claim::stage`] turns it into a [`StagedRun`].
 #[derive(Debug)]
-pub struct StagedRun {
+pub struct Claim {
+    lock: PathBuf,
     partial: PathBuf,
     dest: PathBuf,
 }
 
-impl StagedRun {
-    /// The folder being written (add more files here before committing).
-    pub fn path(&self) -> &Path {
-        &self.partial
+impl Claim {
+    /// Reserves `dest`: fails with [`OutputError::Exists`] when it holds
+    /// anything, [`OutputError::Busy`] when another run has claimed it, or
+    /// [`OutputError::Io`] when its parent cannot be written — all before
+    /// the caller computes anything.
+    pub fn new(dest: &Path) -> Result<Self, OutputError> {
+        let parent = dest
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent).map_err(io(parent))?;
+        let name = dest
+            .file_name()
+            .map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned());
+        let lock = parent.join(format!(".{name}.claim"));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&lock)
+        {
+            Ok(mut f) => {
+                let _ = writeln!(f, "{}", std::process::id());
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                return Err(OutputError::Busy(dest.to_path_buf()));
+            }
+            Err(source) => return Err(OutputError::Io { path: lock, source }),
+        }
+        // From here on, dropping `claim` releases the lock.
+        let mut claim = Claim {
+            lock,
+            partial: PathBuf::new(),
+            dest: dest.to_path_buf(),
+        };
+        if dest.exists() && std::fs::read_dir(dest).map_err(io(dest))?.next().is_some() {
+            return Err(OutputError::Exists(dest.to_path_buf()));
+        }
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.subsec_nanos());
+        let partial = parent.join(format!(".{name}.{}-{nanos}.partial", std::process::id()));
+        std::fs::create_dir(&partial).map_err(io(&partial))?;
+        claim.partial = partial;
+        Ok(claim)
+    }
+
+    /// Claims the default destination `runs/<scenario>/<run-id>` under
+    /// `root` ([`default_destination`]), moving on to `<run-id>-2`, `-3`, …
+    /// while a candidate is taken or claimed by a concurrent run.
+    pub fn new_default(
+        root: &Path,
+        scenario: &str,
+        started: &str,
+        seed: u64,
+    ) -> Result<Self, OutputError> {
+        let base = run_folder(root, scenario, started, seed);
+        let mut candidate = base.clone();
+        let mut n = 2u64;
+        loop {
+            match Claim::new(&candidate) {
+                Err(OutputError::Exists(_) | OutputError::Busy(_)) => {
+                    candidate = PathBuf::from(format!("{}-{n}", base.display()));
+                    n += 1;
+                }
+                other => return other,
+            }
+        }
     }
 
     /// Where the run will appear.
@@ -71,16 +151,86 @@ impl StagedRun {
         &self.dest
     }
 
-    /// Renames the finished folder into place.
-    pub fn commit(self) -> std::io::Result<PathBuf> {
-        std::fs::rename(&self.partial, &self.dest)?;
-        Ok(self.dest)
+    /// Writes everything but the plots into the private staging folder.
+    pub fn stage(
+        self,
+        record: &dyn Recorded,
+        meta: &Meta,
+        resolved_toml: &str,
+    ) -> Result<StagedRun, OutputError> {
+        let dir = self.partial.clone();
+        write(&dir, "scenario.resolved.toml", resolved_toml.as_bytes())?;
+        let meta_json = serde_json::to_string_pretty(meta).unwrap_or_default() + "\n";
+        write(&dir, "meta.json", meta_json.as_bytes())?;
+        for (name, contents) in record.files() {
+            write(&dir, &name, &contents)?;
+        }
+        write(&dir, "summary.json", summary_json(record, meta).as_bytes())?;
+        std::fs::create_dir_all(dir.join("plots")).map_err(io(&dir))?;
+        Ok(StagedRun { claim: Some(self) })
+    }
+}
+
+impl Drop for Claim {
+    fn drop(&mut self) {
+        if !self.partial.as_os_str().is_empty() {
+            let _ = std::fs::remove_dir_all(&self.partial);
+        }
+        let _ = std::fs::remove_file(&self.lock);
+    }
+}
+
+/// A run folder being written: its files are in a private staging folder
+/// until [`StagedRun::commit`] renames it into place. Dropped without
+/// committing (an error, a panic), it removes the staging folder.
+#[derive(Debug)]
+pub struct StagedRun {
+    claim: Option<Claim>,
+}
+
+impl StagedRun {
+    fn claim(&self) -> &Claim {
+        self.claim
+            .as_ref()
+            .expect("a StagedRun holds its claim until commit")
     }
 
-    /// Removes the partial folder.
-    pub fn abandon(self) {
-        let _ = std::fs::remove_dir_all(&self.partial);
+    /// The folder being written (add more files here before committing).
+    pub fn path(&self) -> &Path {
+        &self.claim().partial
     }
+
+    /// Where the run will appear.
+    pub fn destination(&self) -> &Path {
+        &self.claim().dest
+    }
+
+    /// Renames the finished folder into place and releases the claim. On
+    /// failure the complete result stays in the staging folder, which the
+    /// error names, rather than being deleted.
+    pub fn commit(mut self) -> Result<PathBuf, OutputError> {
+        let mut claim = self
+            .claim
+            .take()
+            .expect("a StagedRun holds its claim until commit");
+        // An empty destination made by the user (`--out DIR`) is replaced.
+        if claim.dest.is_dir() {
+            let _ = std::fs::remove_dir(&claim.dest);
+        }
+        if let Err(source) = std::fs::rename(&claim.partial, &claim.dest) {
+            let kept = std::mem::take(&mut claim.partial);
+            return Err(OutputError::NotMoved {
+                kept,
+                dest: claim.dest.clone(),
+                source,
+            });
+        }
+        claim.partial = PathBuf::new();
+        Ok(claim.dest.clone())
+    }
+
+    /// Removes the staging folder (the same as dropping it).
+    pub fn abandon(self) {}
 }
 
 /// Why a run folder could not be written.
@@ -89,6 +239,23 @@ pub enum OutputError {
     /// `--out` names a folder that already has content.
     #[error("output folder {0} already exists and is not empty")]
     Exists(PathBuf),
+    /// Another run is writing the same destination.
+    #[error(
+        "output folder {0} is being written by another run (its `.claim` lock file exists beside it; remove that file if no run is going)"
+    )]
+    Busy(PathBuf),
+    /// The finished run could not be renamed into place; it is kept whole.
+    #[error(
+        "cannot move the run folder into place at {dest}: {source}; the complete result is kept in {kept}"
+    )]
+    NotMoved {
+        /// The staging folder that holds the complete result.
+        kept: PathBuf,
+        /// The destination.
+        dest: PathBuf,
+        /// The error.
+        source: std::io::Error,
+    },
     /// A file system error.
     #[error("cannot write {path}: {source}")]
     Io {
@@ -107,20 +274,14 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 }
 
 /// The default destination `runs/<scenario>/<run-id>` under `root`; the run
-/// id is the UTC start time and seed, with a counter if taken.
-pub fn default_destination(root: &Path, scenario: &str, started: &str, seed: u64) -> PathBuf {
+/// id is the UTC start time and seed ([`Claim::new_default`] adds a counter
+/// when it is taken).
+pub fn run_folder(root: &Path, scenario: &str, started: &str, seed: u64) -> PathBuf {
     let stamp: String = started
         .chars()
         .filter(|c| c.is_ascii_alphanumeric())
         .collect();
-    let base = root.join(scenario).join(format!("{stamp}-s{seed}"));
-    let mut candidate = base.clone();
-    let mut n = 2;
-    while candidate.exists() {
-        candidate = PathBuf::from(format!("{}-{n}", base.display()));
-        n += 1;
-    }
-    candidate
+    root.join(scenario).join(format!("{stamp}-s{seed}"))
 }
 
 fn write(dir: &Path, name: &str, contents: &[u8]) -> Result<(), OutputError> {
@@ -161,52 +322,17 @@ pub fn summary_json(record: &dyn Recorded, meta: &Meta) -> String {
     serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
 }
 
-/// Writes everything but the plots into a partial folder for `dest`.
+/// Claims `dest` and writes everything but the plots into its staging
+/// folder ([`Claim::new`] then [`Claim::stage`]). Callers that compute for
+/// long should claim first, so that a taken destination fails before the
+/// computation.
 pub fn stage(
     record: &dyn Recorded,
     meta: &Meta,
     resolved_toml: &str,
     dest: &Path,
 ) -> Result<StagedRun, OutputError> {
-    if dest.exists() && std::fs::read_dir(dest).map_err(io(dest))?.next().is_some() {
-        return Err(OutputError::Exists(dest.to_path_buf()));
-    }
-    if dest.exists() {
-        std::fs::remove_dir(dest).map_err(io(dest))?;
-    }
-    let parent = dest.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).map_err(io(parent))?;
-    let name = dest
-        .file_name()
-        .map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned());
-    let partial = parent.join(format!(".{name}.partial"));
-    if partial.exists() {
-        std::fs::remove_dir_all(&partial).map_err(io(&partial))?;
-    }
-    std::fs::create_dir_all(&partial).map_err(io(&partial))?;
-    let staged = StagedRun {
-        partial,
-        dest: dest.to_path_buf(),
-    };
-    let result = (|| {
-        let dir = staged.path();
-        write(dir, "scenario.resolved.toml", resolved_toml.as_bytes())?;
-        let meta_json = serde_json::to_string_pretty(meta).unwrap_or_default() + "\n";
-        write(dir, "meta.json", meta_json.as_bytes())?;
-        for (name, contents) in record.files() {
-            write(dir, &name, &contents)?;
-        }
-        write(dir, "summary.json", summary_json(record, meta).as_bytes())?;
-        std::fs::create_dir_all(dir.join("plots")).map_err(io(dir))?;
-        Ok(())
-    })();
-    match result {
-        Ok(()) => Ok(staged),
-        Err(e) => {
-            staged.abandon();
-            Err(e)
-        }
-    }
+    Claim::new(dest)?.stage(record, meta, resolved_toml)
 }
 
 /// RFC 3339 UTC time for a Unix timestamp (seconds).
@@ -263,8 +389,79 @@ mod tests {
             config_hash: "h".into(),
             started: "t".into(),
             threads: None,
+            timing: Default::default(),
         };
         let err = stage(&crate::TrialsRecord::default(), &meta, "", dir.path()).unwrap_err();
         assert!(matches!(err, OutputError::Exists(_)));
+    }
+
+    #[test]
+    fn a_claimed_destination_is_busy_until_released() {
+        let dir = tempfile::tempdir().unwrap();
+        let dest = dir.path().join("run");
+        let first = Claim::new(&dest).unwrap();
+        assert!(matches!(Claim::new(&dest), Err(OutputError::Busy(_))));
+        drop(first);
+        let again = Claim::new(&dest).unwrap();
+        drop(again);
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert!(left.is_empty(), "a dropped claim leaves nothing: {left:?}");
+    }
+
+    #[test]
+    fn concurrent_default_claims_get_distinct_folders() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path().to_path_buf();
+        let claims: Vec<Claim> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..8)
+                .map(|_| s.spawn(|| Claim::new_default(&root, "s", "2026-12-23T00:00:00Z", 1)))
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap().unwrap())
+                .collect()
+        });
+        let mut dests: Vec<_> = claims
+            .iter()
+            .map(|c| c.destination().to_path_buf())
+            .collect();
+        dests.sort();
+        dests.dedup();
+        assert_eq!(dests.len(), 8);
+    }
+
+    #[test]
+    fn a_staged_run_dropped_without_commit_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let dest = dir.path().join("run");
+        let meta = Meta {
+            armyant_version: "0".into(),
+            git_commit: None,
+            scenario: "s".into(),
+            scenario_file: "s.toml".into(),
+            seed: 1,
+            config_hash: "h".into(),
+            started: "t".into(),
+            threads: None,
+            timing: Default::default(),
+        };
+        let staged = stage(&crate::TrialsRecord::default(), &meta, "", &dest).unwrap();
+        assert!(staged.path().join("summary.json").exists());
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {
+            let _held = staged;
+            panic!("a plot failed");
+        }));
+        assert!(result.is_err());
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert!(
+            left.is_empty(),
+            "a panic leaves no staging folder: {left:?}"
+        );
+        let done = stage(&crate::TrialsRecord::default(), &meta, "", &dest)
+            .unwrap()
+            .commit()
+            .unwrap();
+        assert!(done.join("summary.json").exists());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 }

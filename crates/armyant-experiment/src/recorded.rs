@@ -15,6 +15,12 @@ pub trait Recorded {
     fn summary(&self) -> BTreeMap<String, Real>;
     /// What each metric means: `(metric or suffix, meaning)`.
     fn metric_docs(&self) -> Vec<(&'static str, &'static str)>;
+    /// Machine-dependent measurements (throughput, CPU time), which go to
+    /// `meta.json` rather than `summary.json`: `<component>.<figure>` →
+    /// value. Most families measure none.
+    fn timing(&self) -> BTreeMap<String, Real> {
+        BTreeMap::new()
+    }
     /// Extra top-level fields of `summary.json` (an object).
     fn info(&self) -> serde_json::Value {
         serde_json::json!({})

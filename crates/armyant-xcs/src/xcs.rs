@@ -859,10 +859,21 @@ impl Xcs {
                 kappa(s.eps) * f64::from(s.n)
             })
             .sum();
+        // When every κ underflows to 0 (a tiny α, huge errors), the set's
+        // members are equally inaccurate: relative accuracy n / Σn, rather
+        // than 0/0.
+        let numerosity: f64 = set
+            .iter()
+            .map(|&i| f64::from(self.slots[i as usize].n))
+            .sum();
         for &i in set {
             let s = &mut self.slots[i as usize];
-            let k = kappa(s.eps) * f64::from(s.n);
-            s.f += beta * (k / sum - s.f);
+            let share = if sum > 0.0 {
+                kappa(s.eps) * f64::from(s.n) / sum
+            } else {
+                f64::from(s.n) / numerosity
+            };
+            s.f += beta * (share - s.f);
         }
     }
 

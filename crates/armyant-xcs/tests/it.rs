@@ -324,3 +324,33 @@ proptest! {
         }
     }
 }
+
+/// Issue 21, defect 2: a valid but tiny α makes every accuracy κ underflow
+/// to 0; fitness used to become 0/0 = NaN and action selection panicked.
+/// The set's members are then equally inaccurate and learning goes on.
+#[test]
+fn a_tiny_alpha_never_makes_fitness_nan() {
+    let p = XcsParams {
+        alpha: 5e-324,
+        ..XcsParams::default()
+    };
+    let mut xcs = Xcs::new(p, 6, 2).unwrap();
+    let mut task = Mux(Multiplexer::new(6).unwrap());
+    let s = SeedStreams::new(3);
+    let (mut env, mut rng) = (s.stream("env"), s.stream("xcs"));
+    let opts = SingleStepOptions {
+        problems: 2000,
+        reward_correct: 1.0,
+        reward_wrong: 0.0,
+        sample_every: 500,
+        stop_after_100: None,
+    };
+    let run = run_single_step(&mut xcs, &mut task, &opts, &mut env, &mut rng).unwrap();
+    assert_eq!(run.problems_run, 2000);
+    let pop = xcs.export();
+    let json = serde_json::to_string(&pop).unwrap();
+    assert!(
+        !json.contains("NaN") && !json.contains("null"),
+        "no NaN fitness"
+    );
+}

@@ -109,3 +109,114 @@ fn rules_show_on_a_malformed_file_exits_2_with_the_line() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains('3'), "{}", text(&o.stderr));
 }
+
+/// Issue 21, defect 1: two runs at once into one `--runs-dir` each get a
+/// folder of their own holding their own results (they used to share a
+/// fixed staging name and delete each other's).
+#[test]
+fn two_runs_at_once_never_share_or_corrupt_a_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let couplings = ["0.3", "0.5", "0.7"];
+    let children: Vec<_> = couplings
+        .iter()
+        .map(|c| {
+            Command::new(env!("CARGO_BIN_EXE_armyant"))
+                .args(["run", "heartbeat", "--runs-dir", "R", "--set"])
+                .arg(format!("heartbeat.coupling={c}"))
+                .current_dir(tmp.path())
+                .stdout(std::process::Stdio::piped())
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .expect("the binary starts")
+        })
+        .collect();
+    let mut folders = Vec::new();
+    for (child, c) in children.into_iter().zip(couplings) {
+        let o = child.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        let out = text(&o.stdout);
+        let folder = out
+            .lines()
+            .find_map(|l| l.strip_prefix("run folder: "))
+            .expect("the run names its folder")
+            .to_string();
+        let resolved =
+            std::fs::read_to_string(tmp.path().join(&folder).join("scenario.resolved.toml"))
+                .unwrap();
+        assert!(
+            resolved.contains(&format!("coupling = {c}")),
+            "{folder} holds another run's scenario"
+        );
+        for f in ["meta.json", "summary.json", "plots"] {
+            assert!(tmp.path().join(&folder).join(f).exists(), "{folder}/{f}");
+        }
+        folders.push(folder);
+    }
+    folders.sort();
+    folders.dedup();
+    assert_eq!(
+        folders.len(),
+        couplings.len(),
+        "every run has its own folder"
+    );
+    let debris: Vec<_> = std::fs::read_dir(tmp.path().join("R/heartbeat"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(debris.is_empty(), "staging or lock files left: {debris:?}");
+}
+
+/// Issue 21, defect 7: a destination that cannot be used fails before the
+/// computation, and a folder another run is writing is refused.
+#[test]
+fn a_taken_or_claimed_destination_fails_before_computing() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir(tmp.path().join("full")).unwrap();
+    std::fs::write(tmp.path().join("full/x"), "1").unwrap();
+    let o = armyant(&["run", "heartbeat", "--out", "full"], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("not empty"), "{}", text(&o.stderr));
+    std::fs::write(tmp.path().join(".busy.claim"), "1").unwrap();
+    let o = armyant(&["run", "heartbeat", "--out", "busy"], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("another run"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!tmp.path().join("busy").exists());
+}
+
+/// Issue 21, defect 8: after `--seed N` the resolved scenario says seed N,
+/// so it runs again as is.
+#[test]
+fn the_resolved_scenario_carries_the_run_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = armyant(
+        &["run", "heartbeat", "--seed", "42", "--out", "a"],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let resolved = std::fs::read_to_string(tmp.path().join("a/scenario.resolved.toml")).unwrap();
+    assert!(resolved.contains("seed = 42"), "{resolved}");
+    let o = armyant(
+        &["run", "a/scenario.resolved.toml", "--out", "b"],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let summary = |d: &str| {
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(tmp.path().join(d).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        (v["seed"].clone(), v["metrics"].clone())
+    };
+    assert_eq!(summary("a"), summary("b"));
+    let o = armyant(
+        &["run", "heartbeat", "--seed", "9223372036854775808"],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+}

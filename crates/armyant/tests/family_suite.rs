@@ -9,8 +9,8 @@
 //!   data file and plot the family documents (README "The run folder", the
 //!   scenario's header comment), and nothing undocumented;
 //! - `--threads 1` and `--threads 2` give the same bytes in every file but
-//!   `meta.json` (in `summary.json`, metrics whose doc says
-//!   MACHINE-DEPENDENT are left out of the comparison);
+//!   `meta.json` (which alone holds machine-dependent figures, such as the
+//!   start time and XCS's `timing`);
 //! - every metric in `summary.json` has a doc in its `metric_docs`.
 //!
 //! And every file in `scenarios/` is embedded byte for byte, and every
@@ -456,25 +456,6 @@ fn undocumented(summary: &serde_json::Value) -> Vec<String> {
         .collect()
 }
 
-/// `summary.json` without the metrics its docs call machine-dependent.
-fn reproducible_summary(bytes: &[u8]) -> serde_json::Value {
-    let mut v: serde_json::Value = serde_json::from_slice(bytes).expect("summary.json is JSON");
-    let machine: Vec<String> = v["metric_docs"]
-        .as_object()
-        .into_iter()
-        .flatten()
-        .filter(|(_, doc)| {
-            doc.as_str()
-                .is_some_and(|d| d.contains("MACHINE-DEPENDENT"))
-        })
-        .map(|(k, _)| k.clone())
-        .collect();
-    if let Some(m) = v["metrics"].as_object_mut() {
-        m.retain(|k, _| !machine.contains(k));
-    }
-    v
-}
-
 fn check(case: &Case) {
     let text = embedded(case.name);
     let file = format!("{}.toml", case.name);
@@ -552,12 +533,6 @@ fn check(case: &Case) {
     for (f, bytes) in &a {
         match f.as_str() {
             "meta.json" => {}
-            "summary.json" => assert_eq!(
-                reproducible_summary(bytes),
-                reproducible_summary(&b[f]),
-                "{}: summary.json differs between 1 and 2 threads",
-                case.name
-            ),
             _ => assert!(
                 *bytes == b[f],
                 "{}: {f} differs between 1 and 2 threads",

@@ -7,7 +7,8 @@
 //! (multiplexer inputs, Woods start cells) and `xcs` (covering, action
 //! choice, GA, deletion). Seeds run in parallel; everything written to the
 //! data files is independent of the thread count. The one machine-dependent
-//! figure, `xcs.pairs_per_cpu_s`, lives only in the summary.
+//! figure, `xcs.pairs_per_cpu_s`, is a [`Recorded::timing`] figure: it goes
+//! to `meta.json`, not `summary.json`.
 
 use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
@@ -318,13 +319,18 @@ xcs.final_accuracy | multiplexer: share of the last 1000 exploit problems answer
 xcs.optimal_set_share | multiplexer: share of the optimal population [O] (2^(k+2) rules) present at the end, mean over seeds
 xcs.distinct_rules | distinct (condition, action) rules in the final population, mean over seeds
 xcs.macro_classifiers | macro-classifiers in the final population, mean over seeds
-xcs.pairs_per_cpu_s | explore + exploit problem pairs per second of thread CPU time, over all seeds; MACHINE-DEPENDENT (the only figure that changes between identical runs)
 xcs.steps_to_food_last500 | Woods: mean steps to food over the last `window` (500) exploit problems, mean over seeds
 xcs.steps_to_food_worst_seed | Woods: the same, worst seed
 xcs.steps_to_food_optimum | Woods: the optimal mean steps to food over all start cells (breadth-first search)
 "#;
 
 impl Recorded for XcsRecord {
+    fn timing(&self) -> BTreeMap<String, Real> {
+        let pairs: usize = self.reps.iter().map(|r| r.problems_run).sum();
+        let cpu: Real = self.reps.iter().map(|r| r.cpu_s).sum();
+        BTreeMap::from([("xcs.pairs_per_cpu_s".to_string(), pairs as Real / cpu)])
+    }
+
     fn summary(&self) -> BTreeMap<String, Real> {
         let mut m = BTreeMap::new();
         let solved = self.reps.iter().filter(|r| r.solved_at.is_some()).count();
@@ -341,9 +347,6 @@ impl Recorded for XcsRecord {
             "xcs.macro_classifiers".into(),
             mean(self.reps.iter().map(|r| r.macros as Real)),
         );
-        let pairs: usize = self.reps.iter().map(|r| r.problems_run).sum();
-        let cpu: Real = self.reps.iter().map(|r| r.cpu_s).sum();
-        m.insert("xcs.pairs_per_cpu_s".into(), pairs as Real / cpu);
         if self.multi_step {
             m.insert(
                 "xcs.steps_to_food_last500".into(),
@@ -522,7 +525,11 @@ mod tests {
         let m = rec.summary();
         assert_eq!(m["xcs.seeds_solved"], 2.0);
         assert!(m["xcs.problems_to_100_median"] < 6000.0);
-        assert!(m["xcs.pairs_per_cpu_s"] > 0.0);
+        assert!(
+            !m.contains_key("xcs.pairs_per_cpu_s"),
+            "timing is not a metric"
+        );
+        assert!(rec.timing()["xcs.pairs_per_cpu_s"] > 0.0);
         assert!(m.contains_key("xcs.final_accuracy"));
         for r in &rec.reps {
             assert_eq!(r.problems_run, r.solved_at.unwrap() + 200, "early stop");

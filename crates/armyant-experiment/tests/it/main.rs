@@ -122,6 +122,7 @@ fn a_staged_run_appears_only_when_committed() {
         config_hash: output::config_hash(&loaded.resolved_toml, 1),
         started: "now".into(),
         threads: None,
+        timing: Default::default(),
     };
     let staged = output::stage(&r, &meta, &loaded.resolved_toml, &dest).unwrap();
     assert!(std::fs::read_dir(staged.path()).unwrap().count() >= 5);

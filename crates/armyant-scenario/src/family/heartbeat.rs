@@ -514,6 +514,14 @@ impl FamilySpec for HeartbeatConfig {
         let join_at = (join_at >= 0.0).then_some(join_at);
         let dt = ctx.positive("heartbeat.dt", w.dt, DEFAULT_DT)?;
         let duration = ctx.positive("heartbeat.duration", w.duration, DEFAULT_DURATION)?;
+        if duration < dt {
+            return Err(fit(
+                ctx,
+                "heartbeat.duration",
+                format!("at least one integration step (≥ dt = {dt})"),
+                format!("{duration}"),
+            ));
+        }
         let leader_at = ctx.finite("heartbeat.leader_at", w.leader_at, 0.0)?;
         let couple_at = ctx.finite("heartbeat.couple_at", w.couple_at, 0.0)?;
         let window = match &w.window {

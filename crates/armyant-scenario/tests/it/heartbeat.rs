@@ -88,3 +88,19 @@ fn a_key_the_experiment_ignores_is_rejected_and_the_resolved_form_omits_it() {
         load(&entrain).unwrap().scenario
     );
 }
+
+/// Issue 21, defect 2: a run shorter than one integration step used to
+/// validate and then panic in the pallet experiment.
+#[test]
+fn a_heartbeat_run_lasts_at_least_one_step() {
+    let text = SWEEP.replace(
+        "form = \"diffusive\"",
+        "form = \"diffusive\"\nduration = 0.001",
+    );
+    let err = load(&text).unwrap_err();
+    assert!(
+        matches!(err.violation(), Some(Violation::MustFit { .. })),
+        "{err}"
+    );
+    assert!(err.to_string().contains("heartbeat.duration"), "{err}");
+}

@@ -3,7 +3,7 @@
 use crate::CliError;
 use crate::args::RunArgs;
 use anyhow::anyhow;
-use armyant_experiment::{Meta, RunOptions, output};
+use armyant_experiment::{Claim, Meta, RunOptions, output};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::io::Write as _;
@@ -11,7 +11,19 @@ use std::io::Write as _;
 /// Runs a scenario and writes its run folder.
 pub fn run(a: RunArgs) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
-    let loaded = super::load(&a.scenario, &a.set)?;
+    // `--seed N` is the override `scenario.seed=N`, so that
+    // `scenario.resolved.toml` runs again as is with the same results.
+    let mut sets = a.set.clone();
+    if let Some(seed) = a.seed {
+        if i64::try_from(seed).is_err() {
+            return Err(CliError::BadInput(anyhow!(
+                "--seed {seed}: a run seed is at most {} (it is written as a TOML integer)",
+                i64::MAX
+            )));
+        }
+        sets.push(format!("scenario.seed={seed}"));
+    }
+    let loaded = super::load(&a.scenario, &sets)?;
     let scenario = &loaded.scenario;
     let opts = RunOptions {
         seed: a.seed,
@@ -22,20 +34,16 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
     let started = output::rfc3339_utc(started_secs);
-    let dest = match &a.out {
-        Some(d) => d.clone(),
-        None => output::default_destination(&a.runs_dir, &scenario.name, &started, seed),
-    };
-    if dest.exists()
-        && std::fs::read_dir(&dest)
-            .map(|mut d| d.next().is_some())
-            .unwrap_or(true)
-    {
-        return Err(CliError::BadInput(anyhow!(
-            "output folder {} already exists and is not empty",
-            dest.display()
-        )));
+    // Claim the destination before computing: a taken, concurrently
+    // written or unwritable folder fails now, not after the whole run.
+    let claim = match &a.out {
+        Some(d) => Claim::new(d),
+        None => Claim::new_default(&a.runs_dir, &scenario.name, &started, seed),
     }
+    .map_err(|e| match e {
+        output::OutputError::Io { .. } => CliError::Failed(e.into()),
+        _ => CliError::BadInput(e.into()),
+    })?;
 
     let jobs = armyant_experiment::jobs(scenario) as u64;
     let bar = ProgressBar::with_draw_target(
@@ -88,8 +96,10 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         config_hash: output::config_hash(&loaded.resolved_toml, seed),
         started,
         threads: a.threads,
+        timing: record.recorded().timing(),
     };
-    let staged = output::stage(record.recorded(), &meta, &loaded.resolved_toml, &dest)
+    let staged = claim
+        .stage(record.recorded(), &meta, &loaded.resolved_toml)
         .map_err(|e| CliError::Failed(e.into()))?;
     // The world's geometry (issue 17), for the replay and anything else that draws it.
     if let Some(world) = armyant_experiment::world::world_json(scenario, &record)
@@ -111,9 +121,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         staged.abandon();
         return Err(CliError::Failed(anyhow!("cannot write the report: {e}")));
     }
-    let done = staged
-        .commit()
-        .map_err(|e| CliError::Failed(anyhow!("cannot move the run folder into place: {e}")))?;
+    let done = staged.commit().map_err(|e| CliError::Failed(e.into()))?;
 
     writeln!(out, "run folder: {}", done.display())?;
     writeln!(

@@ -299,7 +299,7 @@ impl<'a> Carry<'a> {
         // Speed just before contact (or the end), over the robots.
         let end_v = self.rec.lines[..n].iter().map(|l| {
             let m = l.iter().rposition(|&x| x > 0.0).unwrap_or(0);
-            l[m]
+            l.get(m).copied().unwrap_or(0.0)
         });
         metrics.insert("pallet.speed_before_contact".into(), mean(end_v));
         let rows = (0..n)
