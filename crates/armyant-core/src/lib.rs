@@ -27,6 +27,7 @@
 #![warn(missing_docs)]
 
 mod env;
+pub mod input;
 mod seed;
 mod valid;
 

@@ -144,6 +144,37 @@ impl RuleSet {
         Ok((v, mu, sigma))
     }
 
+    /// Checks that the set is whole: every rule has centres of one input
+    /// length and `sigma` and `certainty` of its action's length, the same
+    /// for all rules, and the width is positive and finite. A file read
+    /// from disk is checked before it is printed or evaluated.
+    pub fn check(&self) -> Result<(), DcsError> {
+        if !(self.width.is_finite() && self.width > 0.0) {
+            return Err(DcsError::Invalid("width must be positive and finite"));
+        }
+        let Some(first) = self.rules.first() else {
+            return Ok(());
+        };
+        let (n, k) = (first.centre.len(), first.action.len());
+        for r in &self.rules {
+            for (what, expected, got) in [
+                ("rule centre", n, r.centre.len()),
+                ("rule action", k, r.action.len()),
+                ("rule sigma", k, r.sigma.len()),
+                ("rule certainty", k, r.certainty.len()),
+            ] {
+                if got != expected {
+                    return Err(DcsError::Dimension {
+                        what,
+                        expected,
+                        got,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The rules as text, one per line:
     /// `R3: IF s1 ≈ 1.20 ∧ … THEN v = 0.31 (σ 0.05, certainty 20.0) ∧ … [V = 0.12]`.
     pub fn to_text(&self) -> String {

@@ -135,8 +135,17 @@ fn err(
     }
 }
 
+/// What was found, quoted for an error message: at most 32 characters, so
+/// an error never echoes a long line (or the start of a file that is not a
+/// rule file at all) back to the terminal.
 fn quote(s: &str) -> String {
-    format!("`{s}`")
+    const MAX: usize = 32;
+    if s.chars().count() <= MAX {
+        format!("`{s}`")
+    } else {
+        let head: String = s.chars().take(MAX).collect();
+        format!("`{head}…`")
+    }
 }
 
 /// Whitespace-separated tokens with their 1-based character columns.
@@ -171,6 +180,11 @@ fn is_comment(line: &str, l: usize) -> bool {
 
 /// `(l, k, Some((n, column of n)))` from the header line.
 type Header = (usize, usize, Option<(usize, usize)>);
+
+/// The longest message a rule file may declare (`l`), in bits.
+pub const MAX_MESSAGE_BITS: usize = 4096;
+/// The most condition words a rule file's rules may have (`k`).
+pub const MAX_CONDITIONS: usize = 64;
 
 fn parse_header(no: usize, line: &str) -> Result<Header, RuleFileError> {
     let expected = "a header `# l=<bits> k=<conditions> n=<rules>`";
@@ -217,6 +231,22 @@ fn parse_header(no: usize, line: &str) -> Result<Header, RuleFileError> {
     }
     if k == 0 {
         return Err(err(no, Some(kcol), "k ≥ 1", "k=0"));
+    }
+    if l > MAX_MESSAGE_BITS {
+        return Err(err(
+            no,
+            Some(lcol),
+            format!("l ≤ {MAX_MESSAGE_BITS}"),
+            format!("l={l}"),
+        ));
+    }
+    if k > MAX_CONDITIONS {
+        return Err(err(
+            no,
+            Some(kcol),
+            format!("k ≤ {MAX_CONDITIONS}"),
+            format!("k={k}"),
+        ));
     }
     Ok((l, k, n))
 }

@@ -37,6 +37,9 @@ pub struct Override {
     pub value: toml::Value,
 }
 
+/// The most parts a `--set` key path may have.
+pub const MAX_KEY_PARTS: usize = 16;
+
 impl Override {
     /// Parses `key.path=value`.
     pub fn parse(assignment: &str) -> Result<Override, ScenarioError> {
@@ -54,6 +57,14 @@ impl Override {
             .collect();
         if path.iter().any(|p| p.is_empty()) {
             return Err(bad("expected a dotted key path such as scenario.seeds"));
+        }
+        // No scenario key is nested this deep; a longer path is a mistake
+        // (and a 30,000-part one used to overflow the stack).
+        if path.len() > MAX_KEY_PARTS {
+            return Err(bad(&format!(
+                "a key path has at most {MAX_KEY_PARTS} parts, this one has {}",
+                path.len()
+            )));
         }
         let raw = raw.trim();
         let value = match toml::from_str::<toml::Table>(&format!("v = {raw}")) {
@@ -99,10 +110,12 @@ impl Override {
 /// Reads and loads a scenario file; rule files are resolved relative to it.
 pub fn load_file(path: &Path, overrides: &[Override]) -> Result<LoadedScenario, ScenarioError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
-        file: file.clone(),
-        reason: e.to_string(),
-    })?;
+    let text = armyant_core::input::read_text(path, armyant_core::input::MAX_INPUT_BYTES).map_err(
+        |e| ScenarioError::Read {
+            file: file.clone(),
+            reason: e.to_string(),
+        },
+    )?;
     let base = path.parent().unwrap_or(Path::new("."));
     load_str(&text, &file, base, overrides)
 }

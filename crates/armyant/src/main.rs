@@ -63,8 +63,26 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             let (CliError::BadInput(err) | CliError::Failed(err)) = &e;
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", describe(err));
             ExitCode::from(e.code())
         }
     }
+}
+
+/// An error and its causes on one line, each cause once: an error whose
+/// message already quotes its source (`cannot write P: <source>`) does not
+/// get the source appended a second time.
+fn describe(err: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if msg.contains(&text) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&text);
+    }
+    msg
 }

@@ -220,3 +220,69 @@ fn the_resolved_scenario_carries_the_run_seed() {
     );
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Issue 21, defect 8: an I/O error names its cause once, not twice.
+#[test]
+fn an_io_error_is_printed_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("file"), "x").unwrap();
+    let o = armyant(&["run", "heartbeat", "--out", "file/sub/run"], tmp.path());
+    assert!(!o.status.success());
+    let err = text(&o.stderr);
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("error:"))
+        .unwrap_or_default();
+    let cause = "Not a directory";
+    assert_eq!(line.matches(cause).count(), 1, "{err}");
+}
+
+/// Issue 21, defect 4: a `--set` key path of thousands of parts is a clear
+/// error (exit 2), not a stack overflow.
+#[test]
+fn a_very_long_key_path_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let key = vec!["a"; 30_000].join(".");
+    let o = armyant(
+        &["validate", "heartbeat", "--set", &format!("{key}=1")],
+        tmp.path(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("at most 16 parts"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+/// Issue 21, defect 3: `dcs rules` on a rule set whose `sigma` is shorter
+/// than its action exits 2 with the reason (it used to panic), and input
+/// files that are not regular files are refused rather than read for ever.
+#[test]
+fn a_broken_dcs_rule_set_or_a_device_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let json = r#"{"width": 0.5, "rules": [{"centre": [0.0, 1.0], "value": 0.1,
+        "action": [0.2, 0.3], "sigma": [0.1], "certainty": [10.0]}]}"#;
+    std::fs::write(tmp.path().join("r.json"), json).unwrap();
+    let o = armyant(&["dcs", "rules", "r.json"], tmp.path());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("rule sigma"),
+        "{}",
+        text(&o.stderr)
+    );
+    if Path::new("/dev/zero").exists() {
+        for args in [
+            &["rules", "show", "/dev/zero"][..],
+            &["validate", "/dev/zero"],
+        ] {
+            let o = armyant(args, tmp.path());
+            assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o.stderr));
+            assert!(
+                text(&o.stderr).contains("not a regular file"),
+                "{}",
+                text(&o.stderr)
+            );
+        }
+    }
+}

@@ -160,3 +160,17 @@ fn the_error_message_names_line_column_and_expectation() {
         "{text}"
     );
 }
+
+/// Issue 21, defect 3: a tiny file declaring huge `k` or `l` is refused at
+/// the header instead of allocating for it, and what an error quotes is
+/// short.
+#[test]
+fn huge_header_values_are_refused_and_quotes_are_short() {
+    let e = parse_err("# armyant rules v1\n# l=6 k=1000000000000\n");
+    assert!(e.to_string().contains("k ≤ 64"), "{e}");
+    let e = parse_err("# armyant rules v1\n# l=99999999 k=1\n");
+    assert!(e.to_string().contains("l ≤ 4096"), "{e}");
+    let long = "x".repeat(500);
+    let e = parse_err(&long);
+    assert!(e.to_string().len() < 200, "{e}");
+}

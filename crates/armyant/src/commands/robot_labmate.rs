@@ -87,14 +87,17 @@ pub fn setup(config: &DcsConfig, ros: &RosArgs, seed: u64) -> Result<LabmateSetu
 /// Reads a DCS model (`rules/rep-NNN.json`) for the Labmate's 8 sonars and
 /// 2 actions.
 pub fn load_model(path: &Path) -> Result<RuleSet, CliError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| bad(anyhow!("{}: {e}", path.display())))?;
+    let text = armyant_core::input::read_text(path, armyant_core::input::MAX_INPUT_BYTES)
+        .map_err(|e| bad(anyhow!("{}: {e}", path.display())))?;
     let rules: RuleSet = serde_json::from_str(&text).map_err(|e| {
         bad(anyhow!(
             "{}: not a DCS rule set (rules/rep-NNN.json of a `[dcs] task = \"labmate\"` run): {e}",
             path.display()
         ))
     })?;
+    rules
+        .check()
+        .map_err(|e| bad(anyhow!("{}: not a whole DCS rule set: {e}", path.display())))?;
     rules.evaluate(&[1.0; 8]).map_err(|e| {
         bad(anyhow!(
             "{}: not a Labmate model (8 sonar inputs): {e}",

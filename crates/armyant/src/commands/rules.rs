@@ -10,7 +10,7 @@ use std::io::Write as _;
 /// animat word format when it fits.
 pub fn show(a: RulesShowArgs) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
-    let text = std::fs::read_to_string(&a.file)
+    let text = armyant_core::input::read_text(&a.file, armyant_core::input::MAX_INPUT_BYTES)
         .map_err(|e| CliError::BadInput(anyhow!("{}: cannot read: {e}", a.file.display())))?;
     let base = RuleBase::parse(&text)
         .map_err(|e| CliError::BadInput(anyhow!("{}: {e}", a.file.display())))?;
