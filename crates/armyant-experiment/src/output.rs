@@ -92,6 +92,7 @@ impl Claim {
             .file_name()
             .map_or_else(|| "run".into(), |n| n.to_string_lossy().into_owned());
         let lock = parent.join(format!(".{name}.claim"));
+        sweep_stale(parent);
         match std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
@@ -171,6 +172,51 @@ impl Claim {
     }
 }
 
+/// Whether process `pid` is gone. Only Linux can tell (`/proc`); elsewhere
+/// every process counts as alive, so nothing is removed.
+fn process_is_gone(pid: u32) -> bool {
+    cfg!(target_os = "linux")
+        && Path::new("/proc/self").exists()
+        && !Path::new("/proc").join(pid.to_string()).exists()
+}
+
+/// Removes the debris of runs that were killed (SIGKILL, a power cut)
+/// before they could clean up, beside a destination being claimed: lock
+/// files `.<name>.claim` and staging folders `.<name>.<pid>-<nanos>.partial`
+/// whose process no longer exists. Another live run's files are never
+/// touched.
+fn sweep_stale(parent: &Path) {
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file_name = entry.file_name();
+        let Some(n) = file_name.to_str() else {
+            continue;
+        };
+        if !n.starts_with('.') {
+            continue;
+        }
+        let path = entry.path();
+        if n.ends_with(".claim") {
+            let pid = std::fs::read_to_string(&path)
+                .ok()
+                .and_then(|t| t.trim().parse::<u32>().ok());
+            if pid.is_some_and(process_is_gone) {
+                let _ = std::fs::remove_file(&path);
+            }
+        } else if let Some(stem) = n.strip_suffix(".partial") {
+            let pid = stem
+                .rsplit_once('.')
+                .and_then(|(_, tag)| tag.split_once('-'))
+                .and_then(|(pid, _)| pid.parse::<u32>().ok());
+            if pid.is_some_and(process_is_gone) {
+                let _ = std::fs::remove_dir_all(&path);
+            }
+        }
+    }
+}
+
 impl Drop for Claim {
     fn drop(&mut self) {
         if !self.partial.as_os_str().is_empty() {
@@ -241,7 +287,7 @@ pub enum OutputError {
     Exists(PathBuf),
     /// Another run is writing the same destination.
     #[error(
-        "output folder {0} is being written by another run (its `.claim` lock file exists beside it; remove that file if no run is going)"
+        "output folder {0} is being written by another run (its `.claim` lock file beside it names a process that is still running)"
     )]
     Busy(PathBuf),
     /// The finished run could not be renamed into place; it is kept whole.
@@ -463,5 +509,36 @@ mod tests {
             .unwrap();
         assert!(done.join("summary.json").exists());
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn debris_of_a_killed_run_is_swept_and_a_live_claim_is_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        // A pid that cannot be running: above Linux's pid_max (2^22).
+        let dead = 4_194_999u32;
+        std::fs::write(dir.path().join(".run.claim"), format!("{dead}\n")).unwrap();
+        std::fs::create_dir(dir.path().join(format!(".run.{dead}-5.partial"))).unwrap();
+        std::fs::create_dir(
+            dir.path()
+                .join(format!(".other.{}-5.partial", std::process::id())),
+        )
+        .unwrap();
+        let claim = Claim::new(&dir.path().join("run"));
+        if !cfg!(target_os = "linux") {
+            return;
+        }
+        let claim = claim.expect("a dead run's lock is taken over");
+        assert!(!dir.path().join(format!(".run.{dead}-5.partial")).exists());
+        assert!(
+            dir.path()
+                .join(format!(".other.{}-5.partial", std::process::id()))
+                .exists(),
+            "a live process's staging folder is kept"
+        );
+        assert!(matches!(
+            Claim::new(&dir.path().join("run")),
+            Err(OutputError::Busy(_))
+        ));
+        drop(claim);
     }
 }
