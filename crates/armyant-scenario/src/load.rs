@@ -132,19 +132,45 @@ pub fn load_str(
     let mut wire: ScenarioWire =
         toml::from_str(text).map_err(|e| syntax_error(file, text, &spans, &e))?;
     if !overrides.is_empty() {
-        let mut table: toml::Table =
+        let table: toml::Table =
             toml::from_str(text).map_err(|e| syntax_error(file, text, &spans, &e))?;
+        // All overrides are applied before the scenario is read again, so
+        // that several `--set`s may change one table together (switching a
+        // variant and its fields) through states that are not valid alone.
+        let mut t = table;
         for o in overrides {
-            o.apply(&mut table)?;
-            let again = toml::to_string(&table).map_err(|e| ScenarioError::Override {
-                assignment: o.assignment.clone(),
-                message: e.to_string(),
-            })?;
-            wire = toml::from_str(&again).map_err(|e| ScenarioError::Override {
-                assignment: o.assignment.clone(),
-                message: humanize(e.message()),
-            })?;
+            o.apply(&mut t)?;
         }
+        let last = &overrides[overrides.len() - 1];
+        let again = toml::to_string(&t).map_err(|e| ScenarioError::Override {
+            assignment: last.assignment.clone(),
+            message: e.to_string(),
+        })?;
+        wire = toml::from_str(&again).map_err(|e| {
+            // Name the overrides that set the key the error is at (they
+            // are read together), else the last one.
+            let at = e
+                .span()
+                .and_then(|s| Spans::parse(&again).key_at(s.start).map(str::to_string));
+            let named: Vec<&str> = at
+                .map(|key| {
+                    overrides
+                        .iter()
+                        .filter(|o| o.touches(&key))
+                        .map(|o| o.assignment.as_str())
+                        .collect()
+                })
+                .unwrap_or_default();
+            let culprit = if named.is_empty() {
+                last.assignment.clone()
+            } else {
+                named.join(" --set ")
+            };
+            ScenarioError::Override {
+                assignment: culprit,
+                message: humanize(e.message()),
+            }
+        })?;
     }
     let ctx = Ctx {
         file,

@@ -385,3 +385,26 @@ fn the_start_jitter_must_not_be_negative() {
     assert_eq!(v, Violation::MustNotBeNegative { got: -5.0 });
     assert_eq!(key, "environment.start_jitter");
 }
+
+/// Issue 21, defect 8: several `--set`s change one inline table together
+/// (here switching rule discovery on, which needs its fields too), though
+/// no single one of them gives a valid scenario alone. A bad one among them
+/// is still named.
+#[test]
+fn several_overrides_into_one_table_are_read_together() {
+    let text = include_str!("../../../../scenarios/animat-qlcs.toml");
+    let key = "controllers.qlcs.discovery";
+    let sets = [
+        format!("{key}.type=\"ga\""),
+        format!("{key}.period=20"),
+        format!("{key}.crossover=0.5"),
+        format!("{key}.mutation=0.1"),
+        "controllers.qlcs.credit.convention=\"reward\"".to_string(),
+    ];
+    let refs: Vec<&str> = sets.iter().map(String::as_str).collect();
+    load_with(text, &refs).expect("the four together are valid");
+    let mut bad = refs.clone();
+    bad[2] = "controllers.qlcs.discovery.crossover=\"half\"";
+    let err = load_with(text, &bad).unwrap_err().to_string();
+    assert!(err.contains("crossover=\"half\""), "{err}");
+}
