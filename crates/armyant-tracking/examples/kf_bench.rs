@@ -1,7 +1,7 @@
 //! The Kalman predict + update loop of `shared/baselines/bench_kf.py`
 //! (filterpy), same model and measurements, for `bench/kalman_ratio.sh`.
 //!
-//! Usage: `cargo run --release -p armyant-tracking --example kf_bench [STEPS]`
+//! Usage: `cargo run --release -p armyant-tracking --example kf_bench [STEPS] [REPEATS]`
 
 use armyant_tracking::ConstantVelocity;
 use nalgebra::{Matrix4, Vector2, Vector4};
@@ -25,10 +25,16 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(100_000);
+    // Best of REPEATS (default 3); the bench script asks for 1 per pair.
+    let repeats: usize = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3)
+        .max(1);
     let zs: Vec<Vector2<f64>> = (0..steps).map(|k| meas(k + 1)).collect();
     let mut best = f64::INFINITY;
     let mut x = Vector4::zeros();
-    for _ in 0..3 {
+    for _ in 0..repeats {
         let mut kf = ConstantVelocity::new(
             Vector4::zeros(),
             Matrix4::from_diagonal(&Vector4::new(1.0, 1.0, 10.0, 10.0)),
