@@ -6,18 +6,23 @@
 //! The seed ran a real robot; this is a small plane model with the seed's
 //! sensors, commands, costs and trial length.
 //!
-//! - The beacon (the dock) sits at the origin of a circular arena of radius
-//!   [`DockingParams::arena_radius`]. The robot is a point with a heading;
-//!   it cannot come closer to the dock than [`DockingParams::contact`] nor
-//!   leave the arena (a move that would is not made).
+//! - The beacon (the dock) sits at the origin. The scene
+//!   ([`DockingScene`], [`DockingParams::scene`]) is by default the seed's
+//!   Figure 2, an open plane with the beacon and its goal radius and no
+//!   walls; the alternative is a circular arena of a given radius around
+//!   the beacon (a move that would leave it is not made). The robot is a
+//!   point with a heading; it cannot come closer to the dock than
+//!   [`DockingParams::contact`].
 //! - Three IR beacon detectors, one bit each: with `β` the beacon's bearing
 //!   relative to the heading (positive to the left), *middle* sees it for
 //!   `|β| ≤ ir_half_angle`, *left* for `ir_half_angle < β ≤ 90°`, *right*
 //!   for `−90° ≤ β < −ir_half_angle`; behind the robot none does.
 //! - The middle ultrasonic sensor reads the distance to the dock when the
 //!   dock lies within `±ir_half_angle` of the heading, else the distance to
-//!   the arena wall straight ahead; the reading is quantised to 3 bits:
-//!   `round(distance / range_unit)` clamped to 0–7.
+//!   the arena wall straight ahead (no echo in the open scene: the maximum);
+//!   the reading is quantised to 3 bits: `round(distance / range_unit)`
+//!   clamped to 0–7. The goal radius of Figure 2 is where the reading is 1
+//!   (`0.5 ≤ d < 1.5` range units).
 //! - A command is 2 rotation bits and 2 translation bits ([`Rotation`],
 //!   [`Translation`]); rotation is applied first, then the translation
 //!   along the new heading.
@@ -35,11 +40,14 @@
 //! `approach_cost × range`, ends docked) and *locate goal* (rotation only,
 //! the Table 1 detector costs, ends when the middle detector sees the
 //! beacon, with the seed's three starts by trial number: the left detector
-//! seeing the beacon, then the right one, then the beacon behind).
+//! seeing the beacon, then the right one, then the beacon behind; where in
+//! the side detector's sector a side start puts the beacon is
+//! [`DockingParams::locate_start`]).
 //!
 //! Randomness: each [`reset`](armyant_core::Environment::reset) jitters the
 //! start distance and bearing uniformly by `±start_jitter_distance` and
-//! `±start_jitter_bearing_deg` from the caller's stream; stepping draws
+//! `±start_jitter_bearing_deg` (and, for [`LocateStart::Uniform`], draws a
+//! locate side start's bearing) from the caller's stream; stepping draws
 //! nothing, so a run is a pure function of the learners' choices and that
 //! stream.
 //!
@@ -224,12 +232,81 @@ pub enum DockingTask {
     Locate,
 }
 
+/// The scene the robot docks in (a reconstruction choice: the seed's
+/// Figure 2 shows a beacon and a goal radius and names no walls).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DockingScene {
+    /// An open plane (the default, the seed's Figure 2): the beacon at the
+    /// origin and nothing else; the ultrasonic sensor echoes only off the
+    /// dock, so away from it the range reads its maximum (no echo), and the
+    /// robot may drive anywhere outside the contact distance.
+    Open,
+    /// A circular arena of `radius` range units around the beacon (the
+    /// former default, radius 8): the ultrasonic sensor reads the wall
+    /// straight ahead when the dock is not in its beam, and a move that
+    /// would leave the arena is not made.
+    Arena {
+        /// The wall's radius (range units).
+        radius: Real,
+    },
+}
+
+impl DockingScene {
+    /// The name as written in scenario files (`open`, `arena`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DockingScene::Open => "open",
+            DockingScene::Arena { .. } => "arena",
+        }
+    }
+
+    /// The wall's radius; infinite in the open scene.
+    pub fn radius(self) -> Real {
+        match self {
+            DockingScene::Open => Real::INFINITY,
+            DockingScene::Arena { radius } => radius,
+        }
+    }
+}
+
+/// Where the *locate goal* sub-task's side starts put the beacon (a
+/// reconstruction choice: the seed only says the left, then the right
+/// detector "initially saw the beacon").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LocateStart {
+    /// The bearing drawn uniformly over the side detector's whole sector
+    /// (`ir_half_angle` to 90°) at each reset (the default: any start in
+    /// which that detector sees the beacon). With 45° turns and the
+    /// default 22.5° half-angle, a start beyond 67.5° needs two turns.
+    Uniform,
+    /// The centre of the side detector's sector (the former placement): one
+    /// 45° turn always brings the beacon into the middle detector.
+    Centre,
+    /// Just inside the sector's outer edge (90°): with 45° turns every side
+    /// start needs two turns.
+    Edge,
+}
+
+impl LocateStart {
+    /// The name as written in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            LocateStart::Uniform => "uniform",
+            LocateStart::Centre => "centre",
+            LocateStart::Edge => "edge",
+        }
+    }
+
+    /// Every placement, in the order of the docs.
+    pub const ALL: [LocateStart; 3] =
+        [LocateStart::Uniform, LocateStart::Centre, LocateStart::Edge];
+}
+
 /// Settings of the docking model. Lengths are in range units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DockingParams {
-    /// Arena radius (default 8: the wall is out of range-reading reach
-    /// from the centre).
-    pub arena_radius: Real,
+    /// The scene (default [`DockingScene::Open`], the seed's Figure 2).
+    pub scene: DockingScene,
     /// Closest approach to the dock (default 0.6, so the reading there
     /// rounds to 1).
     pub contact: Real,
@@ -254,8 +331,12 @@ pub struct DockingParams {
     /// Uniform start-bearing jitter, ± degrees (default 0: with 45° turns a
     /// robot set off a few degrees cannot line up again, and its straight
     /// approach drifts out of the middle detector's view; the ±0.25-unit
-    /// distance jitter varies the starts instead).
+    /// distance jitter varies the starts instead). The locate task's side
+    /// starts are placed by [`locate_start`](Self::locate_start) instead.
     pub start_jitter_bearing_deg: Real,
+    /// Where the locate task's side starts put the beacon (default
+    /// [`LocateStart::Uniform`]).
+    pub locate_start: LocateStart,
     /// The approach task's cost per unit of range reading (default 10, the
     /// ultrasonic line of Table 1).
     pub approach_cost: Real,
@@ -270,10 +351,15 @@ pub struct DockingParams {
     pub max_steps: u32,
 }
 
+/// The arena radius of [`DockingScene::Arena`] when none is given: 8, the
+/// former default (the wall just out of range-reading reach from the
+/// centre). Not in the seed.
+pub const DEFAULT_ARENA_RADIUS: Real = 8.0;
+
 impl Default for DockingParams {
     fn default() -> Self {
         DockingParams {
-            arena_radius: 8.0,
+            scene: DockingScene::Open,
             contact: 0.6,
             ir_half_angle_deg: 22.5,
             range_unit: 1.0,
@@ -283,6 +369,7 @@ impl Default for DockingParams {
             start_bearing_deg: 135.0,
             start_jitter_distance: 0.25,
             start_jitter_bearing_deg: 0.0,
+            locate_start: LocateStart::Uniform,
             approach_cost: RANGE_PENALTY,
             locate_left_until: 30,
             locate_right_until: 50,
@@ -306,7 +393,7 @@ pub enum DockingError {
         got: Real,
     },
     /// The geometry does not fit: `contact < start_distance − jitter` and
-    /// `start_distance + jitter < arena_radius` must hold.
+    /// `start_distance + jitter < arena_radius` (in an arena) must hold.
     #[error(
         "the start distance {start} ± {jitter} must lie between the contact distance {contact} and the arena radius {radius}"
     )]
@@ -325,8 +412,16 @@ pub enum DockingError {
 impl DockingParams {
     /// Checks every setting.
     pub fn validate(&self) -> Result<(), DockingError> {
+        if let DockingScene::Arena { radius } = self.scene
+            && !(radius.is_finite() && radius > 0.0)
+        {
+            return Err(DockingError::Setting {
+                name: "arena_radius",
+                expected: "finite and positive",
+                got: radius,
+            });
+        }
         let positive = [
-            ("arena_radius", self.arena_radius),
             ("contact", self.contact),
             ("ir_half_angle_deg", self.ir_half_angle_deg),
             ("range_unit", self.range_unit),
@@ -379,12 +474,13 @@ impl DockingParams {
             });
         }
         let (s, j) = (self.start_distance, self.start_jitter_distance);
-        if s - j <= self.contact || s + j >= self.arena_radius {
+        let radius = self.scene.radius();
+        if s - j <= self.contact || s + j >= radius {
             return Err(DockingError::StartOutsideArena {
                 start: s,
                 jitter: j,
                 contact: self.contact,
-                radius: self.arena_radius,
+                radius,
             });
         }
         Ok(())
@@ -497,6 +593,7 @@ impl Docking {
         let d = if middle {
             self.distance()
         } else {
+            // No echo in the open scene: the reading saturates.
             self.wall_ahead()
         };
         let q = (d / self.params.range_unit).round();
@@ -509,13 +606,17 @@ impl Docking {
         }
     }
 
-    /// Distance along the heading to the arena wall.
+    /// Distance along the heading to the arena wall (infinite in the open
+    /// scene).
     fn wall_ahead(&self) -> Real {
+        let DockingScene::Arena { radius } = self.params.scene else {
+            return Real::INFINITY;
+        };
         let (x, y) = self.pos;
         let (dx, dy) = (self.heading.cos(), self.heading.sin());
         // |p + t·u| = R, t ≥ 0: t² + 2(p·u)t + |p|² − R² = 0.
         let pu = x * dx + y * dy;
-        let c = x * x + y * y - self.params.arena_radius.powi(2);
+        let c = x * x + y * y - radius.powi(2);
         let disc = (pu * pu - c).max(0.0);
         (-pu + disc.sqrt()).max(0.0)
     }
@@ -535,25 +636,56 @@ impl Docking {
         }
     }
 
-    /// The beacon's start bearing (degrees, before jitter) of the current
-    /// trial.
+    /// Which start the current trial's number gives the locate task.
+    fn locate_phase(&self) -> LocatePhase {
+        if self.trial < self.params.locate_left_until {
+            LocatePhase::Left
+        } else if self.trial < self.params.locate_right_until {
+            LocatePhase::Right
+        } else {
+            LocatePhase::Behind
+        }
+    }
+
+    /// The side detector's sector for the locate task's side starts, as
+    /// `(inner, outer)` bearings in degrees (positive), a hair inside both
+    /// edges so the start is seen by that detector alone.
+    pub fn side_sector_deg(&self) -> (Real, Real) {
+        (self.params.ir_half_angle_deg + 1e-6, 90.0 - 1e-6)
+    }
+
+    /// The beacon's nominal start bearing (degrees, before jitter or the
+    /// uniform draw) of the current trial: the seek task's
+    /// `start_bearing_deg`, dead ahead for *approach*, and for *locate* the
+    /// side start's placement (the sector's centre for
+    /// [`LocateStart::Uniform`], whose draw spans the sector) or straight
+    /// behind.
     pub fn start_bearing_deg(&self) -> Real {
         match self.task {
             DockingTask::Seek => self.params.start_bearing_deg,
             DockingTask::Approach => 0.0,
             DockingTask::Locate => {
-                // Centre of the side detector's sector, or straight behind.
-                let side = 0.5 * (self.params.ir_half_angle_deg + 90.0);
-                if self.trial < self.params.locate_left_until {
-                    side
-                } else if self.trial < self.params.locate_right_until {
-                    -side
-                } else {
-                    180.0
+                let (inner, outer) = self.side_sector_deg();
+                let side = match self.params.locate_start {
+                    LocateStart::Uniform | LocateStart::Centre => 0.5 * (inner + outer),
+                    LocateStart::Edge => outer - 1.0,
+                };
+                match self.locate_phase() {
+                    LocatePhase::Left => side,
+                    LocatePhase::Right => -side,
+                    LocatePhase::Behind => 180.0,
                 }
             }
         }
     }
+}
+
+/// The three starts of the locate task, by trial number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LocatePhase {
+    Left,
+    Right,
+    Behind,
 }
 
 impl Environment for Docking {
@@ -576,13 +708,20 @@ impl Environment for Docking {
         } else {
             0.0
         };
-        if self.task == DockingTask::Locate {
-            // Keep each start inside its sector: the schedule is the point.
-            let room = 0.5 * (90.0 - p.ir_half_angle_deg) - 1e-6;
-            let centre = self.start_bearing_deg();
-            if centre.abs() < 179.0 {
-                bearing_deg = bearing_deg.clamp(centre - room, centre + room);
-            }
+        if self.task == DockingTask::Locate && self.locate_phase() != LocatePhase::Behind {
+            // Keep each side start inside its sector: the schedule is the
+            // point.
+            let (inner, outer) = self.side_sector_deg();
+            let sign = if self.locate_phase() == LocatePhase::Left {
+                1.0
+            } else {
+                -1.0
+            };
+            let b = match p.locate_start {
+                LocateStart::Uniform => rng.random_range(inner..=outer),
+                LocateStart::Centre | LocateStart::Edge => (sign * bearing_deg).clamp(inner, outer),
+            };
+            bearing_deg = sign * b;
         }
         if self.task == DockingTask::Approach {
             let half = p.ir_half_angle_deg - 1e-6;
@@ -629,7 +768,7 @@ impl Environment for Docking {
             self.pos.1 + dist * self.heading.sin(),
         );
         let r = next.0.hypot(next.1);
-        if r >= p.contact && r <= p.arena_radius {
+        if r >= p.contact && r <= p.scene.radius() {
             self.pos = next;
         }
         self.steps += 1;
@@ -701,15 +840,60 @@ mod tests {
     }
 
     #[test]
-    fn the_seek_start_has_the_beacon_behind_left_and_the_range_reads_the_wall() {
+    fn the_default_scene_is_open_and_the_start_is_not_the_docking_reading() {
+        assert_eq!(DockingParams::default().scene, DockingScene::Open);
         let mut e = env(DockingTask::Seek);
         let mut rng = SeedStreams::new(1).stream("env");
+        for _ in 0..20 {
+            let s = e.reset(&mut rng);
+            assert!(!s.left && !s.middle && !s.right);
+            assert!((e.bearing().to_degrees() - 135.0).abs() < 1e-9);
+            // Facing away from the dock in the open scene: no echo, the
+            // range reads its maximum, never the docking value 1.
+            assert_eq!(s.range, RANGE_MAX);
+            assert!(!s.docked());
+        }
+        // The same jittered default starts (distance ± 0.25) never read 1.
+        let mut e = Docking::new(DockingParams::default(), DockingTask::Seek).unwrap();
+        for _ in 0..50 {
+            assert_ne!(e.reset(&mut rng).range, 1);
+        }
+    }
+
+    #[test]
+    fn in_the_arena_alternative_the_range_reads_the_wall_and_the_wall_stops_the_robot() {
+        let params = DockingParams {
+            scene: DockingScene::Arena {
+                radius: DEFAULT_ARENA_RADIUS,
+            },
+            start_jitter_distance: 0.0,
+            ..DockingParams::default()
+        };
+        let mut e = Docking::new(params, DockingTask::Seek).unwrap();
+        let mut rng = SeedStreams::new(1).stream("env");
+        // 7 units out in a radius-8 arena, facing away: the wall 1 ahead —
+        // the docking value, the artefact the open scene removes.
         let s = e.reset(&mut rng);
-        assert!(!s.left && !s.middle && !s.right);
-        assert!((e.bearing().to_degrees() - 135.0).abs() < 1e-9);
-        // Facing away from the dock, 7 units out in a radius-8 arena: the
-        // wall is 1 unit ahead.
-        assert!(s.range <= 2, "range {}", s.range);
+        assert_eq!(s.range, 1);
+        let before = e.pose();
+        e.step(&cmd(Rotation::Hold, Translation::Fast), &mut rng);
+        e.step(&cmd(Rotation::Hold, Translation::Fast), &mut rng);
+        let (x, y, _) = e.pose();
+        assert!(x.hypot(y) <= DEFAULT_ARENA_RADIUS);
+        assert!(x.hypot(y) >= before.0.hypot(before.1));
+    }
+
+    #[test]
+    fn in_the_open_scene_the_robot_drives_past_any_radius() {
+        let mut e = env(DockingTask::Seek);
+        let mut rng = SeedStreams::new(1).stream("env");
+        e.reset(&mut rng);
+        for _ in 0..5 {
+            let out = e.step(&cmd(Rotation::Hold, Translation::Fast), &mut rng);
+            assert_eq!(out.observation.range, RANGE_MAX);
+        }
+        let (x, y, _) = e.pose();
+        assert!(x.hypot(y) > 10.0, "at {}", x.hypot(y));
     }
 
     #[test]
@@ -781,18 +965,82 @@ mod tests {
 
     #[test]
     fn locate_ignores_translation_and_follows_the_seeds_start_schedule() {
+        for placement in LocateStart::ALL {
+            let params = DockingParams {
+                locate_start: placement,
+                start_jitter_distance: 0.0,
+                ..DockingParams::default()
+            };
+            let mut e = Docking::new(params, DockingTask::Locate).unwrap();
+            let mut rng = SeedStreams::new(1).stream("env");
+            for k in [0, 7, 29] {
+                let s = e.reset_trial(k, &mut rng);
+                assert!(s.left && !s.middle && !s.right, "{placement:?} trial {k}");
+            }
+            for k in [30, 41, 49] {
+                let s = e.reset_trial(k, &mut rng);
+                assert!(s.right && !s.middle && !s.left, "{placement:?} trial {k}");
+            }
+            let s = e.reset_trial(50, &mut rng);
+            assert!(!s.left && !s.middle && !s.right);
+            assert!((e.bearing().to_degrees().abs() - 180.0).abs() < 1e-9);
+            let out = e.step(&cmd(Rotation::About, Translation::Fast), &mut rng);
+            assert!(out.terminated && out.observation.middle);
+            assert_eq!(out.payoff, -25.0);
+            assert_eq!(e.pose().0, e.params().start_distance);
+        }
+    }
+
+    /// Turns left until the middle detector sees the beacon; the turns taken.
+    fn left_turns_to_locate(e: &mut Docking, rng: &mut Rng) -> u32 {
+        let mut n = 0;
+        while !e.sense().middle {
+            e.step(&cmd(Rotation::Left, Translation::Stop), rng);
+            n += 1;
+        }
+        n
+    }
+
+    #[test]
+    fn locate_side_starts_are_not_all_at_the_sectors_centre_by_default() {
+        assert_eq!(DockingParams::default().locate_start, LocateStart::Uniform);
         let mut e = env(DockingTask::Locate);
-        let mut rng = SeedStreams::new(1).stream("env");
-        let s = e.reset_trial(0, &mut rng);
-        assert!(s.left && !s.middle);
-        let s = e.reset_trial(30, &mut rng);
-        assert!(s.right && !s.middle);
-        let s = e.reset_trial(50, &mut rng);
-        assert!(!s.left && !s.middle && !s.right);
-        let out = e.step(&cmd(Rotation::About, Translation::Fast), &mut rng);
-        assert!(out.terminated && out.observation.middle);
-        assert_eq!(out.payoff, -25.0);
-        assert_eq!(e.pose().0, e.params().start_distance);
+        let mut rng = SeedStreams::new(2).stream("env");
+        let (inner, outer) = e.side_sector_deg();
+        let centre = 0.5 * (inner + outer);
+        let mut bearings = Vec::new();
+        let mut turns = Vec::new();
+        for k in 0..30 {
+            e.reset_trial(k, &mut rng);
+            let b = e.bearing().to_degrees();
+            assert!(b > inner - 1e-9 && b < outer + 1e-9, "bearing {b}");
+            bearings.push(b);
+            turns.push(left_turns_to_locate(&mut e, &mut rng));
+        }
+        assert!(bearings.iter().any(|b| (b - centre).abs() > 5.0));
+        assert!(bearings.iter().any(|&b| b < centre) && bearings.iter().any(|&b| b > centre));
+        // Beyond 67.5° one 45° turn is not enough: some starts need two.
+        assert!(turns.contains(&1) && turns.contains(&2), "{turns:?}");
+    }
+
+    #[test]
+    fn the_centre_placement_is_solved_by_one_turn_and_the_edge_by_two() {
+        for (placement, expect) in [(LocateStart::Centre, 1), (LocateStart::Edge, 2)] {
+            let params = DockingParams {
+                locate_start: placement,
+                ..DockingParams::default()
+            };
+            let mut e = Docking::new(params, DockingTask::Locate).unwrap();
+            let mut rng = SeedStreams::new(2).stream("env");
+            for k in 0..30 {
+                e.reset_trial(k, &mut rng);
+                assert_eq!(
+                    left_turns_to_locate(&mut e, &mut rng),
+                    expect,
+                    "{placement:?}"
+                );
+            }
+        }
     }
 
     #[test]
@@ -812,11 +1060,31 @@ mod tests {
     fn bad_geometry_is_refused() {
         let p = DockingParams {
             start_distance: 9.0,
+            scene: DockingScene::Arena { radius: 8.0 },
             ..DockingParams::default()
         };
         assert!(matches!(
             p.validate(),
             Err(DockingError::StartOutsideArena { .. })
+        ));
+        let p = DockingParams {
+            start_distance: 0.7,
+            ..DockingParams::default()
+        };
+        assert!(matches!(
+            p.validate(),
+            Err(DockingError::StartOutsideArena { .. })
+        ));
+        let p = DockingParams {
+            scene: DockingScene::Arena { radius: -1.0 },
+            ..DockingParams::default()
+        };
+        assert!(matches!(
+            p.validate(),
+            Err(DockingError::Setting {
+                name: "arena_radius",
+                ..
+            })
         ));
         let p = DockingParams {
             step: -1.0,

@@ -21,7 +21,7 @@
 //!   "sensors": [ {"name", "kind": "sector"|"sonar"|"bumper"|"line", "bit"?, "center"?, "half_width"?, "range"?, "rays"?} ],
 //!   "lane":   {"centre": [[x, y], …], "half_width", "dashed": [[s_from, s_to, side], …]}   (course)
 //!   "episodes": [ {"key", "shapes", "goals"?, "starts"?} ]   per-episode geometry (course seed 0, cave map 0)
-//!   "arena":  {"kind": "circle", "x", "y", "radius"}      a round arena wall (docking)
+//!   "arena":  {"kind": "circle", "x", "y", "radius"}      a round arena wall (docking, `scene = "arena"`; null in the open scene)
 //!   "beacons": [ {"x", "y", "name"} ]                       (docking: the dock's IR beacon)
 //!   "trace":  {"file", "who", "sense": [column, …]}        the per-step file the replay reads,
 //!             its robot column and the columns that light `sensors` in order (docking)
@@ -253,12 +253,22 @@ fn labmate_world(d: &armyant_scenario::family::dcs::DcsConfig) -> Value {
 fn docking_world(p: &armyant_envs::docking::DockingParams) -> Value {
     use std::f64::consts::FRAC_PI_2;
     let half = p.ir_half_angle_deg.to_radians();
+    // The open scene has no wall: the view frames the start circle.
+    let (r, arena) = match p.scene {
+        armyant_envs::docking::DockingScene::Open => (
+            p.start_distance + p.start_jitter_distance + 2.0,
+            Value::Null,
+        ),
+        armyant_envs::docking::DockingScene::Arena { radius } => (
+            radius,
+            json!({"kind": "circle", "x": 0.0, "y": 0.0, "radius": radius}),
+        ),
+    };
     let side = |name: &str, sign: Real| {
         json!({"name": name, "kind": "sector", "detects": "beacon", "bit": name,
                "center": sign * 0.5 * (half + FRAC_PI_2), "half_width": 0.5 * (FRAC_PI_2 - half),
-               "range": p.arena_radius * 2.0, "draw_range": 1.5 * p.range_unit})
+               "range": r * 2.0, "draw_range": 1.5 * p.range_unit})
     };
-    let r = p.arena_radius;
     json!({
         "format": FORMAT,
         "family": "docking",
@@ -267,23 +277,26 @@ fn docking_world(p: &armyant_envs::docking::DockingParams) -> Value {
         "angles": "rad, counter-clockwise from +x; sensor angles from the robot's heading",
         "bounds": Value::Null,
         "view": [-r, -r, r, r],
-        "arena": {"kind": "circle", "x": 0.0, "y": 0.0, "radius": r},
+        "scene": p.scene.name(),
+        "arena": arena,
         "shapes": [],
         "beacons": [{"name": "dock beacon", "x": 0.0, "y": 0.0}],
-        "goals": [{"x": 0.0, "y": 0.0, "radius": p.contact}],
+        // The goal radius of the seed's Figure 2: where the range reads 1.
+        "goals": [{"x": 0.0, "y": 0.0, "radius": 1.5 * p.range_unit}],
+        "contact": p.contact,
         "start_distance": p.start_distance,
         "start_bearing_deg": p.start_bearing_deg,
         "robots": [{"name": "robot", "body": {"kind": "point", "radius": 0.0}}],
         "sensors": [
             side("left", 1.0),
             {"name": "middle", "kind": "sector", "detects": "beacon", "bit": "middle",
-             "center": 0.0, "half_width": half, "range": p.arena_radius * 2.0,
+             "center": 0.0, "half_width": half, "range": r * 2.0,
              "draw_range": 1.5 * p.range_unit},
             side("right", -1.0),
             {"name": "range", "kind": "sonar", "center": 0.0, "half_width": half,
              "range": Real::from(armyant_envs::docking::RANGE_MAX) * p.range_unit,
              "scale": p.range_unit,
-             "reads": "the dock's distance when the middle detector sees it, else the wall's, rounded to range units"},
+             "reads": "the dock's distance when the middle detector sees it, else the wall's (arena) or no echo, the maximum (open), rounded to range units"},
         ],
         "trace": {"file": "docking_steps.csv", "who": "variant", "sense": ["left", "middle", "right", "range"]},
     })

@@ -34,7 +34,7 @@
 
 use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
-use crate::stats::{Spread, mean_sd, median};
+use crate::stats::{Spread, mean, mean_sd, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dol::distributed::{BusDol, Parts};
 use armyant_dol::{Composition, Dol, Mediator, Module, Shaping};
@@ -366,7 +366,8 @@ fn run_rep(
             );
             failed(dol.as_ref())?;
             out.variants.insert(DockingVariant::Modular, run);
-            if let (_, Some(k)) = checkpoint(DockingVariant::Modular, config.combiner_trials) {
+            if let Some((_, k)) = checkpoints(DockingVariant::Modular, config.combiner_trials).pop()
+            {
                 // Fresh copies of the same thinkers (the originals are in
                 // the composition), on a stream of their own.
                 let (r, b, ..) = trained_thinkers(config, streams)?;
@@ -540,18 +541,69 @@ pub fn run(ctx: &RunCtx<'_>, config: &DockingConfig) -> Result<DockingRecord, Ex
     })
 }
 
-/// Trial (1-based) whose steps the summary reports per variant, with the
-/// metric's name: the seed's checkpoints.
-fn checkpoint(v: DockingVariant, trials: usize) -> (String, Option<usize>) {
+/// Trials (1-based) whose steps the summary reports per variant, with the
+/// metrics' names: the seed's checkpoints (Figure 3's "within 30 trials"
+/// and "by 100" for the monolithic and holistic systems, Figure 7's
+/// "after only 30 trials" for modular shaping, the last trial of a
+/// sub-task).
+fn checkpoints(v: DockingVariant, trials: usize) -> Vec<(String, usize)> {
+    let at = |k: usize| (trials >= k).then(|| (format!("steps_at_trial_{k}"), k));
     match v {
         DockingVariant::Monolithic | DockingVariant::Holistic => {
-            ("steps_at_trial_100".into(), (trials >= 100).then_some(100))
+            [at(30), at(100)].into_iter().flatten().collect()
         }
-        DockingVariant::Modular => ("steps_at_trial_30".into(), (trials >= 30).then_some(30)),
+        DockingVariant::Modular => at(30).into_iter().collect(),
         DockingVariant::Approach | DockingVariant::Locate => {
-            ("steps_final".into(), (trials >= 1).then_some(trials))
+            if trials >= 1 {
+                vec![("steps_final".into(), trials)]
+            } else {
+                Vec::new()
+            }
         }
     }
+}
+
+/// Whether a variant poses the whole docking task (its timeouts and docked
+/// paths are the seed's measures).
+fn whole_task(v: DockingVariant) -> bool {
+    matches!(
+        v,
+        DockingVariant::Monolithic | DockingVariant::Holistic | DockingVariant::Modular
+    )
+}
+
+/// Trials from the start over which timeouts and docked paths are counted
+/// (the seed's holistic system "timed out during most of the first 20
+/// trials").
+pub const FIRST_TRIALS: usize = 20;
+
+/// The `q`-quantile of `xs` (0 ≤ q ≤ 1), linear between order statistics
+/// (the median is `quantile(xs, 0.5)`, equal to [`median`]); NaN when empty.
+pub fn quantile(mut xs: Vec<Real>, q: Real) -> Real {
+    if xs.is_empty() {
+        return Real::NAN;
+    }
+    xs.sort_by(|a, b| a.total_cmp(b));
+    let h = q.clamp(0.0, 1.0) * (xs.len() - 1) as Real;
+    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    xs[lo] + (h - lo as Real) * (xs[hi] - xs[lo])
+}
+
+/// Lower quartile, median, upper quartile.
+pub fn quartiles(xs: &[Real]) -> (Real, Real, Real) {
+    (
+        quantile(xs.to_vec(), 0.25),
+        median(xs.to_vec()),
+        quantile(xs.to_vec(), 0.75),
+    )
+}
+
+/// Inserts `{name}_q1`, `{name}_median`, `{name}_q3` of `xs`.
+fn insert_quartiles(m: &mut BTreeMap<String, Real>, name: &str, xs: &[Real]) {
+    let (q1, med, q3) = quartiles(xs);
+    m.insert(format!("{name}_q1"), q1);
+    m.insert(format!("{name}_median"), med);
+    m.insert(format!("{name}_q3"), q3);
 }
 
 impl DockingRecord {
@@ -578,21 +630,38 @@ impl DockingRecord {
         mean_sd(&xs, Spread::Population)
     }
 
-    fn series(&self, v: DockingVariant) -> Series {
-        let n = self.trials_of(v);
-        let (mut x, mut m, mut sd) = (Vec::new(), Vec::new(), Vec::new());
-        for k in 0..n {
-            let (a, b) = self.steps_at(v, k);
-            x.push((k + 1) as Real);
-            m.push(a);
-            sd.push(b);
+    /// The steps of trial `k` (0-based) over seeds.
+    fn steps_of(&self, v: DockingVariant, k: usize) -> Vec<Real> {
+        self.runs(v)
+            .map(|r| Real::from(r.trials[k].steps))
+            .collect()
+    }
+
+    /// Per trial: lower quartile, median, upper quartile of the steps over
+    /// seeds.
+    pub fn quartile_curve(&self, v: DockingVariant) -> Vec<(Real, Real, Real)> {
+        (0..self.trials_of(v))
+            .map(|k| quartiles(&self.steps_of(v, k)))
+            .collect()
+    }
+
+    /// The median curve of `v` and, with `band`, its quartile curves.
+    fn series(&self, v: DockingVariant, band: bool) -> Vec<Series> {
+        let q = self.quartile_curve(v);
+        let x: Vec<Real> = (1..=q.len()).map(|k| k as Real).collect();
+        let line = |name: String, f: fn(&(Real, Real, Real)) -> Real| Series {
+            name,
+            x: x.clone(),
+            mean: q.iter().map(f).collect(),
+            sd: None,
+        };
+        let n = self.reps.len();
+        let mut out = vec![line(format!("{} median ({n} seeds)", v.name()), |t| t.1)];
+        if band {
+            out.push(line("lower quartile".into(), |t| t.0));
+            out.push(line("upper quartile".into(), |t| t.2));
         }
-        Series {
-            name: format!("{} (mean ± sd, {} seeds)", v.name(), self.reps.len()),
-            x,
-            mean: m,
-            sd: Some(sd),
-        }
+        out
     }
 
     fn window_mean(run: &VariantRun, first: bool, w: usize) -> Real {
@@ -606,51 +675,86 @@ impl DockingRecord {
         s.iter().map(|t| Real::from(t.steps)).sum::<Real>() / s.len() as Real
     }
 
-    /// The summary table as Markdown.
+    /// The summary table as Markdown: medians over seeds with the
+    /// quartiles in brackets (a timed-out trial counts as the trial limit).
     pub fn table(&self) -> String {
+        let q = |xs: &[Real]| {
+            let (a, b, c) = quartiles(xs);
+            format!("{b:.1} [{a:.1}, {c:.1}]")
+        };
         let mut t = String::from(
-            "| variant | trials | steps, trial 1 | steps, first 5 | steps, last 5 | checkpoint | steps at checkpoint | goal rate, last 5 | greedy path |\n|---|---|---|---|---|---|---|---|---|\n",
+            "| variant | trials | steps, trial 1 | checkpoints: steps (seeds docked) | timeouts, first 20 | steps, last 5 (mean per seed) | greedy path (seeds docked) |\n|---|---|---|---|---|---|---|\n",
         );
+        let seeds = self.reps.len();
         for &v in &self.variants {
             let n = self.trials_of(v);
             if n == 0 {
                 continue;
             }
-            let (f1, f1s) = self.steps_at(v, 0);
-            let (a, asd) = self.over_seeds(v, |r| Self::window_mean(r, true, 5));
-            let (b, bsd) = self.over_seeds(v, |r| Self::window_mean(r, false, 5));
-            let (name, k) = checkpoint(v, n);
-            let at = k.map_or("–".to_string(), |k| {
-                let (m, s) = self.steps_at(v, k - 1);
-                format!("{m:.1} ± {s:.1}")
-            });
-            let (g, _) = self.over_seeds(v, |r| {
-                let tail = &r.trials[r.trials.len().saturating_sub(5)..];
-                tail.iter().filter(|t| t.goal).count() as Real / tail.len() as Real
-            });
-            let (gp, gps) = self.over_seeds(v, |r| Real::from(r.greedy.steps));
+            let first = q(&self.steps_of(v, 0));
+            let cps: Vec<String> = checkpoints(v, n)
+                .into_iter()
+                .map(|(_, k)| {
+                    let docked = self.runs(v).filter(|r| r.trials[k - 1].goal).count();
+                    format!(
+                        "trial {k}: {} ({docked}/{seeds})",
+                        q(&self.steps_of(v, k - 1))
+                    )
+                })
+                .collect();
+            let timeouts = if whole_task(v) && n >= FIRST_TRIALS {
+                let rates: Vec<Real> = self
+                    .runs(v)
+                    .map(|r| {
+                        r.trials[..FIRST_TRIALS].iter().filter(|t| !t.goal).count() as Real
+                            / FIRST_TRIALS as Real
+                    })
+                    .collect();
+                let (a, b, c) = quartiles(&rates);
+                format!("{b:.2} [{a:.2}, {c:.2}]")
+            } else {
+                "–".to_string()
+            };
+            let last: Vec<Real> = self
+                .runs(v)
+                .map(|r| Self::window_mean(r, false, 5))
+                .collect();
+            let greedy: Vec<Real> = self.runs(v).map(|r| Real::from(r.greedy.steps)).collect();
+            let gd = self.runs(v).filter(|r| r.greedy.goal).count();
             let _ = writeln!(
                 t,
-                "| {} | {n} | {f1:.1} ± {f1s:.1} | {a:.1} ± {asd:.1} | {b:.1} ± {bsd:.1} | {name} | {at} | {g:.2} | {gp:.1} ± {gps:.1} |",
-                v.name()
+                "| {} | {n} | {first} | {} | {timeouts} | {} | {} ({gd}/{seeds}) |",
+                v.name(),
+                cps.join("; "),
+                q(&last),
+                q(&greedy),
             );
         }
+        t.push_str("\nMedian [lower quartile, upper quartile] over seeds; a trial that timed out counts as the trial limit.\n");
         t
     }
 }
 
 /// What each metric of a [`DockingRecord`] means: `metric | meaning`, one a line.
 const DOCKING_RECORD_DOCS: &str = r#"
+steps_at_trial_30 | steps to goal at whole-task trial 30 (the trial limit when it timed out), mean over seeds (monolithic and holistic: trial 30 of their own run; modular: combiner trial 30 after modular shaping, the seed's "about 11 steps after only 30 trials")
 steps_at_trial_100 | steps to goal at whole-task trial 100 (the trial limit when it timed out), mean over seeds (monolithic, holistic)
-steps_at_trial_30 | steps to goal at combiner trial 30 after modular shaping, mean over seeds
 pass_through_steps | steps to goal from combiner trial 30's start configuration (own start jitter) with the frozen thinkers' proposals as the command (no combiner): the path a combiner that passes them through would take
 steps_final | steps to goal at the last trial of a sub-task (approach, locate), mean over seeds
-_median | the median over seeds of the checkpoint trial's steps (the seeds split into ones that learned and ones that did not)
-_seeds_docked | seeds whose checkpoint trial reached the goal within the trial limit
+_median | the median over seeds of the metric named before it (a timed-out trial counts as the trial limit, which a median is not dragged by)
+_q1 | the lower quartile over seeds (linear between order statistics) of the metric named before it
+_q3 | the upper quartile over seeds of the metric named before it
+_seeds_docked | seeds whose checkpoint trial (or greedy trial) reached the goal within the trial limit
 steps_first | steps at the first trial, mean over seeds
 steps_last5 | mean steps over the last 5 learning trials, mean over seeds
-greedy_steps | steps of one trial after learning with every module taking its best action (the learned path), mean over seeds
+greedy_steps | steps of one trial after learning with every module taking its best action (the learned path; the trial limit when it does not dock), mean over seeds
 goal_rate | share of learning trials that reached the goal, mean over seeds
+timeout_rate_first_20 | share of the first 20 whole-task trials that timed out (50 steps without docking), mean over seeds; its quartiles are over the seeds' shares
+timeout_rate_last_20 | share of the last 20 whole-task trials that timed out, mean over seeds
+docked_steps_first_20 | steps of the trials among the first 20 that docked, pooled over seeds (quartiles; _count: how many docked)
+docked_over_25_share_first_20 | share of the docked trials among the first 20 that needed more than 25 steps (the seed's holistic system: "more than 25 time steps were always necessary")
+greedy_seeds_docked | seeds whose greedy trial (the learned path) docked within the trial limit
+_count | how many values the quartiles of the metric named before it are over
 _sd | the standard deviation over seeds of the metric named before it
 "#;
 
@@ -663,15 +767,13 @@ impl Recorded for DockingRecord {
                 continue;
             }
             let p = v.name();
-            let (name, k) = checkpoint(v, n);
-            if let Some(k) = k {
+            for (name, k) in checkpoints(v, n) {
                 let (mu, sd) = self.steps_at(v, k - 1);
                 m.insert(format!("{p}.{name}"), mu);
                 m.insert(format!("{p}.{name}_sd"), sd);
                 let at: Vec<&TrialRow> = self.runs(v).map(|r| &r.trials[k - 1]).collect();
                 if !at.is_empty() {
-                    let steps = at.iter().map(|t| Real::from(t.steps)).collect();
-                    m.insert(format!("{p}.{name}_median"), median(steps));
+                    insert_quartiles(&mut m, &format!("{p}.{name}"), &self.steps_of(v, k - 1));
                     // The goal flag, not `steps < max_steps`: a trial can
                     // reach its goal on its last step.
                     let docked = at.iter().filter(|t| t.goal).count();
@@ -681,16 +783,56 @@ impl Recorded for DockingRecord {
             let (mu, sd) = self.steps_at(v, 0);
             m.insert(format!("{p}.steps_first"), mu);
             m.insert(format!("{p}.steps_first_sd"), sd);
+            insert_quartiles(&mut m, &format!("{p}.steps_first"), &self.steps_of(v, 0));
             let (mu, sd) = self.over_seeds(v, |r| Self::window_mean(r, false, 5));
             m.insert(format!("{p}.steps_last5"), mu);
             m.insert(format!("{p}.steps_last5_sd"), sd);
-            let (mu, sd) = self.over_seeds(v, |r| Real::from(r.greedy.steps));
+            let greedy: Vec<Real> = self.runs(v).map(|r| Real::from(r.greedy.steps)).collect();
+            let (mu, sd) = mean_sd(&greedy, Spread::Population);
             m.insert(format!("{p}.greedy_steps"), mu);
             m.insert(format!("{p}.greedy_steps_sd"), sd);
+            insert_quartiles(&mut m, &format!("{p}.greedy_steps"), &greedy);
+            let docked = self.runs(v).filter(|r| r.greedy.goal).count();
+            m.insert(format!("{p}.greedy_seeds_docked"), docked as Real);
             let (mu, _) = self.over_seeds(v, |r| {
                 r.trials.iter().filter(|t| t.goal).count() as Real / r.trials.len() as Real
             });
             m.insert(format!("{p}.goal_rate"), mu);
+            if whole_task(v) && n >= FIRST_TRIALS {
+                let f = FIRST_TRIALS;
+                let rates: Vec<Real> = self
+                    .runs(v)
+                    .map(|r| r.trials[..f].iter().filter(|t| !t.goal).count() as Real / f as Real)
+                    .collect();
+                let name = format!("{p}.timeout_rate_first_{f}");
+                m.insert(name.clone(), mean(rates.iter().copied()));
+                insert_quartiles(&mut m, &name, &rates);
+                let late: Vec<Real> = self
+                    .runs(v)
+                    .map(|r| {
+                        r.trials[n - f..].iter().filter(|t| !t.goal).count() as Real / f as Real
+                    })
+                    .collect();
+                m.insert(
+                    format!("{p}.timeout_rate_last_{f}"),
+                    mean(late.iter().copied()),
+                );
+                let docked: Vec<Real> = self
+                    .runs(v)
+                    .flat_map(|r| r.trials[..f].iter().filter(|t| t.goal))
+                    .map(|t| Real::from(t.steps))
+                    .collect();
+                let name = format!("{p}.docked_steps_first_{f}");
+                m.insert(format!("{name}_count"), docked.len() as Real);
+                if !docked.is_empty() {
+                    insert_quartiles(&mut m, &name, &docked);
+                    let over = docked.iter().filter(|&&x| x > 25.0).count();
+                    m.insert(
+                        format!("{p}.docked_over_25_share_first_{f}"),
+                        over as Real / docked.len() as Real,
+                    );
+                }
+            }
         }
         let pass: Vec<&TrialRow> = self
             .reps
@@ -788,14 +930,14 @@ impl Recorded for DockingRecord {
             .variants
             .iter()
             .filter(|&&v| self.trials_of(v) > 0)
-            .map(|&v| self.series(v))
+            .flat_map(|&v| self.series(v, false))
             .collect();
         if series.is_empty() {
             return Ok(out);
         }
         out.extend(armyant_plot::learning_curve(
             &LearningCurve {
-                title: "Docking: time steps to goal per trial, all variants".into(),
+                title: "Docking: median time steps to goal per trial, all variants".into(),
                 x_label: "trial (of each variant's own phase)".into(),
                 y_label: "time steps to goal".into(),
                 series,
@@ -818,8 +960,8 @@ impl Recorded for DockingRecord {
                 &LearningCurve {
                     title: format!("Docking — {fig}"),
                     x_label: "trial".into(),
-                    y_label: "time steps to goal".into(),
-                    series: vec![self.series(v)],
+                    y_label: "time steps to goal (median and quartiles over seeds)".into(),
+                    series: self.series(v, true),
                 },
                 dir,
                 &format!("steps_{}", v.name()),

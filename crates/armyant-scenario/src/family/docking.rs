@@ -21,7 +21,7 @@ use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
 use crate::wire::ScenarioWire;
-use armyant_envs::docking::DockingParams;
+use armyant_envs::docking::{DEFAULT_ARENA_RADIUS, DockingParams, DockingScene, LocateStart};
 use armyant_lcs::{CreditParams, QConvention, Selection};
 use serde::{Deserialize, Serialize};
 
@@ -60,7 +60,11 @@ pub struct DockingWire {
     /// Steps after which a trial ends.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<i64>,
-    /// Arena radius (range units).
+    /// The scene: `open` (the seed's Figure 2: a beacon and its goal
+    /// radius, no walls) or `arena` (a circular wall of `arena_radius`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<String>,
+    /// Arena radius (range units); only with `scene = "arena"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arena_radius: Option<f64>,
     /// Closest approach to the dock (range units).
@@ -87,6 +91,10 @@ pub struct DockingWire {
     /// Uniform start-bearing jitter, ± degrees.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start_jitter_bearing_deg: Option<f64>,
+    /// Where a locate side start puts the beacon in the side detector's
+    /// sector: `uniform`, `centre` or `edge`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub locate_start: Option<String>,
     /// The approach sub-task's cost per unit of range reading.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub approach_cost: Option<f64>,
@@ -302,8 +310,40 @@ impl FamilySpec for DockingConfig {
             Selection::Roulette => {}
         }
         let d = DockingParams::default();
+        let scene_name = w.scene.as_deref().unwrap_or(d.scene.name());
+        let scene = match scene_name {
+            "open" => {
+                ctx.reject_given(
+                    "docking",
+                    &[("arena_radius", w.arena_radius.is_some())],
+                    "docking scene",
+                    "open",
+                )?;
+                DockingScene::Open
+            }
+            "arena" => DockingScene::Arena {
+                radius: ctx.positive(&key("arena_radius"), w.arena_radius, DEFAULT_ARENA_RADIUS)?,
+            },
+            other => {
+                return Err(ctx.unknown_type(
+                    &key("scene"),
+                    "docking scene",
+                    other.to_string(),
+                    "open, arena",
+                ));
+            }
+        };
+        let locate_start = match w.locate_start.as_deref() {
+            None => d.locate_start,
+            Some(got) => {
+                let table: Vec<(&str, LocateStart)> =
+                    LocateStart::ALL.iter().map(|&l| (l.name(), l)).collect();
+                ctx.one_of(&key("locate_start"), got, &table, "locate start")?
+            }
+        };
         let env = DockingParams {
-            arena_radius: ctx.positive(&key("arena_radius"), w.arena_radius, d.arena_radius)?,
+            scene,
+            locate_start,
             contact: ctx.positive(&key("contact"), w.contact, d.contact)?,
             ir_half_angle_deg: {
                 let a = ctx.angle(
@@ -366,14 +406,14 @@ impl FamilySpec for DockingConfig {
             .unwrap_or(u32::MAX),
         };
         let (s, j) = (env.start_distance, env.start_jitter_distance);
-        if s - j <= env.contact || s + j >= env.arena_radius {
+        if s - j <= env.contact || s + j >= env.scene.radius() {
             return Err(ctx.invalid(
                 &key("start_distance"),
                 Violation::DockingStartOutsideArena {
                     start: s,
                     jitter: j,
                     contact: env.contact,
-                    radius: env.arena_radius,
+                    radius: env.scene.radius(),
                 },
             ));
         }
@@ -435,7 +475,12 @@ impl FamilySpec for DockingConfig {
             selection: Some(c.selection.clone()),
             initial_strength: Some(c.initial_strength),
             max_steps: Some(i64::from(e.max_steps)),
-            arena_radius: Some(e.arena_radius),
+            scene: Some(e.scene.name().to_string()),
+            arena_radius: match e.scene {
+                DockingScene::Open => None,
+                DockingScene::Arena { radius } => Some(radius),
+            },
+            locate_start: Some(e.locate_start.name().to_string()),
             contact: Some(e.contact),
             ir_half_angle_deg: Some(e.ir_half_angle_deg),
             turn_deg: Some(e.turn_deg),
@@ -519,8 +564,58 @@ mod tests {
     }
 
     #[test]
+    fn the_default_scene_is_the_open_plane_and_locate_starts_are_uniform() {
+        let c = load("").unwrap();
+        assert_eq!(c.env.scene, DockingScene::Open);
+        assert_eq!(c.env.locate_start, LocateStart::Uniform);
+        let c = load("scene = \"arena\"\n").unwrap();
+        assert_eq!(
+            c.env.scene,
+            DockingScene::Arena {
+                radius: DEFAULT_ARENA_RADIUS
+            }
+        );
+        let c = load("scene = \"arena\"\narena_radius = 12\nlocate_start = \"centre\"\n").unwrap();
+        assert_eq!(c.env.scene, DockingScene::Arena { radius: 12.0 });
+        assert_eq!(c.env.locate_start, LocateStart::Centre);
+    }
+
+    #[test]
+    fn a_scene_must_be_open_or_arena() {
+        let (key, v) = violation("scene = \"maze\"\n");
+        assert_eq!(key, "docking.scene");
+        assert!(
+            matches!(&v, Violation::UnknownType { got, expected, .. } if got == "maze" && expected == "open, arena"),
+            "{v:?}"
+        );
+    }
+
+    #[test]
+    fn an_arena_radius_does_not_apply_to_the_open_scene() {
+        let (key, v) = violation("arena_radius = 12\n");
+        assert_eq!(key, "docking.arena_radius");
+        assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
+        let (key, v) = violation("scene = \"arena\"\narena_radius = -3\n");
+        assert_eq!(key, "docking.arena_radius");
+        assert!(matches!(v, Violation::MustBePositive { .. }));
+    }
+
+    #[test]
+    fn a_locate_start_must_be_uniform_centre_or_edge() {
+        let (key, v) = violation("locate_start = \"middle\"\n");
+        assert_eq!(key, "docking.locate_start");
+        assert!(
+            matches!(&v, Violation::UnknownType { got, expected, .. } if got == "middle" && expected == "uniform, centre, edge"),
+            "{v:?}"
+        );
+    }
+
+    #[test]
     fn the_start_must_lie_inside_the_arena() {
-        let (key, v) = violation("start_distance = 7.9\n");
+        let (key, v) = violation("start_distance = 0.5\n");
+        assert_eq!(key, "docking.start_distance");
+        assert!(matches!(v, Violation::DockingStartOutsideArena { .. }));
+        let (key, v) = violation("scene = \"arena\"\nstart_distance = 7.9\n");
         assert_eq!(key, "docking.start_distance");
         assert!(matches!(v, Violation::DockingStartOutsideArena { .. }));
     }
