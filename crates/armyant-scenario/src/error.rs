@@ -213,7 +213,8 @@ pub enum Violation {
     /// distance and the arena wall (SPEC §4):
     /// `contact < start_distance − jitter` and `start_distance + jitter < arena_radius`.
     #[error(
-        "the docking start distance {start} ± {jitter} must lie between the contact distance {contact} and the arena radius {radius}"
+        "the docking start distance {start} ± {jitter} must lie {}",
+        docking_start_span(*contact, *radius)
     )]
     DockingStartOutsideArena {
         /// `start_distance`.
@@ -222,7 +223,7 @@ pub enum Violation {
         jitter: f64,
         /// `contact`.
         contact: f64,
-        /// `arena_radius`.
+        /// `arena_radius` (infinite in the open scene).
         radius: f64,
     },
     /// A vehicle's cruise speed above the course's speed limit (SPEC §5.5).
@@ -306,5 +307,15 @@ impl ScenarioError {
             ScenarioError::Invalid { violation, .. } => Some(violation),
             _ => None,
         }
+    }
+}
+
+/// Where a docking start may lie: between the contact distance and the
+/// arena wall, or (the open scene, no wall) beyond the contact distance.
+fn docking_start_span(contact: f64, radius: f64) -> String {
+    if radius.is_finite() {
+        format!("between the contact distance {contact} and the arena radius {radius}")
+    } else {
+        format!("beyond the contact distance {contact} (the open scene has no wall)")
     }
 }

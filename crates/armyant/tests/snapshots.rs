@@ -177,7 +177,9 @@ validate_errors! {
     intercept_needs_vc_below_d: Input::Args(&["catch", "--set", "tracking.speeds_mm_s=[1300.0]"]);
     sigma_clamp_reversed:
         Input::Args(&["labmate-smoke", "--set", "dcs.sigma_min=0.6", "--set", "dcs.sigma_max=0.2"]);
-    docking_start_out_of_reach: Input::Args(&["docking", "--set", "docking.start_distance=1000.0"]);
+    docking_start_out_of_reach: Input::Args(&[
+        "docking", "--set", "docking.scene=arena", "--set", "docking.start_distance=1000.0",
+    ]);
     cruise_must_not_exceed_speed_limit:
         Input::Args(&["course-bob", "--set", "navigation.cruise_speed_kmh=9.0"]);
     fuzzy_rule_base_invalid: Input::Args(&[

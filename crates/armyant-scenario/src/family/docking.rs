@@ -615,6 +615,11 @@ mod tests {
         let (key, v) = violation("start_distance = 0.5\n");
         assert_eq!(key, "docking.start_distance");
         assert!(matches!(v, Violation::DockingStartOutsideArena { .. }));
+        assert!(
+            v.to_string()
+                .contains("beyond the contact distance 0.6 (the open scene has no wall)"),
+            "{v}"
+        );
         let (key, v) = violation("scene = \"arena\"\nstart_distance = 7.9\n");
         assert_eq!(key, "docking.start_distance");
         assert!(matches!(v, Violation::DockingStartOutsideArena { .. }));
