@@ -209,6 +209,61 @@ pub fn stage(
     }
 }
 
+/// Why [`write_run_folder`] failed; nothing was left at the destination.
+#[derive(Debug, thiserror::Error)]
+pub enum RunFolderError {
+    /// Staging the run folder failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// `world.json` could not be written.
+    #[error("cannot write world.json: {0}")]
+    World(std::io::Error),
+    /// A figure could not be drawn.
+    #[error("cannot draw the plots: {0}")]
+    Plots(armyant_plot::PlotError),
+    /// The caller's extra files could not be written.
+    #[error("{0}")]
+    Extra(String),
+    /// The finished folder could not be renamed into place.
+    #[error("cannot move the run folder into place: {0}")]
+    Commit(std::io::Error),
+}
+
+/// Writes a whole run folder for `record` at `dest`, as `armyant run` does:
+/// [`stage`] (resolved scenario, `meta.json`, data files, `summary.json`),
+/// `world.json` for the spatial families, the figures, then `extra` (more
+/// files into the staged folder, e.g. report pages), and renames the folder
+/// into place. On any failure the partial folder is removed.
+pub fn write_run_folder(
+    scenario: &armyant_scenario::Scenario,
+    record: &crate::RunResult,
+    meta: &Meta,
+    resolved_toml: &str,
+    dest: &Path,
+    extra: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<PathBuf, RunFolderError> {
+    let staged = stage(record.recorded(), meta, resolved_toml, dest)?;
+    let result = (|| {
+        // The world's geometry (issue 17), for the replay and anything else that draws it.
+        if let Some(world) = crate::world::world_json(scenario, record) {
+            std::fs::write(staged.path().join("world.json"), world)
+                .map_err(RunFolderError::World)?;
+        }
+        record
+            .recorded()
+            .render(scenario, &staged.path().join("plots"))
+            .map_err(RunFolderError::Plots)?;
+        extra(staged.path()).map_err(RunFolderError::Extra)
+    })();
+    match result {
+        Ok(()) => staged.commit().map_err(RunFolderError::Commit),
+        Err(e) => {
+            staged.abandon();
+            Err(e)
+        }
+    }
+}
+
 /// RFC 3339 UTC time for a Unix timestamp (seconds).
 pub fn rfc3339_utc(unix_secs: u64) -> String {
     let days = (unix_secs / 86_400) as i64;

@@ -20,6 +20,8 @@ pub enum Command {
     Run(RunArgs),
     /// Check a scenario (and overrides) without running it.
     Validate(ValidateArgs),
+    /// Plan a parameter sweep (cells × seeds) and run it here (--local) or as a Slurm job array (--slurm).
+    Sweep(SweepArgs),
     /// List the shipped scenarios.
     List,
     /// Write a self-contained replay page (replay.html) of a run folder.
@@ -73,6 +75,76 @@ pub struct RunArgs {
     /// into the run folder.
     #[arg(long)]
     pub report: bool,
+}
+
+/// `armyant sweep`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct SweepArgs {
+    /// Run one cell, or collect the results.
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
+    /// A sweep file: scenario, seeds, design, [set] and [vary] (or design_csv).
+    #[arg(required = true)]
+    pub file: Option<PathBuf>,
+    /// The sweep folder (default: SWEEPS_DIR/<sweep name>/).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Root folder of sweep folders.
+    #[arg(long, default_value = "sweeps-runs")]
+    pub sweeps_dir: PathBuf,
+    /// Run every unfinished cell on this machine (resumable).
+    #[arg(long)]
+    pub local: bool,
+    /// Write SWEEP_DIR/sweep.sbatch, a Slurm job array with one task per cell.
+    #[arg(long)]
+    pub slurm: bool,
+    /// With --slurm: one more #SBATCH option, e.g. --sbatch=--time=01:00:00 (repeatable).
+    #[arg(
+        long,
+        value_name = "OPTION",
+        requires = "slurm",
+        allow_hyphen_values = true
+    )]
+    pub sbatch: Vec<String>,
+    /// Worker threads per run (default: every core). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// `armyant sweep …`.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Run cell K of a planned sweep (a job array's task): every seed not finished yet.
+    RunOne(SweepRunOneArgs),
+    /// Gather every finished run's metrics into SWEEP_DIR/sweep.csv, with plots (and sensitivity.md).
+    Collect(SweepCollectArgs),
+}
+
+/// `armyant sweep run-one`.
+#[derive(Debug, Args)]
+pub struct SweepRunOneArgs {
+    /// The sweep's manifest (SWEEP_DIR/manifest.json).
+    pub manifest: PathBuf,
+    /// The cell (0-based; $SLURM_ARRAY_TASK_ID in a job array).
+    #[arg(long)]
+    pub index: usize,
+    /// Worker threads (default: every core). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// `armyant sweep collect`.
+#[derive(Debug, Args)]
+pub struct SweepCollectArgs {
+    /// The sweep folder (holding manifest.json).
+    pub sweep_dir: PathBuf,
+    /// The metric to plot and table (default: the sweep's first `metrics` entry).
+    #[arg(long)]
+    pub metric: Option<String>,
+    /// Collect the finished runs even if some are missing (they are listed).
+    #[arg(long)]
+    pub partial: bool,
 }
 
 /// `armyant replay`.

@@ -41,6 +41,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         args::Command::Run(a) => commands::run::run(a),
         args::Command::Validate(a) => commands::validate::validate(a),
+        args::Command::Sweep(a) => commands::sweep::sweep(a),
         args::Command::List => commands::list::list(),
         args::Command::Replay(a) => commands::replay::replay(a),
         args::Command::Report(a) => commands::report::report(a),

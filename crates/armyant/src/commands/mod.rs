@@ -11,6 +11,7 @@ pub mod ros;
 pub mod rules;
 pub mod run;
 pub mod sim_robot;
+pub mod sweep;
 pub mod validate;
 
 use crate::{CliError, builtin};

@@ -89,31 +89,22 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         started,
         threads: a.threads,
     };
-    let staged = output::stage(record.recorded(), &meta, &loaded.resolved_toml, &dest)
-        .map_err(|e| CliError::Failed(e.into()))?;
-    // The world's geometry (issue 17), for the replay and anything else that draws it.
-    if let Some(world) = armyant_experiment::world::world_json(scenario, &record)
-        && let Err(e) = std::fs::write(staged.path().join("world.json"), world)
-    {
-        staged.abandon();
-        return Err(CliError::Failed(anyhow!("cannot write world.json: {e}")));
-    }
-    if let Err(e) = record
-        .recorded()
-        .render(scenario, &staged.path().join("plots"))
-    {
-        staged.abandon();
-        return Err(CliError::Failed(anyhow!("cannot draw the plots: {e}")));
-    }
-    if a.report
-        && let Err(e) = super::report::write_run_pages(staged.path())
-    {
-        staged.abandon();
-        return Err(CliError::Failed(anyhow!("cannot write the report: {e}")));
-    }
-    let done = staged
-        .commit()
-        .map_err(|e| CliError::Failed(anyhow!("cannot move the run folder into place: {e}")))?;
+    let report = a.report;
+    let done = output::write_run_folder(
+        scenario,
+        &record,
+        &meta,
+        &loaded.resolved_toml,
+        &dest,
+        |dir| {
+            if report {
+                super::report::write_run_pages(dir)
+                    .map_err(|e| format!("cannot write the report: {e}"))?;
+            }
+            Ok(())
+        },
+    )
+    .map_err(|e| CliError::Failed(e.into()))?;
 
     writeln!(out, "run folder: {}", done.display())?;
     writeln!(

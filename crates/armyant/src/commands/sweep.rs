@@ -1,0 +1,215 @@
+//! `armyant sweep`: plan, run (`--local`, `run-one`), write a Slurm array
+//! (`--slurm`), `collect`. The logic is in `armyant-sweep`; this prints.
+
+use crate::args::{SweepArgs, SweepCollectArgs, SweepCommand, SweepRunOneArgs};
+use crate::{CliError, builtin};
+use anyhow::anyhow;
+use armyant_sweep::{Event, Manifest, RunEnv, SweepError};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+fn err(e: SweepError) -> CliError {
+    if e.is_bad_input() {
+        CliError::BadInput(e.into())
+    } else {
+        CliError::Failed(e.into())
+    }
+}
+
+fn env(threads: Option<usize>) -> RunEnv<'static> {
+    let commit = env!("ARMYANT_GIT_COMMIT");
+    RunEnv {
+        shipped: &builtin::find,
+        threads,
+        armyant_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: (!commit.is_empty()).then(|| commit.to_string()),
+    }
+}
+
+/// `armyant sweep …`.
+pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
+    match a.command {
+        Some(SweepCommand::RunOne(r)) => run_one(r),
+        Some(SweepCommand::Collect(c)) => collect(c),
+        None => plan(a),
+    }
+}
+
+/// A progress bar over `total` runs on a terminal's stderr (hidden otherwise).
+fn bar(total: usize, name: &str) -> Result<ProgressBar, CliError> {
+    let bar = ProgressBar::with_draw_target(
+        Some(total as u64),
+        if std::io::stderr().is_terminal() {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        },
+    );
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, eta {eta})")
+            .map_err(|e| CliError::Failed(e.into()))?
+            .progress_chars("=> "),
+    );
+    bar.set_message(name.to_string());
+    Ok(bar)
+}
+
+fn on_event<'a>(bar: &'a ProgressBar, name: &'a str) -> impl FnMut(Event) + 'a {
+    move |e| match e {
+        Event::Started { cell, label, seed } => {
+            bar.set_message(format!("{name}: cell {cell} ({label}) seed {seed}"));
+        }
+        Event::Finished { .. } => bar.inc(1),
+        Event::AlreadyDone { .. } => {}
+    }
+}
+
+fn plan(a: SweepArgs) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    let file = a.file.as_deref().ok_or_else(|| {
+        CliError::BadInput(anyhow!("a sweep file is needed: armyant sweep SWEEP.toml"))
+    })?;
+    let sweep = armyant_sweep::file::read(file).map_err(err)?;
+    let manifest = armyant_sweep::plan(&sweep, &builtin::find).map_err(err)?;
+    let dir = a
+        .out
+        .clone()
+        .unwrap_or_else(|| a.sweeps_dir.join(&manifest.name));
+    let manifest_path = armyant_sweep::write_manifest(&manifest, &dir).map_err(err)?;
+    let sweep_dir = armyant_sweep::execute::sweep_dir(&manifest_path);
+    let pending = armyant_sweep::execute::pending(&manifest, &sweep_dir).len();
+    let twins = manifest
+        .cells
+        .iter()
+        .filter(|c| c.same_as.is_some())
+        .count();
+    writeln!(
+        out,
+        "sweep `{}` ({}): {} cells × {} seeds of scenario `{}` = {} runs{}; {} to run",
+        manifest.name,
+        manifest.design,
+        manifest.cells.len(),
+        manifest.seeds.len(),
+        manifest.scenario_name,
+        manifest.run_count(),
+        if twins > 0 {
+            format!(" ({twins} cells equal an earlier one and share its runs)")
+        } else {
+            String::new()
+        },
+        pending
+    )?;
+    writeln!(out, "manifest: {}", manifest_path.display())?;
+    if a.slurm {
+        let abs = std::fs::canonicalize(&manifest_path)
+            .map_err(|e| CliError::Failed(anyhow!("{}: {e}", manifest_path.display())))?;
+        let exe = std::env::current_exe()
+            .map_err(|e| CliError::Failed(anyhow!("cannot find this armyant binary: {e}")))?;
+        let script = armyant_sweep::slurm::script(&manifest, &abs, &exe, &a.sbatch);
+        let logs = sweep_dir.join("slurm");
+        std::fs::create_dir_all(&logs)
+            .map_err(|e| CliError::Failed(anyhow!("cannot create {}: {e}", logs.display())))?;
+        let path = sweep_dir.join("sweep.sbatch");
+        armyant_sweep::manifest::write_atomic(&path, script.as_bytes()).map_err(err)?;
+        writeln!(out, "slurm: sbatch {}", path.display())?;
+    }
+    if a.local {
+        let bar = bar(pending, &manifest.name)?;
+        let ran = armyant_sweep::execute::run_all(
+            &manifest,
+            &manifest_path,
+            &env(a.threads),
+            &mut on_event(&bar, &manifest.name),
+        )
+        .map_err(err)?;
+        bar.finish_and_clear();
+        writeln!(
+            out,
+            "ran {ran} runs ({} were finished already)",
+            manifest.run_count() - ran
+        )?;
+    }
+    writeln!(
+        out,
+        "collect: armyant sweep collect {}",
+        sweep_dir.display()
+    )?;
+    Ok(())
+}
+
+fn read_manifest(path: &Path) -> Result<Manifest, CliError> {
+    Manifest::read(path).map_err(err)
+}
+
+fn run_one(r: SweepRunOneArgs) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    let manifest = read_manifest(&r.manifest)?;
+    if r.index >= manifest.cells.len() {
+        return Err(err(SweepError::IndexOutOfRange {
+            path: r.manifest.clone(),
+            index: r.index,
+            cells: manifest.cells.len(),
+        }));
+    }
+    let cell = &manifest.cells[r.index];
+    let bar = bar(cell.runs.len(), &manifest.name)?;
+    let ran = armyant_sweep::execute::run_one(
+        &manifest,
+        &r.manifest,
+        r.index,
+        &env(r.threads),
+        &mut on_event(&bar, &manifest.name),
+    )
+    .map_err(err)?;
+    bar.finish_and_clear();
+    match cell.same_as {
+        Some(j) => writeln!(
+            out,
+            "cell {} ({}) is the same scenario as cell {j}: its runs are cell {j}'s",
+            r.index, cell.label
+        )?,
+        None => writeln!(
+            out,
+            "cell {} ({}): ran {ran} runs ({} were finished already)",
+            r.index,
+            cell.label,
+            cell.runs.len() - ran
+        )?,
+    }
+    Ok(())
+}
+
+fn collect(c: SweepCollectArgs) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    let path: PathBuf = c.sweep_dir.join(armyant_sweep::manifest::MANIFEST);
+    let manifest = read_manifest(&path)?;
+    let got = armyant_sweep::collect(&manifest, &c.sweep_dir, c.metric.as_deref(), c.partial)
+        .map_err(err)?;
+    writeln!(
+        out,
+        "{} of {} cells finished; {} runs in {}",
+        got.cells_finished,
+        manifest.cells.len(),
+        got.rows,
+        got.csv.display()
+    )?;
+    if !got.missing.is_empty() {
+        writeln!(out, "missing {} runs (left out):", got.missing.len())?;
+        for (cell, seed) in &got.missing {
+            writeln!(
+                out,
+                "  cell {cell} ({}) seed {seed}",
+                manifest.cells[*cell].label
+            )?;
+        }
+    }
+    for p in &got.plots {
+        writeln!(out, "plot: {}", p.display())?;
+    }
+    if let Some(s) = &got.sensitivity {
+        writeln!(out, "sensitivity of `{}`: {}", got.metric, s.display())?;
+    }
+    Ok(())
+}
