@@ -220,13 +220,7 @@ pub fn collect(
             if groups.is_empty() {
                 continue;
             }
-            plots.extend(plot(
-                manifest,
-                key,
-                &metric,
-                &groups,
-                &sweep_dir.join("plots"),
-            )?);
+            plots.extend(plot(key, &metric, &groups, &sweep_dir.join("plots"))?);
         }
     }
 
@@ -279,7 +273,6 @@ fn groups(manifest: &Manifest, rows: &[Row], key: &str, metric: &str) -> Vec<(St
 }
 
 fn plot(
-    manifest: &Manifest,
     key: &str,
     metric: &str,
     groups: &[(String, Vec<f64>)],

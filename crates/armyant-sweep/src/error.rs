@@ -32,7 +32,7 @@ pub enum SweepError {
     #[error("{origin} {message}")]
     Sweep {
         /// Where.
-        origin: Origin,
+        origin: Box<Origin>,
         /// What is wrong and what was expected.
         message: String,
     },
@@ -40,7 +40,7 @@ pub enum SweepError {
     #[error("{origin} = {value}: {message} (cell {cell}, scenario `{scenario}`)")]
     Override {
         /// Where the override was written.
-        origin: Origin,
+        origin: Box<Origin>,
         /// The value as TOML.
         value: String,
         /// The scenario loader's message.
@@ -60,7 +60,7 @@ pub enum SweepError {
         /// The cell's label.
         label: String,
         /// The scenario error.
-        source: armyant_scenario::ScenarioError,
+        source: Box<armyant_scenario::ScenarioError>,
     },
     /// A manifest that cannot be used.
     #[error("{path}: {message}")]

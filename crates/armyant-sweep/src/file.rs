@@ -138,9 +138,11 @@ struct SweepWire {
 
 /// Key spans of the sweep file.
 struct Spans {
-    /// `(path, key span, value span, element spans for an array)`.
-    keys: Vec<(Vec<String>, Range<usize>, Range<usize>, Vec<Range<usize>>)>,
+    keys: Vec<KeySpan>,
 }
+
+/// `(path, key span, value span, element spans for an array)`.
+type KeySpan = (Vec<String>, Range<usize>, Range<usize>, Vec<Range<usize>>);
 
 impl Spans {
     fn parse(text: &str) -> Spans {
@@ -151,21 +153,14 @@ impl Spans {
         Spans { keys }
     }
 
-    fn find(
-        &self,
-        path: &[&str],
-    ) -> Option<&(Vec<String>, Range<usize>, Range<usize>, Vec<Range<usize>>)> {
+    fn find(&self, path: &[&str]) -> Option<&KeySpan> {
         self.keys
             .iter()
             .find(|(p, ..)| p.len() == path.len() && p.iter().zip(path).all(|(a, b)| a == b))
     }
 }
 
-fn collect(
-    table: &toml::de::DeTable<'_>,
-    prefix: &[String],
-    out: &mut Vec<(Vec<String>, Range<usize>, Range<usize>, Vec<Range<usize>>)>,
-) {
+fn collect(table: &toml::de::DeTable<'_>, prefix: &[String], out: &mut Vec<KeySpan>) {
     for (k, v) in table.iter() {
         let mut path = prefix.to_vec();
         path.push(k.get_ref().to_string());
@@ -245,7 +240,7 @@ impl Reader<'_> {
 
     fn bad(&self, path: &[&str], message: impl Into<String>) -> SweepError {
         SweepError::Sweep {
-            origin: self.origin(path),
+            origin: Box::new(self.origin(path)),
             message: message.into(),
         }
     }
@@ -317,13 +312,13 @@ pub fn parse(text: &str, file: &str, stem: &str, base_dir: &Path) -> Result<Swee
         let at = || r.element_origin(&["seeds"], i);
         if s < 0 {
             return Err(SweepError::Sweep {
-                origin: at(),
+                origin: Box::new(at()),
                 message: format!("a run seed must not be negative, got {s}"),
             });
         }
         if seeds.contains(&(s as u64)) {
             return Err(SweepError::Sweep {
-                origin: at(),
+                origin: Box::new(at()),
                 message: format!("seed {s} is listed twice"),
             });
         }
@@ -340,7 +335,7 @@ pub fn parse(text: &str, file: &str, stem: &str, base_dir: &Path) -> Result<Swee
         for (i, k) in m.iter().enumerate() {
             if m[..i].contains(k) {
                 return Err(SweepError::Sweep {
-                    origin: r.element_origin(&["metrics"], i),
+                    origin: Box::new(r.element_origin(&["metrics"], i)),
                     message: format!("metric `{k}` is listed twice"),
                 });
             }
@@ -430,7 +425,7 @@ pub fn parse(text: &str, file: &str, stem: &str, base_dir: &Path) -> Result<Swee
                 let origin = r.element_origin(&["vary", k], i);
                 if alternatives.iter().any(|b| &b.value == a) {
                     return Err(SweepError::Sweep {
-                        origin,
+                        origin: Box::new(origin),
                         message: format!("alternative {a} is listed twice"),
                     });
                 }
@@ -443,7 +438,7 @@ pub fn parse(text: &str, file: &str, stem: &str, base_dir: &Path) -> Result<Swee
             if set.iter().any(|s| s.key == *k) {
                 return Err(r.bad(
                     &["vary", k],
-                    format!("is also in [set]; a key is either fixed or swept"),
+                    "is also in [set]; a key is either fixed or swept",
                 ));
             }
             vary.push(Axis {
@@ -525,12 +520,12 @@ fn read_design_csv(
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
     let at = |line: u64, key: &str, message: String| SweepError::Sweep {
-        origin: Origin {
+        origin: Box::new(Origin {
             file: shown_path.clone(),
             line: line as usize,
             column: 0,
             key: key.to_string(),
-        },
+        }),
         message,
     };
     let headers = reader

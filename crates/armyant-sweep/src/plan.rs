@@ -85,7 +85,7 @@ fn resolve_scenario(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<ScenarioR
         return Ok(ScenarioRef::Shipped(name.to_string()));
     }
     Err(SweepError::Sweep {
-        origin: sweep.scenario_origin.clone(),
+        origin: Box::new(sweep.scenario_origin.clone()),
         message: format!(
             "`{}`: no such file ({}), and not a shipped scenario (see `armyant list`)",
             sweep.scenario,
@@ -178,12 +178,12 @@ pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepEr
         for s in &spec.settings {
             let a = assignment(&s.key, &s.value);
             let o = Override::parse(&a).map_err(|e| SweepError::Sweep {
-                origin: s.origin.clone(),
+                origin: Box::new(s.origin.clone()),
                 message: e.to_string(),
             })?;
             if o.value != s.value {
                 return Err(SweepError::Sweep {
-                    origin: s.origin.clone(),
+                    origin: Box::new(s.origin.clone()),
                     message: format!("the value {} does not survive as `--set {a}`", s.value),
                 });
             }
@@ -199,7 +199,7 @@ pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepEr
             };
             match (blamed, e) {
                 (Some(s), ScenarioError::Override { message, .. }) => SweepError::Override {
-                    origin: s.origin.clone(),
+                    origin: Box::new(s.origin.clone()),
                     value: s.value.to_string(),
                     message,
                     cell: index,
@@ -209,7 +209,7 @@ pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepEr
                     file: sweep.file.clone(),
                     cell: index,
                     label: spec.label.clone(),
-                    source: e,
+                    source: Box::new(e),
                 },
             }
         })?;

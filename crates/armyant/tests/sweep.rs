@@ -1,0 +1,487 @@
+//! `armyant sweep` end to end: a 2×2 grid planned, run cell by cell and
+//! `--local` (resumable), collected, and compared with the same cells run
+//! one by one with `armyant run --set …`; the one-at-a-time sensitivity
+//! table; the Slurm array script; bad sweep files exit 2 naming the file,
+//! line and key.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::SystemTime;
+
+fn armyant(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_armyant"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn ok(o: &Output) -> String {
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stdout: {}\nstderr: {}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    text(&o.stdout)
+}
+
+/// A 2×2 grid on the animat, shortened (one repetition of two trials).
+const GRID: &str = r#"scenario = "animat"
+seeds = [7, 8]
+design = "grid"
+metrics = ["lcs.success_rate", "baseline.mean_steps", "random.mean_payoff"]
+
+[set]
+"scenario.seeds" = 1
+"scenario.trials" = 2
+
+[vary]
+"environment.max_steps" = [60, 200]
+"environment.payoff.w_crash" = [1.0, 3.0]
+"#;
+
+fn manifest(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+fn metrics(run: &Path) -> BTreeMap<String, f64> {
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    v["metrics"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .map(|(k, x)| (k.clone(), x.as_f64().unwrap()))
+        .collect()
+}
+
+fn mtimes(dir: &Path) -> BTreeMap<PathBuf, SystemTime> {
+    let mut out = BTreeMap::new();
+    let cells = dir.join("cells");
+    for cell in std::fs::read_dir(&cells).unwrap() {
+        for run in std::fs::read_dir(cell.unwrap().path()).unwrap() {
+            let p = run.unwrap().path().join("summary.json");
+            if p.exists() {
+                let t = std::fs::metadata(&p).unwrap().modified().unwrap();
+                out.insert(p, t);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn a_grid_sweep_runs_resumes_and_collects_the_metrics_of_the_same_cells_run_one_by_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("grid.toml"), GRID).unwrap();
+
+    // Plan only: four cells, nothing run, collect names what is missing.
+    let out = ok(&armyant(&["sweep", "grid.toml"], t));
+    assert!(out.contains("4 cells × 2 seeds"), "{out}");
+    let dir = t.join("sweeps-runs/grid");
+    let m = manifest(&dir);
+    let cells = m["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 4);
+    // File order, the last key fastest.
+    assert_eq!(
+        cells[1]["label"],
+        "environment.max_steps=60, environment.payoff.w_crash=3.0"
+    );
+    assert_eq!(
+        cells[2]["label"],
+        "environment.max_steps=200, environment.payoff.w_crash=1.0"
+    );
+    let o = armyant(&["sweep", "collect", "sweeps-runs/grid"], t);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    let err = text(&o.stderr);
+    assert!(err.contains("0 of 4 cells finished"), "{err}");
+    assert!(err.contains("cell 3 (environment.max_steps=200"), "{err}");
+
+    // One cell as a job array's task would run it.
+    let out = ok(&armyant(
+        &[
+            "sweep",
+            "run-one",
+            "sweeps-runs/grid/manifest.json",
+            "--index",
+            "1",
+        ],
+        t,
+    ));
+    assert!(out.contains("ran 2 runs"), "{out}");
+    let before = mtimes(&dir);
+    assert_eq!(before.len(), 2);
+    let o = armyant(&["sweep", "collect", "sweeps-runs/grid"], t);
+    assert!(
+        text(&o.stderr).contains("1 of 4 cells finished"),
+        "{}",
+        text(&o.stderr)
+    );
+
+    // --local runs the other three cells only; again, it runs nothing.
+    let out = ok(&armyant(&["sweep", "grid.toml", "--local"], t));
+    assert!(
+        out.contains("ran 6 runs (2 were finished already)"),
+        "{out}"
+    );
+    let after = mtimes(&dir);
+    assert_eq!(after.len(), 8);
+    for (p, t0) in &before {
+        assert_eq!(after[p], *t0, "{} was run again", p.display());
+    }
+    let out = ok(&armyant(&["sweep", "grid.toml", "--local"], t));
+    assert!(
+        out.contains("ran 0 runs (8 were finished already)"),
+        "{out}"
+    );
+    assert_eq!(mtimes(&dir), after, "a finished run was run again");
+
+    // A removed run is the only one run again.
+    std::fs::remove_dir_all(dir.join("cells/cell-002/seed-8")).unwrap();
+    let out = ok(&armyant(&["sweep", "grid.toml", "--local"], t));
+    assert!(out.contains("ran 1 runs"), "{out}");
+
+    // collect: a row per cell × seed, the swept values, the metrics asked for.
+    let out = ok(&armyant(&["sweep", "collect", "sweeps-runs/grid"], t));
+    assert!(out.contains("4 of 4 cells finished; 8 runs"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "cell,seed,environment.max_steps,environment.payoff.w_crash,lcs.success_rate,baseline.mean_steps,random.mean_payoff"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 8);
+    for p in [
+        "plots/lcs.success_rate-vs-environment.max_steps.svg",
+        "plots/lcs.success_rate-vs-environment.max_steps.png",
+        "plots/lcs.success_rate-vs-environment.payoff.w_crash.svg",
+    ] {
+        assert!(dir.join(p).is_file(), "{p}");
+    }
+    assert!(
+        !dir.join("sensitivity.md").exists(),
+        "a grid has no one-at-a-time table"
+    );
+
+    // The same cells one by one with `armyant run --seed S --set …`.
+    let columns = [
+        "lcs.success_rate",
+        "baseline.mean_steps",
+        "random.mean_payoff",
+    ];
+    let mut differ_by_cell = std::collections::BTreeSet::new();
+    for row in &rows {
+        let (cell, seed) = (row[0], row[1]);
+        let c = &cells[cell.parse::<usize>().unwrap()];
+        let out_dir = t.join(format!("one/{cell}-{seed}"));
+        let mut args = vec![
+            "run",
+            "animat",
+            "--seed",
+            seed,
+            "--out",
+            out_dir.to_str().unwrap(),
+        ];
+        let sets: Vec<String> = c["overrides"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s.as_str().unwrap().to_string())
+            .collect();
+        for s in &sets {
+            args.push("--set");
+            args.push(s);
+        }
+        ok(&armyant(&args, t));
+        let single = metrics(&out_dir);
+        for (i, name) in columns.iter().enumerate() {
+            let got: f64 = row[4 + i].parse().unwrap();
+            assert_eq!(got, single[*name], "cell {cell} seed {seed} {name}");
+        }
+        let swept = dir.join(
+            c["runs"].as_array().unwrap()[if seed == "7" { 0 } else { 1 }]["dir"]
+                .as_str()
+                .unwrap(),
+        );
+        for f in [
+            "metrics.csv",
+            "summary.json",
+            "scenario.resolved.toml",
+            "trajectories.csv",
+        ] {
+            assert_eq!(
+                std::fs::read(swept.join(f)).unwrap(),
+                std::fs::read(out_dir.join(f)).unwrap(),
+                "cell {cell} seed {seed}: {f} differs from `armyant run`"
+            );
+        }
+        differ_by_cell.insert(row[4..].join(","));
+    }
+    assert!(
+        differ_by_cell.len() > 1,
+        "the swept keys changed nothing: {csv}"
+    );
+
+    // The same file planned again with other cells is refused.
+    std::fs::write(t.join("grid.toml"), GRID.replace("[60, 200]", "[60, 300]")).unwrap();
+    let o = armyant(&["sweep", "grid.toml"], t);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("different sweep"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+#[test]
+fn one_at_a_time_has_a_base_cell_shares_its_runs_and_writes_a_sensitivity_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(
+        t.join("oat.toml"),
+        r#"scenario = "animat"
+seeds = [3, 4]
+design = "one-at-a-time"
+metrics = ["baseline.success_rate"]
+[set]
+"scenario.seeds" = 1
+"scenario.trials" = 1
+[vary]
+"environment.max_steps" = [400, 30]
+"environment.start_jitter" = [0.0]
+"#,
+    )
+    .unwrap();
+    let out = ok(&armyant(&["sweep", "oat.toml", "--local", "--out", "s"], t));
+    // base, max_steps=400 (the scenario's own value: the base's twin), max_steps=30, start_jitter=0.0
+    assert!(out.contains("4 cells × 2 seeds"), "{out}");
+    assert!(
+        out.contains("= 6 runs (1 cells equal an earlier one"),
+        "{out}"
+    );
+    let m = manifest(&t.join("s"));
+    assert_eq!(m["cells"][0]["label"], "base");
+    assert_eq!(m["cells"][1]["same_as"], 0);
+    assert_eq!(m["cells"][2]["values"]["environment.max_steps"], "30");
+    assert_eq!(m["cells"][2]["values"]["environment.start_jitter"], "40.0");
+    ok(&armyant(&["sweep", "collect", "s"], t));
+    let md = std::fs::read_to_string(t.join("s/sensitivity.md")).unwrap();
+    let table: Vec<&str> = md.lines().filter(|l| l.starts_with('|')).collect();
+    assert_eq!(table.len(), 2 + 4, "{md}");
+    assert_eq!(
+        table[0],
+        "| key | alternative | baseline.success_rate mean ± sd (n) |"
+    );
+    assert!(table[2].starts_with("| (base) |"), "{md}");
+    assert!(
+        table[3].starts_with("| `environment.max_steps` | `400` (the base value) |"),
+        "{md}"
+    );
+    assert!(
+        table[4].starts_with("| `environment.max_steps` | `30` |"),
+        "{md}"
+    );
+    assert!(
+        table[5].starts_with("| `environment.start_jitter` | `0.0` |"),
+        "{md}"
+    );
+    assert!(
+        table[2].ends_with("(2) |") && table[4].ends_with("(2) |"),
+        "{md}"
+    );
+    // The base value's row is the base cell's numbers.
+    assert_eq!(
+        table[2].rsplit('|').nth(1),
+        table[3].rsplit('|').nth(1),
+        "{md}"
+    );
+    // run-one on the twin runs nothing.
+    let out = ok(&armyant(
+        &["sweep", "run-one", "s/manifest.json", "--index", "1"],
+        t,
+    ));
+    assert!(out.contains("same scenario as cell 0"), "{out}");
+}
+
+#[test]
+fn the_slurm_script_is_a_job_array_of_run_one_tasks_and_a_task_runs_its_cell() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("grid.toml"), GRID).unwrap();
+    let out = ok(&armyant(
+        &[
+            "sweep",
+            "grid.toml",
+            "--slurm",
+            "--sbatch=--time=00:10:00",
+            "--out",
+            "g",
+        ],
+        t,
+    ));
+    assert!(out.contains("sbatch g/sweep.sbatch"), "{out}");
+    let script = std::fs::read_to_string(t.join("g/sweep.sbatch")).unwrap();
+    assert!(script.starts_with("#!/bin/bash\n"), "{script}");
+    assert!(script.contains("\n#SBATCH --array=0-3\n"), "{script}");
+    assert!(script.contains("\n#SBATCH --time=00:10:00\n"), "{script}");
+    let manifest = std::fs::canonicalize(t.join("g/manifest.json")).unwrap();
+    assert!(
+        script.contains(&format!(
+            "sweep run-one '{}' --index \"$SLURM_ARRAY_TASK_ID\"",
+            manifest.display()
+        )),
+        "{script}"
+    );
+    assert!(
+        t.join("g/slurm").is_dir(),
+        "the log folder must exist before sbatch"
+    );
+    // Task 2 of the array, run by bash as Slurm would.
+    let o = Command::new("bash")
+        .arg(t.join("g/sweep.sbatch"))
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("ARMYANT", env!("CARGO_BIN_EXE_armyant"))
+        .current_dir("/")
+        .output()
+        .unwrap();
+    let out = ok(&o);
+    assert!(
+        out.contains(
+            "cell 2 (environment.max_steps=200, environment.payoff.w_crash=1.0): ran 2 runs"
+        ),
+        "{out}"
+    );
+    assert!(t.join("g/cells/cell-002/seed-7/summary.json").is_file());
+    assert!(!t.join("g/cells/cell-001").exists());
+}
+
+/// `sweep FILE` on a broken sweep file: exit 2, the file, line and key
+/// named in the message, nothing written.
+fn refused(sweep: &str, expect: &[&str]) {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("bad.toml"), sweep).unwrap();
+    let o = armyant(&["sweep", "bad.toml", "--local"], t);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    for e in expect {
+        assert!(err.contains(e), "expected `{e}` in: {err}");
+    }
+    assert!(!t.join("sweeps-runs").exists(), "nothing may be written");
+}
+
+#[test]
+fn a_sweep_over_an_unknown_key_exits_2_naming_the_file_line_and_key() {
+    refused(
+        "scenario = \"animat\"\nseeds = [1]\ndesign = \"grid\"\n[vary]\n\"environment.max_stepz\" = [1, 2]\n",
+        &[
+            "bad.toml:5:28:",
+            "environment.max_stepz",
+            "unknown field `max_stepz`",
+        ],
+    );
+}
+
+#[test]
+fn a_bad_alternative_exits_2_pointing_at_it() {
+    refused(
+        "scenario = \"animat\"\nseeds = [1]\ndesign = \"one-at-a-time\"\n[vary]\n\"environment.max_steps\" = [10, 0]\n",
+        &["bad.toml:5:32:", "environment.max_steps", "at least 1"],
+    );
+}
+
+#[test]
+fn an_empty_grid_exits_2() {
+    refused(
+        "scenario = \"animat\"\nseeds = [1]\ndesign = \"grid\"\n[vary]\n\"environment.max_steps\" = []\n",
+        &[
+            "bad.toml:5:1:",
+            "environment.max_steps",
+            "the grid is empty",
+        ],
+    );
+    refused(
+        "scenario = \"animat\"\nseeds = [1]\ndesign = \"grid\"\n[vary]\n",
+        &["bad.toml:4:2:", "vary", "is empty"],
+    );
+}
+
+#[test]
+fn other_broken_sweep_files_exit_2() {
+    refused(
+        "scenario = \"animat\"\nseedz = [1]\n",
+        &["bad.toml:2:1:", "unknown field `seedz`"],
+    );
+    refused(
+        "scenario = \"nope\"\nseeds = [1]\ndesign = \"grid\"\n[vary]\n\"scenario.trials\" = [1]\n",
+        &["bad.toml:1:1:", "`nope`", "not a shipped scenario"],
+    );
+    refused(
+        "scenario = \"animat\"\nseeds = [1]\ndesign = \"latin\"\n[vary]\n\"scenario.trials\" = [1]\n",
+        &["bad.toml:3:1:", "unknown design `latin`"],
+    );
+    refused(
+        "scenario = \"animat\"\nseeds = []\ndesign = \"grid\"\n[vary]\n\"scenario.trials\" = [1]\n",
+        &["bad.toml:2:1:", "seeds"],
+    );
+}
+
+#[test]
+fn run_one_past_the_last_cell_exits_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("grid.toml"), GRID).unwrap();
+    ok(&armyant(&["sweep", "grid.toml", "--out", "g"], t));
+    let o = armyant(&["sweep", "run-one", "g/manifest.json", "--index", "4"], t);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("g/manifest.json: --index 4 is out of range: the sweep has 4 cells (0–3)"),
+        "{err}"
+    );
+    assert!(!t.join("g/cells").exists());
+    let o = armyant(&["sweep", "run-one", "g/nothing.json", "--index", "0"], t);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+}
+
+#[test]
+fn a_csv_design_makes_one_cell_per_row() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(
+        t.join("design.csv"),
+        "environment.max_steps,environment.payoff.w_crash\n50,1.5\n80,\n",
+    )
+    .unwrap();
+    std::fs::write(
+        t.join("d.toml"),
+        "scenario = \"animat\"\nseeds = [1]\ndesign_csv = \"design.csv\"\n[set]\n\"scenario.seeds\" = 1\n\"scenario.trials\" = 1\n",
+    )
+    .unwrap();
+    ok(&armyant(&["sweep", "d.toml", "--out", "d"], t));
+    let m = manifest(&t.join("d"));
+    assert_eq!(m["design"], "csv");
+    assert_eq!(m["cells"].as_array().unwrap().len(), 2);
+    assert_eq!(m["cells"][1]["overrides"][2], "environment.max_steps=80");
+    assert_eq!(m["cells"][1]["values"]["environment.payoff.w_crash"], "2.0");
+    // A bad value names the CSV file, its line and column key.
+    std::fs::write(
+        t.join("design.csv"),
+        "environment.max_steps,environment.payoff.w_crash\n50,1.5\n-3,\n",
+    )
+    .unwrap();
+    let o = armyant(&["sweep", "d.toml", "--out", "e"], t);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("design.csv:3"), "{err}");
+    assert!(err.contains("environment.max_steps"), "{err}");
+}
