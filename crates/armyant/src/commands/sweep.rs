@@ -154,7 +154,15 @@ fn run_one(r: SweepRunOneArgs) -> Result<(), CliError> {
         }));
     }
     let cell = &manifest.cells[r.index];
-    let bar = bar(cell.runs.len(), &manifest.name)?;
+    let sweep_dir = armyant_sweep::execute::sweep_dir(&r.manifest);
+    let pending = cell
+        .runs
+        .iter()
+        .filter(|run| {
+            cell.same_as.is_none() && !armyant_sweep::execute::is_finished(&sweep_dir, run)
+        })
+        .count();
+    let bar = bar(pending, &manifest.name)?;
     let ran = armyant_sweep::execute::run_one(
         &manifest,
         &r.manifest,
