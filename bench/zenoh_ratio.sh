@@ -9,8 +9,10 @@
 #       armyant-transport's SecureChannel over ZenohTransport: postcard
 #       encoding and HMAC-SHA-256 on send, verification, replay check and
 #       decoding on receipt.
+# Every run must deliver all COUNT messages (the subscriber's count is
+# checked; a short delivery fails the script with the processes' stderr).
 # Prints messages per second and median one-way latency under that load
-# (mostly queueing) for each, best of REPEATS runs; the median round trip
+# (mostly queueing) for each, the median and range of REPEATS runs; the median round trip
 # with one message in flight; and the ratio dlcs / raw (goal: >= 0.8, and
 # >= 1e5 msg/s).
 #
@@ -31,35 +33,41 @@ BIN=target/release/examples/zenoh_bench
 
 free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
 
-run_one() { # kind -> "per_second median"
-  local kind=$1 port out
+LOG=$(mktemp)
+trap 'rm -f "$LOG"' EXIT
+
+run_one() { # kind -> "per_second median_latency"; fails unless COUNT arrived
+  local kind=$1 port out got
   port=$(free_port)
   out=$(mktemp)
-  "$BIN" sub "$kind" "tcp/127.0.0.1:$port" "$COUNT" >"$out" 2>/dev/null &
+  "$BIN" sub "$kind" "tcp/127.0.0.1:$port" "$COUNT" >"$out" 2>>"$LOG" &
   local sub=$!
   sleep 0.5
-  timeout 120 "$BIN" pub "$kind" "tcp/127.0.0.1:$port" "$COUNT" 2>/dev/null
-  wait "$sub" || true
+  if ! timeout 120 "$BIN" pub "$kind" "tcp/127.0.0.1:$port" "$COUNT" 2>>"$LOG"; then
+    echo "FAIL: the $kind publisher failed or timed out; its stderr:" >&2; cat "$LOG" >&2; exit 1
+  fi
+  wait "$sub" || { echo "FAIL: the $kind subscriber failed; stderr:" >&2; cat "$LOG" >&2; exit 1; }
+  got=$(sed -nE 's/.*messages=([0-9]+) .*/\1/p' "$out")
+  if [ "${got:-0}" != "$COUNT" ]; then
+    echo "FAIL: $kind delivered ${got:-0} of $COUNT messages; stderr:" >&2; cat "$LOG" >&2; exit 1
+  fi
   sed -E 's/.*per_second=([0-9]+) median_latency_us=([0-9]+).*/\1 \2/' "$out"
   rm -f "$out"
 }
 
-best() { # kind -> best "per_second median" over REPEATS
-  local kind=$1 bestr=0 bestl=0 r l
-  for _ in $(seq "$REPEATS"); do
-    read -r r l < <(run_one "$kind")
-    if [ "${r:-0}" -gt "$bestr" ]; then bestr=$r; bestl=$l; fi
-  done
-  echo "$bestr $bestl"
+median_of() { # kind -> median "per_second latency" over REPEATS runs, each checked
+  local kind=$1 i
+  for i in $(seq "$REPEATS"); do run_one "$kind" || exit 1; done |
+    sort -n | awk '{ r[NR] = $1; l[NR] = $2 } END { m = int((NR + 1) / 2); print r[m], l[m], r[1], r[NR] }'
 }
 
-read -r RAW RAWL < <(best raw)
-read -r DLCS DLCSL < <(best dlcs-b1)
-read -r DLCSB DLCSBL < <(best "dlcs-b$BATCH")
-echo "messages per run: $COUNT, best of $REPEATS"
-echo "raw zenoh  (64 B):            $RAW msg/s, median latency ${RAWL} us"
-echo "dlcs rules (encode+HMAC):     $DLCS msg/s, median latency ${DLCSL} us  (1 rule per frame)"
-echo "dlcs rules, batch $BATCH:          $DLCSB msg/s, median latency ${DLCSBL} us  ($BATCH rules per frame)"
+S_RAW=$(median_of raw); read -r RAW RAWL RAWLO RAWHI <<<"$S_RAW"
+S_DLCS=$(median_of dlcs-b1); read -r DLCS DLCSL DLCSLO DLCSHI <<<"$S_DLCS"
+S_DLCSB=$(median_of "dlcs-b$BATCH"); read -r DLCSB DLCSBL DLCSBLO DLCSBHI <<<"$S_DLCSB"
+echo "messages per run: $COUNT, every run checked to deliver all $COUNT; median (range) of $REPEATS runs"
+echo "raw zenoh  (64 B):            $RAW msg/s ($RAWLO..$RAWHI), median latency ${RAWL} us"
+echo "dlcs rules (encode+HMAC):     $DLCS msg/s ($DLCSLO..$DLCSHI), median latency ${DLCSL} us  (1 rule per frame)"
+echo "dlcs rules, batch $BATCH:          $DLCSB msg/s ($DLCSBLO..$DLCSBHI), median latency ${DLCSBL} us  ($BATCH rules per frame)"
 rtt() { # kind -> median round trip (us), one message in flight
   local kind=$1 port
   port=$(free_port)
