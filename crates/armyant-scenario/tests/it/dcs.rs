@@ -16,10 +16,7 @@ sonar = "ideal"
 
 #[test]
 fn a_dcs_scenario_takes_the_documented_defaults() {
-    let s = load(LABMATE).unwrap().scenario;
-    let Family::Dcs(d) = &s.family else {
-        panic!("{:?}", s.family)
-    };
+    let d = family_of!(LABMATE, Dcs);
     assert_eq!(d.sonar, Sonar::Ideal);
     assert_eq!((d.window, d.units_max, d.lambda), (100, 150, 0.0));
 }
@@ -90,12 +87,10 @@ fn each_task_takes_its_own_defaults_and_resolves_back() {
         let again = load(&first.resolved_toml).unwrap();
         assert_eq!(first.scenario, again.scenario, "{}", first.resolved_toml);
     }
-    let c = load(CARTPOLE).unwrap().scenario;
-    let Family::Dcs(d) = &c.family else { panic!() };
+    let d = family_of!(CARTPOLE, Dcs);
     // Cart-pole uses traces by default; the Labmate the seed's TD(0).
     assert_eq!((d.lambda, d.units_max), (0.9, 300));
-    let r = load(RING).unwrap().scenario;
-    let Family::Dcs(d) = &r.family else { panic!() };
+    let d = family_of!(RING, Dcs);
     assert_eq!(d.units_max, 40);
 }
 

@@ -2,7 +2,7 @@
 
 use super::load;
 use armyant_scenario::family::heartbeat::Experiment;
-use armyant_scenario::{Family, ScenarioError, Violation};
+use armyant_scenario::{ScenarioError, Violation};
 
 const SWEEP: &str = r#"[scenario]
 name = "h"
@@ -17,10 +17,7 @@ channel = { delay = 0.2, noise = 0.05 }
 
 #[test]
 fn a_heartbeat_scenario_takes_the_seed_oscillators_by_default() {
-    let s = load(SWEEP).unwrap().scenario;
-    let Family::Heartbeat(h) = &s.family else {
-        panic!("{:?}", s.family)
-    };
+    let h = family_of!(SWEEP, Heartbeat);
     assert_eq!(h.experiment, Experiment::CouplingSweep);
     assert_eq!(h.omega2, vec![1.2, 1.3, 1.4]);
     assert_eq!(h.x0, vec![1.0, 0.0, 0.0]);

@@ -3,6 +3,16 @@
 use armyant_scenario::{ControllerKind, Family, Override, ScenarioError, Violation, load_str};
 use std::path::Path;
 
+/// The family table `text` loads to, which must be `Family::$variant`.
+macro_rules! family_of {
+    ($text:expr, $variant:ident) => {
+        match super::load($text).unwrap().scenario.family {
+            armyant_scenario::Family::$variant(f) => f,
+            other => panic!("{other:?}"),
+        }
+    };
+}
+
 mod dcs;
 mod heartbeat;
 mod navigation;

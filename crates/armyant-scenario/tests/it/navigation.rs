@@ -1,6 +1,6 @@
 //! The `[navigation]` family: defaults, round trip and its rule.
 
-use super::load;
+use super::{load, violation};
 use armyant_scenario::family::navigation::{Task, Vehicle};
 use armyant_scenario::{Family, ScenarioError, Violation};
 
@@ -15,10 +15,7 @@ glare_probability = 0.3
 
 #[test]
 fn a_navigation_scenario_takes_the_course_defaults() {
-    let s = load(COURSE).unwrap().scenario;
-    let Family::Navigation(n) = &s.family else {
-        panic!("{:?}", s.family)
-    };
+    let n = family_of!(COURSE, Navigation);
     assert_eq!(n.task, Task::Course);
     assert_eq!(n.vehicles, vec![Vehicle::Calvin, Vehicle::Bob]);
     assert_eq!(
@@ -31,36 +28,20 @@ fn a_navigation_scenario_takes_the_course_defaults() {
 #[test]
 fn the_cruise_speed_must_not_exceed_the_speed_limit() {
     let text = COURSE.replace("glare_probability = 0.3", "cruise_speed_kmh = 9.0");
-    match load(&text) {
-        Err(ScenarioError::Invalid { violation, key, .. }) => {
-            assert_eq!(
-                *violation,
-                Violation::CruiseMustNotExceedSpeedLimit {
-                    cruise: 9.0,
-                    limit: 8.0
-                }
-            );
-            assert_eq!(key, "navigation.cruise_speed_kmh");
-        }
-        other => panic!("{other:?}"),
-    }
+    let (v, key, _) = violation(&text);
+    let limit = Violation::CruiseMustNotExceedSpeedLimit {
+        cruise: 9.0,
+        limit: 8.0,
+    };
+    assert_eq!((v, key.as_str()), (limit, "navigation.cruise_speed_kmh"));
 }
 
 #[test]
 fn an_unknown_vehicle_is_rejected_with_the_known_ones() {
     let text = COURSE.replace("\"bob\"", "\"hal\"");
-    match load(&text) {
-        Err(ScenarioError::Invalid {
-            violation,
-            key,
-            line,
-            ..
-        }) => {
-            assert!(matches!(*violation, Violation::UnknownType { .. }));
-            assert_eq!((key.as_str(), line), ("navigation.vehicles", 6));
-        }
-        other => panic!("{other:?}"),
-    }
+    let (v, key, line) = violation(&text);
+    assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
+    assert_eq!((key.as_str(), line), ("navigation.vehicles", 6));
 }
 
 const SSX: &str = r#"[scenario]
@@ -76,24 +57,11 @@ range_noise = 0.1
 fn a_course_key_in_a_cave_task_is_an_error_naming_key_and_line() {
     for task in ["ssx", "compare"] {
         let text = SSX.replace("\"ssx\"", &format!("\"{task}\"")) + "bales = 3\n";
-        match load(&text) {
-            Err(ScenarioError::Invalid {
-                violation,
-                key,
-                line,
-                ..
-            }) => {
-                assert_eq!(
-                    *violation,
-                    Violation::KeyDoesNotApply {
-                        family: "navigation task",
-                        kind: task.into()
-                    }
-                );
-                assert_eq!((key.as_str(), line), ("navigation.bales", 8));
-            }
-            other => panic!("{task}: {other:?}"),
-        }
+        let (v, key, line) = violation(&text);
+        let kind = task.into();
+        let family = "navigation task";
+        assert_eq!(v, Violation::KeyDoesNotApply { family, kind });
+        assert_eq!((key.as_str(), line), ("navigation.bales", 8));
     }
 }
 
@@ -102,31 +70,24 @@ fn a_cave_may_hold_at_most_max_cave_rocks_rocks() {
     let max = armyant_envs::cave::MAX_CAVE_ROCKS;
     assert!(load(&(SSX.to_string() + &format!("rocks = {max}\n"))).is_ok());
     // More would make drawing a passable cave take minutes or never end.
-    match load(&(SSX.to_string() + "rocks = 1000\n")) {
-        Err(ScenarioError::Invalid { key, violation, .. }) => {
-            assert_eq!(key, "navigation.rocks");
-            assert_eq!(
-                *violation,
-                Violation::MustBeAtMost {
-                    max: max as f64,
-                    got: 1000.0
-                }
-            );
+    let (v, key, _) = violation(&(SSX.to_string() + "rocks = 1000\n"));
+    let got = 1000.0;
+    assert_eq!(
+        v,
+        Violation::MustBeAtMost {
+            max: max as f64,
+            got
         }
-        other => panic!("{other:?}"),
-    }
+    );
+    assert_eq!(key, "navigation.rocks");
 }
 
 #[test]
 fn cave_keys_do_not_apply_to_the_course_and_untuned_only_to_ssx() {
     let text = COURSE.to_string() + "rocks = 3\n";
-    match load(&text) {
-        Err(ScenarioError::Invalid { key, violation, .. }) => {
-            assert_eq!(key, "navigation.rocks");
-            assert!(matches!(*violation, Violation::KeyDoesNotApply { .. }));
-        }
-        other => panic!("{other:?}"),
-    }
+    let (v, key, _) = violation(&text);
+    assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
+    assert_eq!(key, "navigation.rocks");
     let text = SSX.replace("\"ssx\"", "\"compare\"") + "compare_untuned = false\n";
     assert!(load(&text).is_err());
     let text = SSX.to_string() + "lcs_training_caves = 3\n";
@@ -226,45 +187,53 @@ fn a_rule_naming_an_unknown_term_is_reported_with_key_line_and_the_known_terms()
 
 #[test]
 fn bad_terms_and_sentences_are_rejected() {
+    // (what is replaced in CUSTOM, by what, the key named, the reason's words)
     let cases = [
         (
-            CUSTOM.replace("[-1.0, -1.0, 0.3, 0.8]", "[-1.0, 0.3, 0.8]"),
+            "[-1.0, -1.0, 0.3, 0.8]",
+            "[-1.0, 0.3, 0.8]",
             "range_terms",
             "takes 4",
         ),
         (
-            CUSTOM.replace("[-1.0, -1.0, 0.3, 0.8]", "[0.8, -1.0, 0.3, 0.9]"),
+            "[-1.0, -1.0, 0.3, 0.8]",
+            "[0.8, -1.0, 0.3, 0.9]",
             "range_terms",
             "ordered",
         ),
         (
-            CUSTOM.replace("\"trapezoid\", points = [0.3", "\"bell\", points = [0.3"),
+            "\"trapezoid\", points = [0.3",
+            "\"bell\", points = [0.3",
             "range_terms",
             "unknown shape",
         ),
         (
-            CUSTOM.replace("avoid_weight = [1.0, 0.0]", "avoid_weight = [1.0]"),
+            "avoid_weight = [1.0, 0.0]",
+            "avoid_weight = [1.0]",
             "avoid_weight",
             "per range term",
         ),
         (
-            CUSTOM.replace("THEN turn = 1\"", "THEN turn IS 1\""),
+            "THEN turn = 1\"",
+            "THEN turn IS 1\"",
             "goal_rules",
             "turn = <number>",
         ),
         (
-            CUSTOM.replace("IF range IS close THEN", "WHEN range IS close THEN"),
+            "IF range IS close THEN",
+            "WHEN range IS close THEN",
             "avoid_rules",
             "IF",
         ),
         (
-            CUSTOM.replace("IF range IS close THEN", "IF speed IS close THEN"),
+            "IF range IS close THEN",
+            "IF speed IS close THEN",
             "avoid_rules",
             "unknown variable",
         ),
     ];
-    for (fuzzy, key, what) in cases {
-        let (k, _, msg) = fuzzy_error(&(SSX.to_string() + &fuzzy));
+    for (from, to, key, what) in cases {
+        let (k, _, msg) = fuzzy_error(&(SSX.to_string() + &CUSTOM.replace(from, to)));
         assert_eq!(k, format!("navigation.fuzzy.{key}"), "{msg}");
         assert!(msg.contains(what), "{key}: {msg}");
     }

@@ -1,7 +1,6 @@
 //! The `[tracking]` family: defaults, round trip and its rules.
 
-use super::{load, violation};
-use armyant_scenario::Family;
+use super::violation;
 use armyant_scenario::Violation;
 use armyant_scenario::family::tracking::Experiment;
 
@@ -16,10 +15,7 @@ speeds_mm_s = [50.0, 100.0]
 
 #[test]
 fn a_tracking_scenario_takes_the_seed_workcell_by_default() {
-    let s = load(CATCH).unwrap().scenario;
-    let Family::Tracking(t) = &s.family else {
-        panic!("{:?}", s.family)
-    };
+    let t = family_of!(CATCH, Tracking);
     assert_eq!(t.experiment, Experiment::Catch);
     assert_eq!(
         (t.timing.s, t.timing.transfer, t.timing.u),
