@@ -18,7 +18,8 @@
 //!   same crash rule as the animat (a blocked move keeps the position but
 //!   turns the heading).
 
-use crate::msg::{Header, LaserScan, Odometry, Quaternion, Time, Twist};
+use crate::msg::{Header, LaserScan, Odometry, Time, Twist};
+use crate::sim::{SimBody, SimRobot};
 use armyant_core::Real;
 use armyant_envs::animat::{Animat, AnimatSensors, Wheels};
 use armyant_sim::{Pose, SectorDetector, World, synchro_step, wrap_angle};
@@ -164,33 +165,6 @@ pub struct ScanGrid {
     pub count: usize,
 }
 
-/// Odometry of a simulated robot (`odom` → `base_link`): `pose` relative
-/// to `start` in metres (`metres_per_unit` converts the world's units), the
-/// heading relative to the start's, and the twist being obeyed.
-pub(crate) fn relative_odometry(
-    start: Pose,
-    pose: Pose,
-    twist: Twist,
-    metres_per_unit: Real,
-    stamp: Time,
-) -> Odometry {
-    let (s, c) = start.theta.sin_cos();
-    let (dx, dy) = (pose.x - start.x, pose.y - start.y);
-    let mut o = Odometry {
-        header: Header {
-            stamp,
-            frame_id: "odom".into(),
-        },
-        child_frame_id: "base_link".into(),
-        ..Odometry::default()
-    };
-    o.pose.pose.position.x = (c * dx + s * dy) * metres_per_unit;
-    o.pose.pose.position.y = (-s * dx + c * dy) * metres_per_unit;
-    o.pose.pose.orientation = Quaternion::from_yaw(wrap_angle(pose.theta - start.theta));
-    o.twist.twist = twist;
-    o
-}
-
 impl ScanGrid {
     /// A `LaserScan` of `world` seen from `pose` on this grid (frame
     /// `base_scan`): each beam's first hit within `range_max` metres, in
@@ -288,15 +262,8 @@ impl ScanGrid {
 /// The simulated animat as a ROS robot.
 #[derive(Debug, Clone)]
 pub struct AnimatSim {
-    world: World,
+    body: SimBody,
     radius: Real,
-    start: Pose,
-    pose: Pose,
-    scale: Real,
-    grid: ScanGrid,
-    range_max: Real,
-    twist: Twist,
-    crashes: u32,
 }
 
 impl AnimatSim {
@@ -306,69 +273,31 @@ impl AnimatSim {
         let grid = ScanGrid::for_detectors(&dets)
             .unwrap_or_else(|| ScanGrid::around(0.0, 1.0_f64.to_radians()));
         Self {
-            world: env.world().clone(),
+            body: SimBody::new(env.world().clone(), start, grid, range_max, scale),
             radius: env.params().radius,
-            start,
-            pose: start,
-            scale,
-            grid,
-            range_max,
-            twist: Twist::default(),
-            crashes: 0,
         }
     }
+}
 
-    /// The pose (world units).
-    pub fn pose(&self) -> Pose {
-        self.pose
-    }
-
-    /// Moves that hit something so far.
-    pub fn crashes(&self) -> u32 {
-        self.crashes
-    }
-
-    /// The scan's beams.
-    pub fn grid(&self) -> ScanGrid {
-        self.grid
-    }
-
-    /// A scan of the world from the current pose (metres, `base_scan`).
-    pub fn scan(&self, stamp: Time, scan_time: f32) -> LaserScan {
-        self.grid.scan(
-            &self.world,
-            self.pose,
-            self.range_max,
-            self.scale,
-            stamp,
-            scan_time,
-        )
-    }
-
-    /// Odometry: the pose relative to the start (metres, `odom` →
-    /// `base_link`), and the twist being obeyed.
-    pub fn odometry(&self, stamp: Time) -> Odometry {
-        relative_odometry(self.start, self.pose, self.twist, self.scale, stamp)
+impl SimRobot for AnimatSim {
+    fn body(&self) -> &SimBody {
+        &self.body
     }
 
     /// Obeys `twist` for `dt` s: an exact arc at `linear.x` (m/s) and
     /// `angular.z` (rad/s); a move that would hit an obstacle keeps the
     /// position but takes the heading (the animat's crash rule). Non-finite
     /// commands are treated as zero. Returns true on a crash.
-    pub fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
-        let finite = |v: Real| if v.is_finite() { v } else { 0.0 };
-        self.twist = *twist;
-        let v = finite(twist.linear.x) / self.scale;
-        let w = finite(twist.angular.z);
-        let next = synchro_step(self.pose, v, w, dt);
-        if self.world.disc_collides(next.x, next.y, self.radius) {
-            self.pose.theta = next.theta;
-            self.crashes += 1;
-            true
-        } else {
-            self.pose = next;
-            false
-        }
+    fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
+        let (v, w) = self.body.obey(twist);
+        let b = &mut self.body;
+        let next = synchro_step(b.pose, v / b.scale, w, dt);
+        // The animat's crash rule: the heading is taken, the position kept.
+        let blocked = Pose {
+            theta: next.theta,
+            ..b.pose
+        };
+        b.move_unless_hit(next, self.radius, blocked)
     }
 }
 

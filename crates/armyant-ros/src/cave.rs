@@ -13,11 +13,12 @@
 //!   rate) is the cave robot's synchro drive: `linear.x = speed · top
 //!   speed`, `angular.z = turn · top turn rate`.
 
-use crate::animat::{ScanGrid, ScanView, relative_odometry};
-use crate::msg::{Header, LaserScan, Odometry, Range, Time, Twist};
-use armyant_core::{Real, SeedStreams};
+use crate::animat::{ScanGrid, ScanView};
+use crate::msg::{LaserScan, Odometry, Range, Time, Twist};
+use crate::sim::{SimBody, SimRobot, quiet_readings, sonar_range};
+use armyant_core::Real;
 use armyant_envs::course::{Cave, CaveParams, cave_sonar, nearest_echo};
-use armyant_sim::{Pose, SonarRing, World, synchro_step, wrap_angle};
+use armyant_sim::{SonarRing, synchro_step, wrap_angle};
 
 /// What the cave navigators read on one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,12 +63,9 @@ impl CaveRobot {
     /// The nine beam readings (m from the centre) from a scan.
     pub fn fan(&self, scan: &LaserScan) -> Vec<Real> {
         let view = ScanView::new(scan);
-        let mut out = vec![0.0; self.sonar.beams()];
-        // Noise 0: the ring draws nothing from the generator.
-        let mut rng = SeedStreams::new(0).stream("unused");
-        self.sonar
-            .read_from(|a| view.range_at(a), &mut rng, &mut out);
-        out
+        quiet_readings(&self.sonar, |rng, out| {
+            self.sonar.read_from(|a| view.range_at(a), rng, out)
+        })
     }
 
     /// The senses from a scan and the odometry pose.
@@ -110,110 +108,66 @@ impl CaveRobot {
 /// 0.1° beams), odometry from its start, and the cave's drive.
 #[derive(Debug, Clone)]
 pub struct CaveSim {
-    world: World,
+    body: SimBody,
     params: CaveParams,
-    start: Pose,
-    pose: Pose,
-    grid: ScanGrid,
-    range_max: Real,
-    twist: Twist,
-    crashes: u32,
 }
 
 impl CaveSim {
     /// The robot of `cave` at its start; `range_max` (m, from the centre)
     /// bounds the scan.
     pub fn new(cave: &Cave, params: &CaveParams, range_max: Real) -> Self {
+        let grid = ScanGrid::around(0.0, 0.1_f64.to_radians());
         Self {
-            world: cave.world().clone(),
+            body: SimBody::new(cave.world().clone(), cave.pose(), grid, range_max, 1.0),
             params: *params,
-            start: cave.pose(),
-            pose: cave.pose(),
-            grid: ScanGrid::around(0.0, 0.1_f64.to_radians()),
-            range_max,
-            twist: Twist::default(),
-            crashes: 0,
         }
     }
+}
 
-    /// The pose (m, rad; the cave's frame).
-    pub fn pose(&self) -> Pose {
-        self.pose
+impl SimRobot for CaveSim {
+    fn body(&self) -> &SimBody {
+        &self.body
     }
 
-    /// Moves into rock or wall so far.
-    pub fn crashes(&self) -> u32 {
-        self.crashes
-    }
-
-    /// The scan's beams.
-    pub fn grid(&self) -> ScanGrid {
-        self.grid
-    }
-
-    /// A scan from the body's centre (metres, `base_scan`).
-    pub fn scan(&self, stamp: Time, scan_time: f32) -> LaserScan {
-        self.grid.scan(
-            &self.world,
-            self.pose,
-            self.range_max,
-            1.0,
-            stamp,
-            scan_time,
-        )
+    fn sonars(&self) -> usize {
+        armyant_envs::course::CAVE_BEAMS
     }
 
     /// One `Range` per beam of the acoustic fan (frame `sonar_<i>`,
     /// 1-based from the right, on the rim): the simulator's noise-free
     /// reading from the rim; `+∞` when nothing echoes within the cut-off.
-    pub fn ranges(&self, stamp: Time) -> Vec<Range> {
+    fn ranges(&self, stamp: Time) -> Vec<Range> {
         let sonar = cave_sonar(&self.params);
-        let mut out = vec![0.0; sonar.beams()];
-        let mut rng = SeedStreams::new(0).stream("unused");
-        sonar.read(&self.world, self.pose, &mut rng, &mut out);
+        let b = &self.body;
+        let out = quiet_readings(&sonar, |rng, out| sonar.read(&b.world, b.pose, rng, out));
         let p = &self.params;
+        let fov = (2.0 * sonar.beam_half_angle) as f32;
+        let limits = (
+            (sonar.min_range - p.radius).max(0.0) as f32,
+            (p.max_range - p.radius) as f32,
+        );
         out.iter()
             .enumerate()
-            .map(|(i, &x)| Range {
-                header: Header {
-                    stamp,
-                    frame_id: format!("sonar_{}", i + 1),
-                },
-                radiation_type: Range::ULTRASOUND,
-                field_of_view: (2.0 * sonar.beam_half_angle) as f32,
-                min_range: (sonar.min_range - p.radius).max(0.0) as f32,
-                max_range: (p.max_range - p.radius) as f32,
-                range: if x >= p.max_range {
+            .map(|(i, &x)| {
+                let range = if x >= p.max_range {
                     f32::INFINITY
                 } else {
                     (x - p.radius).max(0.0) as f32
-                },
-                variance: 0.0,
+                };
+                sonar_range(stamp, i, fov, limits, range)
             })
             .collect()
-    }
-
-    /// Odometry relative to the start (`odom` → `base_link`).
-    pub fn odometry(&self, stamp: Time) -> Odometry {
-        relative_odometry(self.start, self.pose, self.twist, 1.0, stamp)
     }
 
     /// Obeys `twist` for `dt` s as the cave robot moves: a synchro-drive
     /// step; a move into rock or wall is rejected and the robot turns in
     /// place instead. Non-finite commands are zero. Returns true on a hit.
-    pub fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
-        let finite = |v: Real| if v.is_finite() { v } else { 0.0 };
-        self.twist = *twist;
-        let (v, w) = (finite(twist.linear.x), finite(twist.angular.z));
-        let next = synchro_step(self.pose, v, w, dt);
-        let hit = self.world.disc_collides(next.x, next.y, self.params.radius);
-        self.pose = if hit {
-            synchro_step(self.pose, 0.0, w, dt)
-        } else {
-            next
-        };
-        self.crashes += u32::from(hit);
-        hit
+    fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
+        let (v, w) = self.body.obey(twist);
+        let b = &mut self.body;
+        let next = synchro_step(b.pose, v, w, dt);
+        let in_place = synchro_step(b.pose, 0.0, w, dt);
+        b.move_unless_hit(next, self.params.radius, in_place)
     }
 }
 
@@ -222,6 +176,7 @@ mod tests {
     use super::*;
     use crate::animat::ScanGrid;
     use crate::msg::{Header, Quaternion, RosMessage};
+    use armyant_core::SeedStreams;
     use armyant_sim::{Pose, Shape, World};
 
     fn scan_of(world: &World, pose: Pose, grid: ScanGrid) -> LaserScan {

@@ -75,30 +75,6 @@ impl CdrWriter {
         self.buf.push(v);
     }
 
-    /// An `int32`.
-    pub fn i32(&mut self, v: i32) {
-        self.align(4);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
-
-    /// A `uint32`.
-    pub fn u32(&mut self, v: u32) {
-        self.align(4);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
-
-    /// A `float32`.
-    pub fn f32(&mut self, v: f32) {
-        self.align(4);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
-
-    /// A `float64`.
-    pub fn f64(&mut self, v: f64) {
-        self.align(8);
-        self.buf.extend_from_slice(&v.to_le_bytes());
-    }
-
     /// A `string`: length counting the NUL, bytes, NUL.
     pub fn string(&mut self, s: &str) {
         self.u32(s.len() as u32 + 1);
@@ -172,46 +148,6 @@ impl<'a> CdrReader<'a> {
         Ok(self.take::<1>("uint8")?[0])
     }
 
-    /// An `int32`.
-    pub fn i32(&mut self) -> Result<i32, CdrError> {
-        let b = self.take::<4>("int32")?;
-        Ok(if self.little {
-            i32::from_le_bytes(b)
-        } else {
-            i32::from_be_bytes(b)
-        })
-    }
-
-    /// A `uint32`.
-    pub fn u32(&mut self) -> Result<u32, CdrError> {
-        let b = self.take::<4>("uint32")?;
-        Ok(if self.little {
-            u32::from_le_bytes(b)
-        } else {
-            u32::from_be_bytes(b)
-        })
-    }
-
-    /// A `float32`.
-    pub fn f32(&mut self) -> Result<f32, CdrError> {
-        let b = self.take::<4>("float32")?;
-        Ok(if self.little {
-            f32::from_le_bytes(b)
-        } else {
-            f32::from_be_bytes(b)
-        })
-    }
-
-    /// A `float64`.
-    pub fn f64(&mut self) -> Result<f64, CdrError> {
-        let b = self.take::<8>("float64")?;
-        Ok(if self.little {
-            f64::from_le_bytes(b)
-        } else {
-            f64::from_be_bytes(b)
-        })
-    }
-
     /// A `string` (a zero length is read as the empty string).
     pub fn string(&mut self) -> Result<String, CdrError> {
         let n = self.u32()? as usize;
@@ -261,6 +197,48 @@ impl<'a> CdrReader<'a> {
             n => Err(CdrError::Trailing(n)),
         }
     }
+}
+
+/// The fixed-size primitives, each aligned to its own size: a
+/// [`CdrWriter`] and a [`CdrReader`] method per type, named after it (the
+/// string names the CDR type in errors).
+macro_rules! primitives {
+    ($($(#[$doc:meta])* $t:ident $name:literal;)*) => {
+        impl CdrWriter {
+            $(
+                $(#[$doc])*
+                pub fn $t(&mut self, v: $t) {
+                    self.align(size_of::<$t>());
+                    self.buf.extend_from_slice(&v.to_le_bytes());
+                }
+            )*
+        }
+
+        impl CdrReader<'_> {
+            $(
+                $(#[$doc])*
+                pub fn $t(&mut self) -> Result<$t, CdrError> {
+                    let b = self.take::<{ size_of::<$t>() }>($name)?;
+                    Ok(if self.little {
+                        $t::from_le_bytes(b)
+                    } else {
+                        $t::from_be_bytes(b)
+                    })
+                }
+            )*
+        }
+    };
+}
+
+primitives! {
+    /// An `int32`.
+    i32 "int32";
+    /// A `uint32`.
+    u32 "uint32";
+    /// A `float32`.
+    f32 "float32";
+    /// A `float64`.
+    f64 "float64";
 }
 
 #[cfg(test)]

@@ -19,11 +19,12 @@
 //! A robot's sonars and scanner bring their own noise, so both sides read
 //! the sonar ring noise-free (the scenario's cone is kept).
 
-use crate::animat::{ScanGrid, ScanView, relative_odometry};
-use crate::msg::{Header, LaserScan, Odometry, Range, Time, Twist};
-use armyant_core::{Real, SeedStreams};
+use crate::animat::{ScanGrid, ScanView};
+use crate::msg::{LaserScan, Range, Time, Twist};
+use crate::sim::{SimBody, SimRobot, quiet_readings, sonar_range};
+use armyant_core::Real;
 use armyant_envs::labmate::{Labmate, LabmateParams};
-use armyant_sim::{Pose, SonarRing, World, differential_step};
+use armyant_sim::{Pose, SonarRing, differential_step};
 
 /// The sonar ring of `env` without noise (ranges from the centre).
 fn quiet_ring(env: &Labmate) -> SonarRing {
@@ -58,11 +59,9 @@ impl LabmateRobot {
     /// centre: the simulator's ring read along the scan.
     pub fn sonar_from_scan(&self, scan: &LaserScan) -> Vec<Real> {
         let view = ScanView::new(scan);
-        let mut out = vec![0.0; self.ring.beams()];
-        // Noise 0: the ring draws nothing from the generator.
-        let mut rng = SeedStreams::new(0).stream("unused");
-        self.ring
-            .read_from(|a| view.range_at(a), &mut rng, &mut out);
+        let mut out = quiet_readings(&self.ring, |rng, out| {
+            self.ring.read_from(|a| view.range_at(a), rng, out)
+        });
         out.iter_mut().for_each(|x| *x -= self.params.radius);
         out
     }
@@ -116,15 +115,9 @@ pub fn sonar_grid(ring: &SonarRing) -> ScanGrid {
 /// The simulated Labmate as a ROS robot.
 #[derive(Debug, Clone)]
 pub struct LabmateSim {
-    world: World,
+    body: SimBody,
     ring: SonarRing,
     params: LabmateParams,
-    start: Pose,
-    pose: Pose,
-    grid: ScanGrid,
-    range_max: Real,
-    twist: Twist,
-    crashes: u32,
 }
 
 impl LabmateSim {
@@ -133,88 +126,47 @@ impl LabmateSim {
     /// radius.
     pub fn new(env: &Labmate, start: Pose, range_max: Real) -> Self {
         let ring = quiet_ring(env);
+        let grid = sonar_grid(&ring);
         Self {
-            world: env.world().clone(),
-            grid: sonar_grid(&ring),
+            body: SimBody::new(env.world().clone(), start, grid, range_max, 1.0),
             ring,
             params: env.params().clone(),
-            start,
-            pose: start,
-            range_max,
-            twist: Twist::default(),
-            crashes: 0,
         }
     }
+}
 
-    /// The pose (m, rad; the map's frame).
-    pub fn pose(&self) -> Pose {
-        self.pose
+impl SimRobot for LabmateSim {
+    fn body(&self) -> &SimBody {
+        &self.body
     }
 
-    /// Moves that hit something so far.
-    pub fn crashes(&self) -> u32 {
-        self.crashes
-    }
-
-    /// The scan's beams.
-    pub fn grid(&self) -> ScanGrid {
-        self.grid
-    }
-
-    /// Number of sonars.
-    pub fn sonars(&self) -> usize {
+    fn sonars(&self) -> usize {
         self.ring.beams()
-    }
-
-    /// A scan of the world from the body's centre (metres, `base_scan`).
-    pub fn scan(&self, stamp: Time, scan_time: f32) -> LaserScan {
-        self.grid.scan(
-            &self.world,
-            self.pose,
-            self.range_max,
-            1.0,
-            stamp,
-            scan_time,
-        )
     }
 
     /// One `Range` per sonar (frame `sonar_<i>`, 1-based, on the rim):
     /// the simulator's reading from the rim; `+∞` when nothing is within
     /// the cut-off.
-    pub fn ranges(&self, stamp: Time) -> Vec<Range> {
-        let mut out = vec![0.0; self.ring.beams()];
-        let mut rng = SeedStreams::new(0).stream("unused");
-        self.ring.read(&self.world, self.pose, &mut rng, &mut out);
+    fn ranges(&self, stamp: Time) -> Vec<Range> {
+        let b = &self.body;
+        let out = quiet_readings(&self.ring, |rng, out| {
+            self.ring.read(&b.world, b.pose, rng, out)
+        });
         let p = &self.params;
         let fov = (2.0 * self.ring.beam_half_angle) as f32;
+        let limits = (p.min_range as f32, p.max_range as f32);
         out.iter()
             .enumerate()
             .map(|(i, &x)| {
                 let r = x - p.radius;
-                Range {
-                    header: Header {
-                        stamp,
-                        frame_id: format!("sonar_{}", i + 1),
-                    },
-                    radiation_type: Range::ULTRASOUND,
-                    field_of_view: fov,
-                    min_range: p.min_range as f32,
-                    max_range: p.max_range as f32,
-                    range: if r >= p.max_range {
-                        f32::INFINITY
-                    } else {
-                        r as f32
-                    },
-                    variance: 0.0,
-                }
+                let range = if r >= p.max_range {
+                    f32::INFINITY
+                } else {
+                    r as f32
+                };
+                sonar_range(stamp, i, fov, limits, range)
             })
             .collect()
-    }
-
-    /// Odometry: the pose relative to the start (`odom` → `base_link`), and
-    /// the twist being obeyed.
-    pub fn odometry(&self, stamp: Time) -> Odometry {
-        relative_odometry(self.start, self.pose, self.twist, 1.0, stamp)
     }
 
     /// Obeys `twist` for `dt` s with the Labmate's drive: wheel speeds
@@ -222,19 +174,12 @@ impl LabmateSim {
     /// step; a move that would hit an obstacle is not carried out (the
     /// Labmate stops on contact). Non-finite commands are zero. Returns true
     /// on a crash.
-    pub fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
-        let finite = |v: Real| if v.is_finite() { v } else { 0.0 };
-        self.twist = *twist;
-        let (v, w) = (finite(twist.linear.x), finite(twist.angular.z));
+    fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
+        let (v, w) = self.body.obey(twist);
+        let b = &mut self.body;
         let ht = self.params.half_track;
-        let next = differential_step(self.pose, v - w * ht, v + w * ht, ht, dt);
-        if self.world.disc_collides(next.x, next.y, self.params.radius) {
-            self.crashes += 1;
-            true
-        } else {
-            self.pose = next;
-            false
-        }
+        let next = differential_step(b.pose, v - w * ht, v + w * ht, ht, dt);
+        b.move_unless_hit(next, self.params.radius, b.pose)
     }
 }
 
@@ -242,7 +187,7 @@ impl LabmateSim {
 mod tests {
     use super::*;
     use crate::msg::RosMessage;
-    use armyant_core::Environment;
+    use armyant_core::{Environment, SeedStreams};
     use armyant_envs::labmate::{LabmateMap, SonarModel};
 
     fn env(sonar: SonarModel) -> Labmate {

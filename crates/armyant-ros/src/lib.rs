@@ -19,7 +19,9 @@
 //!   and odometry, and their synchro-drive command as a `Twist`;
 //! - [`labmate`]: the Labmate's sonar fan read from a laser scan (or one
 //!   `Range` per sonar) with the simulator's sonar ring, its jog-mode drive
-//!   as a `Twist`, and the simulated Labmate as a ROS robot.
+//!   as a `Twist`, and the simulated Labmate as a ROS robot;
+//! - [`sim`]: what the simulated robots share (a body that publishes scans
+//!   and odometry and obeys `Twist`s).
 //!
 //! The wire facts and their sources are in `docs/robots.md`.
 
@@ -34,6 +36,7 @@ pub mod keys;
 pub mod labmate;
 pub mod msg;
 pub mod node;
+pub mod sim;
 
 pub use animat::{AnimatRobot, AnimatSim, ScanGrid, ScanView};
 pub use attachment::{ATTACHMENT_LEN, Attachment, AttachmentError};
@@ -44,3 +47,4 @@ pub use keys::{KeyStyle, NodeIdentity};
 pub use labmate::{LabmateRobot, LabmateSim};
 pub use msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
 pub use node::{NodeError, NodeOptions, Received, RosNode, RosPublisher, RosSubscriber};
+pub use sim::{SimBody, SimRobot};

@@ -11,6 +11,88 @@
 use crate::cdr::{CdrError, CdrReader, CdrWriter};
 use serde::{Deserialize, Serialize};
 
+/// A value with a CDR form of its own: the primitives, strings,
+/// `float32[]` and the structures the messages are made of.
+trait Cdr: Sized {
+    fn put(&self, w: &mut CdrWriter);
+    fn get(r: &mut CdrReader<'_>) -> Result<Self, CdrError>;
+}
+
+macro_rules! cdr_primitive {
+    ($($t:ident)*) => {
+        $(impl Cdr for $t {
+            fn put(&self, w: &mut CdrWriter) {
+                w.$t(*self);
+            }
+            fn get(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+                r.$t()
+            }
+        })*
+    };
+}
+
+cdr_primitive!(i32 u32 f32 f64);
+
+impl Cdr for String {
+    fn put(&self, w: &mut CdrWriter) {
+        w.string(self);
+    }
+    fn get(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        r.string()
+    }
+}
+
+impl Cdr for Vec<f32> {
+    fn put(&self, w: &mut CdrWriter) {
+        w.f32_seq(self);
+    }
+    fn get(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        r.f32_seq()
+    }
+}
+
+/// A structure whose fields are written and read in declaration order.
+macro_rules! cdr_struct {
+    ($t:ident { $($field:ident),* $(,)? }) => {
+        impl Cdr for $t {
+            fn put(&self, w: &mut CdrWriter) {
+                $(self.$field.put(w);)*
+            }
+            fn get(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+                Ok($t {
+                    $($field: Cdr::get(r)?,)*
+                })
+            }
+        }
+    };
+}
+
+/// `impl RosMessage` for `$t` of ROS package `$pkg` with the RIHS01 hash
+/// `$hash`: its ROS and DDS names, and its CDR form (`write` and `read`:
+/// the fields in declaration order, or the ones given).
+macro_rules! ros_message {
+    ($t:ident in $pkg:literal, $hash:literal) => {
+        ros_message!($t in $pkg, $hash, {
+            fn write(&self, w: &mut CdrWriter) {
+                self.put(w);
+            }
+
+            fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+                Self::get(r)
+            }
+        });
+    };
+    ($t:ident in $pkg:literal, $hash:literal, { $($body:tt)* }) => {
+        impl RosMessage for $t {
+            const ROS_TYPE: &'static str = concat!($pkg, "/msg/", stringify!($t));
+            const DDS_TYPE: &'static str = concat!($pkg, "::msg::dds_::", stringify!($t), "_");
+            const TYPE_HASH: &'static str = $hash;
+
+            $($body)*
+        }
+    };
+}
+
 /// A ROS 2 message type with a CDR form.
 pub trait RosMessage: Sized {
     /// The ROS type name, e.g. `geometry_msgs/msg/Twist`.
@@ -69,19 +151,9 @@ impl Time {
     pub fn as_secs_f64(&self) -> f64 {
         self.sec as f64 + self.nanosec as f64 * 1e-9
     }
-
-    fn write(&self, w: &mut CdrWriter) {
-        w.i32(self.sec);
-        w.u32(self.nanosec);
-    }
-
-    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
-        Ok(Time {
-            sec: r.i32()?,
-            nanosec: r.u32()?,
-        })
-    }
 }
+
+cdr_struct!(Time { sec, nanosec });
 
 /// `std_msgs/msg/Header`.
 #[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -92,19 +164,7 @@ pub struct Header {
     pub frame_id: String,
 }
 
-impl Header {
-    fn write(&self, w: &mut CdrWriter) {
-        self.stamp.write(w);
-        w.string(&self.frame_id);
-    }
-
-    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
-        Ok(Header {
-            stamp: Time::read(r)?,
-            frame_id: r.string()?,
-        })
-    }
-}
+cdr_struct!(Header { stamp, frame_id });
 
 /// `geometry_msgs/msg/Vector3`.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -117,21 +177,7 @@ pub struct Vector3 {
     pub z: f64,
 }
 
-impl Vector3 {
-    fn write(&self, w: &mut CdrWriter) {
-        w.f64(self.x);
-        w.f64(self.y);
-        w.f64(self.z);
-    }
-
-    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
-        Ok(Vector3 {
-            x: r.f64()?,
-            y: r.f64()?,
-            z: r.f64()?,
-        })
-    }
-}
+cdr_struct!(Vector3 { x, y, z });
 
 /// `geometry_msgs/msg/Twist`: velocity in the robot's frame (`base_link`:
 /// x forward, z up), m/s and rad/s (REP 103).
@@ -164,24 +210,9 @@ impl Twist {
     }
 }
 
-impl RosMessage for Twist {
-    const ROS_TYPE: &'static str = "geometry_msgs/msg/Twist";
-    const DDS_TYPE: &'static str = "geometry_msgs::msg::dds_::Twist_";
-    const TYPE_HASH: &'static str =
-        "RIHS01_9c45bf16fe0983d80e3cfe750d6835843d265a9a6c46bd2e609fcddde6fb8d2a";
+cdr_struct!(Twist { linear, angular });
 
-    fn write(&self, w: &mut CdrWriter) {
-        self.linear.write(w);
-        self.angular.write(w);
-    }
-
-    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
-        Ok(Twist {
-            linear: Vector3::read(r)?,
-            angular: Vector3::read(r)?,
-        })
-    }
-}
+ros_message!(Twist in "geometry_msgs", "RIHS01_9c45bf16fe0983d80e3cfe750d6835843d265a9a6c46bd2e609fcddde6fb8d2a");
 
 /// `sensor_msgs/msg/LaserScan`: ranges (m) at angles
 /// `angle_min + i · angle_increment` (rad, CCW from the scanner's x axis).
@@ -211,44 +242,20 @@ pub struct LaserScan {
     pub intensities: Vec<f32>,
 }
 
-impl RosMessage for LaserScan {
-    const ROS_TYPE: &'static str = "sensor_msgs/msg/LaserScan";
-    const DDS_TYPE: &'static str = "sensor_msgs::msg::dds_::LaserScan_";
-    const TYPE_HASH: &'static str =
-        "RIHS01_64c191398013af96509d518dac71d5164f9382553fce5c1f8cca5be7924bd828";
+cdr_struct!(LaserScan {
+    header,
+    angle_min,
+    angle_max,
+    angle_increment,
+    time_increment,
+    scan_time,
+    range_min,
+    range_max,
+    ranges,
+    intensities,
+});
 
-    fn write(&self, w: &mut CdrWriter) {
-        self.header.write(w);
-        for v in [
-            self.angle_min,
-            self.angle_max,
-            self.angle_increment,
-            self.time_increment,
-            self.scan_time,
-            self.range_min,
-            self.range_max,
-        ] {
-            w.f32(v);
-        }
-        w.f32_seq(&self.ranges);
-        w.f32_seq(&self.intensities);
-    }
-
-    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
-        Ok(LaserScan {
-            header: Header::read(r)?,
-            angle_min: r.f32()?,
-            angle_max: r.f32()?,
-            angle_increment: r.f32()?,
-            time_increment: r.f32()?,
-            scan_time: r.f32()?,
-            range_min: r.f32()?,
-            range_max: r.f32()?,
-            ranges: r.f32_seq()?,
-            intensities: r.f32_seq()?,
-        })
-    }
-}
+ros_message!(LaserScan in "sensor_msgs", "RIHS01_64c191398013af96509d518dac71d5164f9382553fce5c1f8cca5be7924bd828");
 
 /// `sensor_msgs/msg/Range`: one ultrasound or infrared range (m).
 /// `variance` is new in Jazzy; a Humble payload (without it) decodes with
@@ -276,41 +283,35 @@ impl Range {
     pub const ULTRASOUND: u8 = 0;
 }
 
-impl RosMessage for Range {
-    const ROS_TYPE: &'static str = "sensor_msgs/msg/Range";
-    const DDS_TYPE: &'static str = "sensor_msgs::msg::dds_::Range_";
-    const TYPE_HASH: &'static str =
-        "RIHS01_b42b62562e93cbfe9d42b82fe5994dfa3d63d7d5c90a317981703f7388adff3a";
-
+ros_message!(Range in "sensor_msgs", "RIHS01_b42b62562e93cbfe9d42b82fe5994dfa3d63d7d5c90a317981703f7388adff3a", {
     fn write(&self, w: &mut CdrWriter) {
-        self.header.write(w);
+        self.header.put(w);
         w.u8(self.radiation_type);
-        w.f32(self.field_of_view);
-        w.f32(self.min_range);
-        w.f32(self.max_range);
-        w.f32(self.range);
-        w.f32(self.variance);
+        for v in [
+            self.field_of_view,
+            self.min_range,
+            self.max_range,
+            self.range,
+            self.variance,
+        ] {
+            w.f32(v);
+        }
     }
 
     fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
-        let header = Header::read(r)?;
-        let radiation_type = r.u8()?;
-        let field_of_view = r.f32()?;
-        let min_range = r.f32()?;
-        let max_range = r.f32()?;
-        let range = r.f32()?;
-        let variance = if r.remaining() >= 4 { r.f32()? } else { 0.0 };
+        // Fields are read in the order written; a Humble payload ends
+        // before `variance`, which then reads as 0.
         Ok(Range {
-            header,
-            radiation_type,
-            field_of_view,
-            min_range,
-            max_range,
-            range,
-            variance,
+            header: Header::get(r)?,
+            radiation_type: r.u8()?,
+            field_of_view: r.f32()?,
+            min_range: r.f32()?,
+            max_range: r.f32()?,
+            range: r.f32()?,
+            variance: if r.remaining() >= 4 { r.f32()? } else { 0.0 },
         })
     }
-}
+});
 
 /// `geometry_msgs/msg/Point`.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -376,6 +377,13 @@ pub struct Pose {
     /// Orientation.
     pub orientation: Quaternion,
 }
+
+cdr_struct!(Point { x, y, z });
+cdr_struct!(Quaternion { x, y, z, w });
+cdr_struct!(Pose {
+    position,
+    orientation,
+});
 
 /// `geometry_msgs/msg/PoseWithCovariance`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -449,62 +457,31 @@ fn read_cov(r: &mut CdrReader<'_>) -> Result<Vec<f64>, CdrError> {
     (0..36).map(|_| r.f64()).collect()
 }
 
-impl RosMessage for Odometry {
-    const ROS_TYPE: &'static str = "nav_msgs/msg/Odometry";
-    const DDS_TYPE: &'static str = "nav_msgs::msg::dds_::Odometry_";
-    const TYPE_HASH: &'static str =
-        "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0";
-
+ros_message!(Odometry in "nav_msgs", "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0", {
     fn write(&self, w: &mut CdrWriter) {
-        self.header.write(w);
+        self.header.put(w);
         w.string(&self.child_frame_id);
-        let p = &self.pose.pose;
-        for v in [p.position.x, p.position.y, p.position.z] {
-            w.f64(v);
-        }
-        let q = p.orientation;
-        for v in [q.x, q.y, q.z, q.w] {
-            w.f64(v);
-        }
+        self.pose.pose.put(w);
         write_cov(w, &self.pose.covariance);
-        self.twist.twist.write(w);
+        self.twist.twist.put(w);
         write_cov(w, &self.twist.covariance);
     }
 
     fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
-        let header = Header::read(r)?;
-        let child_frame_id = r.string()?;
-        let position = Point {
-            x: r.f64()?,
-            y: r.f64()?,
-            z: r.f64()?,
-        };
-        let orientation = Quaternion {
-            x: r.f64()?,
-            y: r.f64()?,
-            z: r.f64()?,
-            w: r.f64()?,
-        };
-        let pose_cov = read_cov(r)?;
-        let twist = Twist::read(r)?;
-        let twist_cov = read_cov(r)?;
         Ok(Odometry {
-            header,
-            child_frame_id,
+            header: Header::get(r)?,
+            child_frame_id: r.string()?,
             pose: PoseWithCovariance {
-                pose: Pose {
-                    position,
-                    orientation,
-                },
-                covariance: pose_cov,
+                pose: Pose::get(r)?,
+                covariance: read_cov(r)?,
             },
             twist: TwistWithCovariance {
-                twist,
-                covariance: twist_cov,
+                twist: Twist::get(r)?,
+                covariance: read_cov(r)?,
             },
         })
     }
-}
+});
 
 /// The message types by short name, for the CLI (`Twist`, `LaserScan`,
 /// `Range`, `Odometry`).

@@ -13,8 +13,7 @@ use super::robot::{RosArgs, setup, stop_flag};
 use crate::CliError;
 use anyhow::anyhow;
 use armyant_ros::msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
-use armyant_ros::{AnimatSim, CaveSim, LabmateSim, NodeOptions, RosNode, RosPublisher};
-use armyant_sim::Pose;
+use armyant_ros::{AnimatSim, CaveSim, LabmateSim, NodeOptions, RosNode, RosPublisher, SimRobot};
 use clap::Args;
 use std::io::Write;
 use std::path::PathBuf;
@@ -65,47 +64,6 @@ fn wall_time() -> Time {
     )
 }
 
-/// The simulated robot of the scenario.
-enum Sim {
-    Animat(AnimatSim),
-    Labmate(LabmateSim),
-    Cave(CaveSim),
-}
-
-impl Sim {
-    fn pose(&self) -> Pose {
-        match self {
-            Sim::Animat(s) => s.pose(),
-            Sim::Labmate(s) => s.pose(),
-            Sim::Cave(s) => s.pose(),
-        }
-    }
-
-    fn crashes(&self) -> u32 {
-        match self {
-            Sim::Animat(s) => s.crashes(),
-            Sim::Labmate(s) => s.crashes(),
-            Sim::Cave(s) => s.crashes(),
-        }
-    }
-
-    fn apply(&mut self, t: &Twist, dt: f64) -> bool {
-        match self {
-            Sim::Animat(s) => s.apply(t, dt),
-            Sim::Labmate(s) => s.apply(t, dt),
-            Sim::Cave(s) => s.apply(t, dt),
-        }
-    }
-
-    fn grid(&self) -> armyant_ros::ScanGrid {
-        match self {
-            Sim::Animat(s) => s.grid(),
-            Sim::Labmate(s) => s.grid(),
-            Sim::Cave(s) => s.grid(),
-        }
-    }
-}
-
 struct Outputs {
     scan: RosPublisher<LaserScan>,
     odom: RosPublisher<Odometry>,
@@ -113,30 +71,17 @@ struct Outputs {
 }
 
 impl Outputs {
-    fn publish(&mut self, sim: &Sim, stamp: Time, scan_time: f32) -> Result<(), CliError> {
+    fn publish(&mut self, sim: &dyn SimRobot, stamp: Time, scan_time: f32) -> Result<(), CliError> {
         // Odometry first: a robot reading the scan finds the pose of the
         // same step; the sonars before the scan, so a robot deciding on the
         // scan has them too.
-        match sim {
-            Sim::Animat(s) => {
-                self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
-                self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
-            }
-            Sim::Cave(s) => {
-                self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
-                for (p, r) in self.ranges.iter_mut().zip(s.ranges(stamp)) {
-                    p.publish(&r).map_err(failed)?;
-                }
-                self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
-            }
-            Sim::Labmate(s) => {
-                self.odom.publish(&s.odometry(stamp)).map_err(failed)?;
-                for (p, r) in self.ranges.iter_mut().zip(s.ranges(stamp)) {
-                    p.publish(&r).map_err(failed)?;
-                }
-                self.scan.publish(&s.scan(stamp, scan_time)).map_err(failed)
-            }
+        self.odom.publish(&sim.odometry(stamp)).map_err(failed)?;
+        for (p, r) in self.ranges.iter_mut().zip(sim.ranges(stamp)) {
+            p.publish(&r).map_err(failed)?;
         }
+        self.scan
+            .publish(&sim.scan(stamp, scan_time))
+            .map_err(failed)
     }
 }
 
@@ -151,38 +96,39 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     super::robot::refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
     let family = &loaded.scenario.family;
-    let (mut sim, start, dt) = match super::robot_labmate::labmate_config(family) {
-        None if super::robot_cave::cave_config(family).is_some() => {
-            let c = super::robot_cave::cave_config(family)
-                .ok_or_else(|| CliError::BadInput(anyhow!("not a cave scenario")))?;
-            let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
-            let cave = super::robot_cave::cave(c, seed, a.ros.rep);
-            let params = super::robot_cave::cave_params(c);
-            let start = cave.pose();
-            (
-                Sim::Cave(CaveSim::new(&cave, &params, a.range_max)),
-                start,
-                armyant_envs::course::CAVE_DT,
-            )
-        }
-        Some(c) => {
-            let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
-            let s = super::robot_labmate::setup(c, &a.ros, seed)?;
-            (
-                Sim::Labmate(LabmateSim::new(&s.env, s.start, a.range_max)),
-                s.start,
-                s.dt,
-            )
-        }
-        None => {
-            let s = setup(&a.scenario, &a.ros, None, None)?;
-            (
-                Sim::Animat(AnimatSim::new(&s.env, s.start, a.ros.scale, a.range_max)),
-                s.start,
-                1.0 / a.ros.hz,
-            )
-        }
-    };
+    let (mut sim, start, dt): (Box<dyn SimRobot>, _, _) =
+        match super::robot_labmate::labmate_config(family) {
+            None if super::robot_cave::cave_config(family).is_some() => {
+                let c = super::robot_cave::cave_config(family)
+                    .ok_or_else(|| CliError::BadInput(anyhow!("not a cave scenario")))?;
+                let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+                let cave = super::robot_cave::cave(c, seed, a.ros.rep);
+                let params = super::robot_cave::cave_params(c);
+                let start = cave.pose();
+                (
+                    Box::new(CaveSim::new(&cave, &params, a.range_max)),
+                    start,
+                    armyant_envs::course::CAVE_DT,
+                )
+            }
+            Some(c) => {
+                let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+                let s = super::robot_labmate::setup(c, &a.ros, seed)?;
+                (
+                    Box::new(LabmateSim::new(&s.env, s.start, a.range_max)),
+                    s.start,
+                    s.dt,
+                )
+            }
+            None => {
+                let s = setup(&a.scenario, &a.ros, None, None)?;
+                (
+                    Box::new(AnimatSim::new(&s.env, s.start, a.ros.scale, a.range_max)),
+                    s.start,
+                    1.0 / a.ros.hz,
+                )
+            }
+        };
     let stop = stop_flag()?;
     let mut node = RosNode::open(&NodeOptions {
         connect: Vec::new(),
@@ -202,12 +148,7 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
             .map_err(bad_name)?,
         ranges: Vec::new(),
     };
-    let sonars = match &sim {
-        Sim::Labmate(l) => l.sonars(),
-        Sim::Cave(_) => armyant_envs::course::CAVE_BEAMS,
-        Sim::Animat(_) => 0,
-    };
-    for i in 1..=sonars {
+    for i in 1..=sim.sonars() {
         out.ranges.push(
             node.publisher::<Range>(&format!("sonar_{i}"))
                 .map_err(bad_name)?,
@@ -255,7 +196,7 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
     let mut last_cmd = Instant::now();
     if a.lockstep {
         let stamp = |k: u64| Time::from_secs_f64(k as f64 * dt);
-        out.publish(&sim, stamp(0), dt as f32)?;
+        out.publish(sim.as_ref(), stamp(0), dt as f32)?;
         let mut last_pub = Instant::now();
         while !stop.load(Ordering::SeqCst) && a.steps.is_none_or(|n| steps < n) {
             match cmds
@@ -274,12 +215,12 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
                         let p = sim.pose();
                         writeln!(f, "{steps},{},{},{},{}", p.x, p.y, p.theta, crashed as u8)?;
                     }
-                    out.publish(&sim, stamp(steps), dt as f32)?;
+                    out.publish(sim.as_ref(), stamp(steps), dt as f32)?;
                     last_pub = Instant::now();
                 }
                 None => {
                     if last_pub.elapsed() > Duration::from_millis(100) {
-                        out.publish(&sim, stamp(steps), dt as f32)?;
+                        out.publish(sim.as_ref(), stamp(steps), dt as f32)?;
                         last_pub = Instant::now();
                     }
                 }
@@ -306,7 +247,7 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
                 let p = sim.pose();
                 writeln!(f, "{steps},{},{},{},{}", p.x, p.y, p.theta, crashed as u8)?;
             }
-            out.publish(&sim, wall_time(), (1.0 / a.rate) as f32)?;
+            out.publish(sim.as_ref(), wall_time(), (1.0 / a.rate) as f32)?;
             if idle.is_some_and(|d| last_cmd.elapsed() > d) {
                 break;
             }
