@@ -106,6 +106,27 @@ fn check_shape<L: Learner>(l: &L, task: &str, min_inputs: usize) -> Result<(), S
     Ok(())
 }
 
+/// Runs `check` for each of `cfg.seeds` seeds on the learner `make` builds
+/// for it (its shape checked first, with `min_inputs` input bits at least),
+/// with the seed's task and learner streams; collects the failures `check`
+/// reports.
+fn per_seed<L: Learner>(
+    make: impl Fn(u64) -> L,
+    cfg: &SuiteConfig,
+    task: &str,
+    min_inputs: usize,
+    mut check: impl FnMut(u64, &mut L, &mut Rng, &mut Rng) -> Option<String>,
+) -> Result<Vec<String>, String> {
+    let mut failures = Vec::new();
+    for seed in 0..cfg.seeds {
+        let mut l = make(seed);
+        check_shape(&l, task, min_inputs)?;
+        let (mut task_rng, mut rng) = streams(seed);
+        failures.extend(check(seed, &mut l, &mut task_rng, &mut rng));
+    }
+    Ok(failures)
+}
+
 /// The two-armed bandit (see the [module docs](self)): the good arm is action
 /// `seed % 2`; any action other than the good arm pays like the bad arm.
 pub fn two_armed_bandit<L: Learner>(
@@ -113,30 +134,26 @@ pub fn two_armed_bandit<L: Learner>(
     cfg: &SuiteConfig,
 ) -> Result<(), String> {
     const TASK: &str = "two-armed bandit";
-    let mut failures = Vec::new();
-    for seed in 0..cfg.seeds {
-        let mut l = make(seed);
-        check_shape(&l, TASK, 0)?;
-        let (mut task, mut rng) = streams(seed);
+    let failures = per_seed(make, cfg, TASK, 0, |seed, l, task, rng| {
         let input = vec![false; l.input_bits()];
         let good = (seed % 2) as usize;
         for _ in 0..cfg.episodes {
-            let a = l.act(&input, true, &mut rng);
+            let a = l.act(&input, true, rng);
             let p = if a == good { 0.8 } else { 0.2 };
             let r = if task.random::<Real>() < p { 1.0 } else { 0.0 };
-            l.reward(r, &mut rng);
-            l.end_episode(&mut rng);
+            l.reward(r, rng);
+            l.end_episode(rng);
         }
         l.set_learning(false);
-        let greedy = l.act(&input, false, &mut rng);
-        if greedy != good {
-            failures.push(format!(
+        let greedy = l.act(&input, false, rng);
+        (greedy != good).then(|| {
+            format!(
                 "seed {seed}: greedy arm {greedy}, good arm {good} (values {:?} vs {:?})",
                 l.value(&input, greedy),
                 l.value(&input, good)
-            ));
-        }
-    }
+            )
+        })
+    })?;
     verdict(TASK, failures, cfg)
 }
 
@@ -174,33 +191,29 @@ pub fn two_step_chain<L: Learner>(
     cfg: &SuiteConfig,
 ) -> Result<(), String> {
     const TASK: &str = "two-step chain";
-    let mut failures = Vec::new();
-    for seed in 0..cfg.seeds {
-        let mut l = make(seed);
-        check_shape(&l, TASK, 1)?;
-        let (_, mut rng) = streams(seed);
+    let failures = per_seed(make, cfg, TASK, 1, |seed, l, _, rng| {
         let forward = (seed % 2) as usize;
         let right = ((seed / 2) % 2) as usize;
         for _ in 0..cfg.episodes {
-            chain_episode(&mut l, forward, right, true, &mut rng);
+            chain_episode(l, forward, right, true, rng);
         }
         l.set_learning(false);
         let n = l.input_bits();
         let a_state = vec![false; n];
         let mut b_state = vec![false; n];
         b_state[0] = true;
-        let ga = l.act(&a_state, false, &mut rng);
-        l.end_episode(&mut rng);
-        let gb = l.act(&b_state, false, &mut rng);
-        l.end_episode(&mut rng);
-        if ga != forward || gb != right {
-            failures.push(format!(
+        let ga = l.act(&a_state, false, rng);
+        l.end_episode(rng);
+        let gb = l.act(&b_state, false, rng);
+        l.end_episode(rng);
+        (ga != forward || gb != right).then(|| {
+            format!(
                 "seed {seed}: greedy A→{ga} (forward {forward}, values {:?}/{:?}), B→{gb} (right {right})",
                 l.value(&a_state, forward),
                 l.value(&a_state, 1 - forward),
-            ));
-        }
-    }
+            )
+        })
+    })?;
     verdict(TASK, failures, cfg)
 }
 
@@ -212,11 +225,7 @@ pub fn frozen_learner_keeps_its_values<L: Learner>(
     cfg: &SuiteConfig,
 ) -> Result<(), String> {
     const TASK: &str = "frozen learner";
-    let mut failures = Vec::new();
-    for seed in 0..cfg.seeds {
-        let mut l = make(seed);
-        check_shape(&l, TASK, 0)?;
-        let (mut task, mut rng) = streams(seed);
+    let failures = per_seed(make, cfg, TASK, 0, |seed, l, task, rng| {
         let input = vec![false; l.input_bits()];
         let mut run = |l: &mut L, rng: &mut Rng| {
             for _ in 0..cfg.episodes {
@@ -226,15 +235,13 @@ pub fn frozen_learner_keeps_its_values<L: Learner>(
                 l.end_episode(rng);
             }
         };
-        run(&mut l, &mut rng);
+        run(l, rng);
         let before: Vec<_> = (0..l.actions()).map(|a| l.value(&input, a)).collect();
         l.set_learning(false);
-        run(&mut l, &mut rng);
+        run(l, rng);
         let after: Vec<_> = (0..l.actions()).map(|a| l.value(&input, a)).collect();
-        if before != after {
-            failures.push(format!("seed {seed}: values {before:?} became {after:?}"));
-        }
-    }
+        (before != after).then(|| format!("seed {seed}: values {before:?} became {after:?}"))
+    })?;
     // Every seed must keep its values: freezing is not statistical.
     verdict(
         TASK,

@@ -6,6 +6,47 @@ use crate::error::{ScenarioError, Violation};
 use crate::load::{Override, Spans, line_col};
 use std::path::Path;
 
+/// `Ctx` methods `name(key, v, default)` that check an optional value:
+/// a count (`i64 => usize`) is `default` when absent; a real (`f64`) takes
+/// `default` when absent and checks it as well. A value for which the
+/// condition fails is the violation given, at `key`.
+macro_rules! defaulted_checks {
+    ($($(#[$doc:meta])* $name:ident($x:ident: $t:tt $(=> $count:tt)?) if $ok:expr, else $bad:expr;)*) => {
+        $(defaulted_checks!(@one $(#[$doc])* $name($x: $t $(=> $count)?) $ok, $bad);)*
+    };
+    (@one $(#[$doc:meta])* $name:ident($x:ident: i64 => usize) $ok:expr, $bad:expr) => {
+        $(#[$doc])*
+        pub(crate) fn $name(
+            &self,
+            key: &str,
+            v: Option<i64>,
+            default: usize,
+        ) -> Result<usize, ScenarioError> {
+            match v {
+                None => Ok(default),
+                Some($x) if $ok => Ok($x as usize),
+                Some($x) => Err(self.invalid(key, $bad)),
+            }
+        }
+    };
+    (@one $(#[$doc:meta])* $name:ident($x:ident: f64) $ok:expr, $bad:expr) => {
+        $(#[$doc])*
+        pub(crate) fn $name(
+            &self,
+            key: &str,
+            v: Option<f64>,
+            default: f64,
+        ) -> Result<f64, ScenarioError> {
+            let $x = v.unwrap_or(default);
+            if $ok {
+                Ok($x)
+            } else {
+                Err(self.invalid(key, $bad))
+            }
+        }
+    };
+}
+
 /// What validation knows about where values came from; family validators
 /// use its checks so every error names file, line, column and key.
 pub(crate) struct Ctx<'a> {
@@ -81,30 +122,18 @@ impl Ctx<'_> {
         }
     }
 
-    pub(crate) fn at_least_one(
-        &self,
-        key: &str,
-        v: Option<i64>,
-        default: usize,
-    ) -> Result<usize, ScenarioError> {
-        match v {
-            None => Ok(default),
-            Some(n) if n >= 1 => Ok(n as usize),
-            Some(n) => Err(self.invalid(key, Violation::MustBeAtLeastOne { got: n })),
-        }
-    }
-
-    pub(crate) fn non_negative(
-        &self,
-        key: &str,
-        v: Option<i64>,
-        default: usize,
-    ) -> Result<usize, ScenarioError> {
-        match v {
-            None => Ok(default),
-            Some(n) if n >= 0 => Ok(n as usize),
-            Some(n) => Err(self.invalid(key, Violation::MustNotBeNegative { got: n as f64 })),
-        }
+    defaulted_checks! {
+        /// A count of at least one (`default` when absent).
+        at_least_one(n: i64 => usize) if n >= 1, else Violation::MustBeAtLeastOne { got: n };
+        /// A count that may be zero (`default` when absent).
+        non_negative(n: i64 => usize) if n >= 0, else Violation::MustNotBeNegative { got: n as f64 };
+        /// A finite real above zero (`default` when absent, and checked too).
+        positive(x: f64) if x.is_finite() && x > 0.0, else Violation::MustBePositive { got: x };
+        /// A finite real (`default` when absent, and checked too).
+        finite(x: f64) if x.is_finite(), else Violation::MustBeFinite { got: x };
+        /// An angle in (0°, 180°] (`default` when absent, and checked too).
+        angle(x: f64) if x.is_finite() && x > 0.0 && x <= 180.0,
+            else Violation::AngleMustBeWithinHalfCircle { got: x };
     }
 
     /// A finite real that may be zero but not negative (`default` when absent).
@@ -121,53 +150,11 @@ impl Ctx<'_> {
         Ok(x)
     }
 
-    pub(crate) fn positive(
-        &self,
-        key: &str,
-        v: Option<f64>,
-        default: f64,
-    ) -> Result<f64, ScenarioError> {
-        let x = v.unwrap_or(default);
-        if x.is_finite() && x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, Violation::MustBePositive { got: x }))
-        }
-    }
-
-    pub(crate) fn finite(
-        &self,
-        key: &str,
-        v: Option<f64>,
-        default: f64,
-    ) -> Result<f64, ScenarioError> {
-        let x = v.unwrap_or(default);
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, Violation::MustBeFinite { got: x }))
-        }
-    }
-
     pub(crate) fn probability(&self, key: &str, x: f64) -> Result<f64, ScenarioError> {
         if (0.0..=1.0).contains(&x) {
             Ok(x)
         } else {
             Err(self.invalid(key, Violation::MustBeAProbability { got: x }))
-        }
-    }
-
-    pub(crate) fn angle(
-        &self,
-        key: &str,
-        v: Option<f64>,
-        default: f64,
-    ) -> Result<f64, ScenarioError> {
-        let x = v.unwrap_or(default);
-        if x.is_finite() && x > 0.0 && x <= 180.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, Violation::AngleMustBeWithinHalfCircle { got: x }))
         }
     }
 

@@ -16,6 +16,12 @@ fn assert_strengths(lcs: &ClassifierSystem, expected: &[f64]) {
     );
 }
 
+/// A system of `lines` (4-bit messages, one condition, room for one message) without
+/// discovery, crediting by `credit`.
+fn plain_system(lines: &[&str], credit: CreditParams) -> ClassifierSystem {
+    system(plain_params(4, 1, 1), lines, credit, DiscoveryParams::None)
+}
+
 // ---------------------------------------------------------------- reward distribution
 
 #[test]
@@ -32,12 +38,7 @@ fn reward_distribution_pays_the_action_set_and_decays_the_rest_of_the_eligible_s
     let credit = CreditParams::RewardDistribution { w_pen: 0.5 };
     let mut seen = [false; 2];
     for seed in 0..40 {
-        let mut lcs = system(
-            plain_params(4, 1, 1),
-            &lines,
-            credit.clone(),
-            DiscoveryParams::None,
-        );
+        let mut lcs = plain_system(&lines, credit.clone());
         let mut rng = rng(seed);
         lcs.cycle(&[msg("0000")], &mut rng);
         assert_eq!(lcs.eligible(), &[0, 1, 2, 4]);
@@ -60,12 +61,7 @@ fn reward_distribution_pays_the_action_set_and_decays_the_rest_of_the_eligible_s
 #[test]
 fn reward_distribution_with_no_penalty_leaves_other_eligible_rules_alone() {
     let lines = ["0### : 1111 S=10", "0### : 0000 S=4"];
-    let mut lcs = system(
-        plain_params(4, 1, 1),
-        &lines,
-        CreditParams::RewardDistribution { w_pen: 0.0 },
-        DiscoveryParams::None,
-    );
+    let mut lcs = plain_system(&lines, CreditParams::RewardDistribution { w_pen: 0.0 });
     let mut rng = rng(3);
     lcs.cycle(&[msg("0000")], &mut rng);
     lcs.reinforce(-2.0, &mut rng);
@@ -81,6 +77,13 @@ fn bba(head_tax: f64, bid_tax: f64) -> CreditParams {
     CreditParams::BucketBrigade { head_tax, bid_tax }
 }
 
+/// A system of `lines` without discovery, crediting by `credit`, with `k`
+/// conditions, room for `m` messages and internal postings kept off the
+/// output.
+fn brigade(k: usize, m: usize, lines: &[&str], credit: CreditParams) -> ClassifierSystem {
+    system(internal_params(k, m), lines, credit, DiscoveryParams::None)
+}
+
 fn internal_params(k: usize, m: usize) -> LcsParams {
     LcsParams {
         all_postings_to_output: false,
@@ -91,12 +94,7 @@ fn internal_params(k: usize, m: usize) -> LcsParams {
 #[test]
 fn the_bucket_brigade_pays_bids_back_along_a_chain_and_payoff_to_the_winners() {
     let lines = ["0001 : 1000 S=10", "1000 : 0100 S=20"];
-    let mut lcs = system(
-        internal_params(1, 2),
-        &lines,
-        bba(0.0, 0.0),
-        DiscoveryParams::None,
-    );
+    let mut lcs = brigade(1, 2, &lines, bba(0.0, 0.0));
     let mut rng = rng(4);
     // Cycle 1: only rule 0 is eligible; it pays b·S = 1 to the sensor (lost).
     let out = lcs.cycle(&[msg("0001")], &mut rng);
@@ -121,12 +119,7 @@ fn the_bucket_brigade_pays_bids_back_along_a_chain_and_payoff_to_the_winners() {
 #[test]
 fn bucket_brigade_taxes_take_their_fractions_of_the_strength_at_the_start_of_the_cycle() {
     let lines = ["0001 : 1000 S=10", "1### : 0000 S=20"];
-    let mut lcs = system(
-        internal_params(1, 1),
-        &lines,
-        bba(0.1, 0.05),
-        DiscoveryParams::None,
-    );
+    let mut lcs = brigade(1, 1, &lines, bba(0.1, 0.05));
     lcs.cycle(&[msg("0001")], &mut rng(5));
     // Rule 0: 10 - 0.1·10 (head) - 0.05·10 (bid tax) - 0.1·10 (bid) = 7.5.
     // Rule 1 (not a bidder): 20 - 0.1·20 = 18.
@@ -136,12 +129,7 @@ fn bucket_brigade_taxes_take_their_fractions_of_the_strength_at_the_start_of_the
 #[test]
 fn a_bid_is_split_over_the_conditions_and_the_sensor_share_is_lost() {
     let lines = ["0001 0001 : 1000 S=10", "1000 0001 : 0100 S=20"];
-    let mut lcs = system(
-        internal_params(2, 2),
-        &lines,
-        bba(0.0, 0.0),
-        DiscoveryParams::None,
-    );
+    let mut lcs = brigade(2, 2, &lines, bba(0.0, 0.0));
     let mut rng = rng(6);
     lcs.cycle(&[msg("0001")], &mut rng);
     assert_strengths(&lcs, &[9.0, 20.0]);
@@ -154,12 +142,7 @@ fn a_bid_is_split_over_the_conditions_and_the_sensor_share_is_lost() {
 #[test]
 fn no_bucket_brigade_payment_crosses_the_end_of_a_trial() {
     let lines = ["0001 : 1000 S=10", "1000 : 0100 S=20"];
-    let mut lcs = system(
-        internal_params(1, 2),
-        &lines,
-        bba(0.0, 0.0),
-        DiscoveryParams::None,
-    );
+    let mut lcs = brigade(1, 2, &lines, bba(0.0, 0.0));
     let mut rng = rng(7);
     lcs.cycle(&[msg("0001")], &mut rng);
     lcs.reinforce(0.0, &mut rng);
@@ -197,12 +180,7 @@ fn a_supplier_replaced_by_the_ga_is_retired_and_receives_nothing() {
 #[test]
 fn no_credit_never_changes_a_strength() {
     let lines = ["0### : 1111 S=10", "0### : 0000 S=4"];
-    let mut lcs = system(
-        plain_params(4, 1, 1),
-        &lines,
-        CreditParams::None,
-        DiscoveryParams::None,
-    );
+    let mut lcs = plain_system(&lines, CreditParams::None);
     let mut rng = rng(8);
     for _ in 0..100 {
         lcs.cycle(&[msg("0101")], &mut rng);
