@@ -1,30 +1,13 @@
 //! Learning steps of the DCS actor-critic with ~100 units and 8-D input
 //! (issue 8 item 7: goal ≤ 5 µs per step).
 
-use armyant_core::{Real, SeedStreams};
-use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule};
+use armyant_core::SeedStreams;
 use criterion::{Criterion, criterion_group, criterion_main};
-use rand::Rng as _;
 use std::hint::black_box;
 
-fn grown(units: usize) -> (ActorCritic, Vec<Vec<Real>>) {
-    let mut rng = SeedStreams::new(1).stream("bench/units");
-    let rules: Vec<FuzzyRule> = (0..units)
-        .map(|_| FuzzyRule {
-            centre: (0..8).map(|_| 2.0 * rng.random::<Real>()).collect(),
-            value: 0.0,
-            action: vec![0.3, 0.0],
-            sigma: vec![0.2, 0.2],
-        })
-        .collect();
-    let mut net = DcsParams::new(8, 0);
-    net.max_units = units;
-    let ac = ActorCritic::new(net, ActorCriticParams::new(2), &rules).unwrap();
-    let inputs = (0..1024)
-        .map(|_| (0..8).map(|_| 2.0 * rng.random::<Real>()).collect())
-        .collect();
-    (ac, inputs)
-}
+#[path = "grown/mod.rs"]
+mod grown;
+use grown::grown;
 
 fn bench(c: &mut Criterion) {
     let (mut ac, inputs) = grown(100);

@@ -4,31 +4,19 @@
 //!
 //! Usage: `cargo run --release -p armyant-dcs --example dcs_steps [STEPS]`
 
-use armyant_core::{Real, SeedStreams};
-use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule};
-use rand::Rng as _;
+use armyant_core::SeedStreams;
 use std::time::Instant;
+
+#[path = "../benches/grown/mod.rs"]
+mod grown;
+use grown::grown;
 
 fn main() {
     let steps: usize = std::env::args()
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(200_000);
-    let mut rng = SeedStreams::new(1).stream("bench/units");
-    let rules: Vec<FuzzyRule> = (0..100)
-        .map(|_| FuzzyRule {
-            centre: (0..8).map(|_| 2.0 * rng.random::<Real>()).collect(),
-            value: 0.0,
-            action: vec![0.3, 0.0],
-            sigma: vec![0.2, 0.2],
-        })
-        .collect();
-    let mut net = DcsParams::new(8, 0);
-    net.max_units = 100;
-    let mut ac = ActorCritic::new(net, ActorCriticParams::new(2), &rules).expect("valid");
-    let inputs: Vec<Vec<Real>> = (0..1024)
-        .map(|_| (0..8).map(|_| 2.0 * rng.random::<Real>()).collect())
-        .collect();
+    let (mut ac, inputs) = grown(100);
     let mut act = SeedStreams::new(2).stream("bench/actions");
     let t = Instant::now();
     let mut sum = 0.0;

@@ -3,24 +3,14 @@
 
 use armyant_core::SeedStreams;
 use armyant_envs::multiplexer::Multiplexer;
-use armyant_xcs::protocol::{SingleStepOptions, SingleStepTask, run_single_step};
+use armyant_xcs::protocol::{SingleStepOptions, run_single_step};
 use armyant_xcs::{Xcs, XcsParams};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-struct Mux(Multiplexer);
-
-impl SingleStepTask for Mux {
-    fn input_bits(&self) -> usize {
-        self.0.bits()
-    }
-    fn sample(&mut self, rng: &mut armyant_core::Rng, out: &mut [u64]) {
-        self.0.sample(rng, out)
-    }
-    fn answer(&self, input: &[u64]) -> usize {
-        self.0.answer(input)
-    }
-}
+#[path = "../tests/tasks/mod.rs"]
+mod tasks;
+use tasks::Mux;
 
 fn pairs(c: &mut Criterion) {
     for (bits, n, phash, warm) in [(6, 400, 0.33, 5_000), (20, 2000, 0.6, 40_000)] {

@@ -16,24 +16,14 @@
 use armyant_core::SeedStreams;
 use armyant_envs::multiplexer::Multiplexer;
 use armyant_xcs::cpu::thread_cpu_seconds;
-use armyant_xcs::protocol::{SingleStepOptions, SingleStepTask, run_single_step};
+use armyant_xcs::protocol::{SingleStepOptions, run_single_step};
 use armyant_xcs::{Crossover, GaSelection, Xcs, XcsParams};
 use std::collections::HashSet;
 use std::process::ExitCode;
 
-struct Mux(Multiplexer);
-
-impl SingleStepTask for Mux {
-    fn input_bits(&self) -> usize {
-        self.0.bits()
-    }
-    fn sample(&mut self, rng: &mut armyant_core::Rng, out: &mut [u64]) {
-        self.0.sample(rng, out)
-    }
-    fn answer(&self, input: &[u64]) -> usize {
-        self.0.answer(input)
-    }
-}
+#[path = "../tests/tasks/mod.rs"]
+mod tasks;
+use tasks::Mux;
 
 struct Args {
     bits: usize,

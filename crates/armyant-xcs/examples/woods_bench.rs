@@ -9,29 +9,16 @@
 //! Environment: `XCS_NO_SUBSUMPTION=1` switches both subsumptions off,
 //! `XCS_UNIFORM=1` uses uniform crossover (experiments on the settings).
 
-use armyant_core::{Rng, SeedStreams};
+use armyant_core::SeedStreams;
 use armyant_envs::woods::Woods;
 use armyant_xcs::cpu::thread_cpu_seconds;
-use armyant_xcs::protocol::{MultiStepOptions, MultiStepTask, run_multi_step};
+use armyant_xcs::protocol::{MultiStepOptions, run_multi_step};
 use armyant_xcs::{Xcs, XcsParams};
 use std::process::ExitCode;
 
-struct W(Woods);
-
-impl MultiStepTask for W {
-    fn input_bits(&self) -> usize {
-        24
-    }
-    fn reset(&mut self, rng: &mut Rng) {
-        self.0.reset_position(rng)
-    }
-    fn observe(&self, out: &mut [u64]) {
-        self.0.observe(out)
-    }
-    fn step(&mut self, a: usize) -> (f64, bool) {
-        self.0.move_by(a)
-    }
-}
+#[path = "../tests/tasks/mod.rs"]
+mod tasks;
+use tasks::W;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -11,44 +11,13 @@ use armyant_lcs::conformance::{
     two_armed_bandit, two_step_chain,
 };
 use armyant_xcs::population::PopulationFile;
-use armyant_xcs::protocol::{
-    MultiStepOptions, MultiStepTask, SingleStepOptions, SingleStepTask, run_multi_step,
-    run_single_step,
-};
+use armyant_xcs::protocol::{MultiStepOptions, SingleStepOptions, run_multi_step, run_single_step};
 use armyant_xcs::{GaSelection, Xcs, XcsError, XcsParams};
 use proptest::prelude::*;
 use rand::SeedableRng;
 
-struct Mux(Multiplexer);
-
-impl SingleStepTask for Mux {
-    fn input_bits(&self) -> usize {
-        self.0.bits()
-    }
-    fn sample(&mut self, rng: &mut Rng, out: &mut [u64]) {
-        self.0.sample(rng, out)
-    }
-    fn answer(&self, input: &[u64]) -> usize {
-        self.0.answer(input)
-    }
-}
-
-struct W(Woods);
-
-impl MultiStepTask for W {
-    fn input_bits(&self) -> usize {
-        24
-    }
-    fn reset(&mut self, rng: &mut Rng) {
-        self.0.reset_position(rng)
-    }
-    fn observe(&self, out: &mut [u64]) {
-        self.0.observe(out)
-    }
-    fn step(&mut self, a: usize) -> (f64, bool) {
-        self.0.move_by(a)
-    }
-}
+mod tasks;
+use tasks::{Mux, W};
 
 fn small(bits: usize) -> impl Fn(u64) -> Xcs {
     move |_seed| {

@@ -617,15 +617,11 @@ impl Recorded for LabmateRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use armyant_scenario::Family;
 
     const SMOKE: &str = "[scenario]\nname = \"s\"\nseeds = 2\ntrials = 6\n\n[dcs]\nsonar = \"realistic\"\ntest_trials = 2\nwindow = 3\n";
 
     fn record(threads: usize) -> LabmateRecord {
-        let s = crate::family::test_support::scenario(SMOKE);
-        let Family::Dcs(c) = &s.family else { panic!() };
-        let opts = crate::family::test_support::opts(threads);
-        run_labmate(&RunCtx::new(&s, &opts, &|_, _| {}), c).unwrap()
+        crate::family::test_support::run_of!(SMOKE, Dcs, threads, run_labmate)
     }
 
     #[test]
@@ -642,10 +638,7 @@ mod tests {
     }
 
     fn run_text(text: &str, threads: usize) -> DcsRecord {
-        let s = crate::family::test_support::scenario(text);
-        let Family::Dcs(c) = &s.family else { panic!() };
-        let opts = crate::family::test_support::opts(threads);
-        run(&RunCtx::new(&s, &opts, &|_, _| {}), c).unwrap()
+        crate::family::test_support::run_of!(text, Dcs, threads, run)
     }
 
     const RING: &str = "[scenario]\nname = \"r\"\nseeds = 2\ntrials = 1\n\n[dcs]\ntask = \"ring\"\npoints = 1500\nunits_max = 12\n";

@@ -419,17 +419,12 @@ impl Recorded for HeartbeatRecord {
 mod tests {
     use super::*;
     use crate::run::RunOptions;
-    use armyant_scenario::Family;
 
     fn scenario(extra: &str) -> (Scenario, HeartbeatConfig) {
         let text = format!(
             "[scenario]\nname = \"t\"\nseeds = 1\n\n[heartbeat]\n{extra}\nduration = 120.0\nwindow = [60.0, 120.0]\n"
         );
-        let s = crate::family::test_support::scenario(&text);
-        let Family::Heartbeat(h) = s.family.clone() else {
-            panic!("not heartbeat")
-        };
-        (s, h)
+        crate::family::test_support::scenario_of!(&text, Heartbeat)
     }
 
     #[test]

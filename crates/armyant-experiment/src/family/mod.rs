@@ -134,4 +134,28 @@ pub(crate) mod test_support {
             threads: Some(threads),
         }
     }
+
+    /// The scenario in `text` and its family's configuration, which must be
+    /// `Family::$variant`.
+    macro_rules! scenario_of {
+        ($text:expr, $variant:ident) => {{
+            let s = crate::family::test_support::scenario($text);
+            let armyant_scenario::Family::$variant(c) = s.family.clone() else {
+                panic!("not {}: {:?}", stringify!($variant), s.family)
+            };
+            (s, c)
+        }};
+    }
+    pub(crate) use scenario_of;
+
+    /// `run(ctx, config)` on the scenario in `text`, whose family must be
+    /// `Family::$variant`, with `threads` workers: the record it returns.
+    macro_rules! run_of {
+        ($text:expr, $variant:ident, $threads:expr, $run:expr) => {{
+            let (s, c) = crate::family::test_support::scenario_of!($text, $variant);
+            let opts = crate::family::test_support::opts($threads);
+            $run(&crate::run::RunCtx::new(&s, &opts, &|_, _| {}), &c).unwrap()
+        }};
+    }
+    pub(crate) use run_of;
 }

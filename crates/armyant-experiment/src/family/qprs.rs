@@ -438,15 +438,11 @@ impl Recorded for QprsRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use armyant_scenario::Family;
 
     const SMOKE: &str = "[scenario]\nname = \"q\"\nseeds = 2\ntrials = 30\n\n[qprs]\nmax_steps = 60\ncriterion_streak = 2\ntest_episodes = 2\n";
 
     fn record(threads: usize) -> QprsRecord {
-        let s = crate::family::test_support::scenario(SMOKE);
-        let Family::Qprs(c) = &s.family else { panic!() };
-        let opts = crate::family::test_support::opts(threads);
-        run(&RunCtx::new(&s, &opts, &|_, _| {}), c).unwrap()
+        crate::family::test_support::run_of!(SMOKE, Qprs, threads, run)
     }
 
     #[test]

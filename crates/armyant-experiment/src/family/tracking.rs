@@ -730,11 +730,7 @@ mod tests {
     use crate::run::RunOptions;
 
     fn scenario(text: &str) -> (Scenario, TrackingConfig) {
-        let s = crate::family::test_support::scenario(text);
-        let armyant_scenario::Family::Tracking(t) = s.family.clone() else {
-            panic!("not a tracking scenario")
-        };
-        (s, t)
+        crate::family::test_support::scenario_of!(text, Tracking)
     }
 
     #[test]

@@ -498,17 +498,12 @@ impl Recorded for XcsRecord {
 mod tests {
     use super::*;
     use crate::run::RunOptions;
-    use armyant_scenario::Family;
 
     fn scenario(xcs: &str, seeds: usize, trials: usize) -> (Scenario, XcsConfig) {
         let text = format!(
             "[scenario]\nname = \"t\"\ndescription = \"t\"\nseed = 3\nseeds = {seeds}\ntrials = {trials}\n\n[xcs]\n{xcs}"
         );
-        let s = crate::family::test_support::scenario(&text);
-        let Family::Xcs(c) = s.family.clone() else {
-            panic!("not xcs")
-        };
-        (s, c)
+        crate::family::test_support::scenario_of!(&text, Xcs)
     }
 
     fn opts(threads: usize) -> RunOptions {
