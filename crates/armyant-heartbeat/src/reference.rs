@@ -39,15 +39,10 @@ const A: [[Real; 6]; 7] = [
     ],
 ];
 /// Fifth-order weights (= the last row of `A`).
-const B: [Real; 7] = [
-    35.0 / 384.0,
-    0.0,
-    500.0 / 1113.0,
-    125.0 / 192.0,
-    -2187.0 / 6784.0,
-    11.0 / 84.0,
-    0.0,
-];
+const B: [Real; 7] = {
+    let r = A[6];
+    [r[0], r[1], r[2], r[3], r[4], r[5], 0.0]
+};
 /// Fifth minus fourth-order weights: the local error estimate.
 const E: [Real; 7] = [
     71.0 / 57600.0,

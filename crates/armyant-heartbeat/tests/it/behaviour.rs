@@ -115,12 +115,12 @@ fn an_agent_that_leaves_is_excluded_and_the_rest_stay_entrained() {
     assert!(m.omegas[2].is_nan(), "the failed heartbeat is silent");
 }
 
-#[test]
-fn one_agent_lowering_its_coupling_slows_the_whole_group() {
-    let mut nw = net(3, Topology::Full { lambda: 0.5 }, CouplingForm::Subtractive);
-    let before = measure(&mut nw, 0.01, 400.0, (200.0, 400.0), &mut |_| {});
-    nw.set_listening(0, 0.7);
-    let after = measure(&mut nw, 0.01, 900.0, (700.0, 900.0), &mut |_| {});
+/// Locked before (t in [200, 400]) and after `change` (t in [700, 900]),
+/// at a lower common frequency after.
+fn assert_change_slows_the_locked_group(nw: &mut Network, change: impl FnOnce(&mut Network)) {
+    let before = measure(nw, 0.01, 400.0, (200.0, 400.0), &mut |_| {});
+    change(nw);
+    let after = measure(nw, 0.01, 900.0, (700.0, 900.0), &mut |_| {});
     assert!(
         before.locked(1e-4) && after.locked(1e-4),
         "{:?} {:?}",
@@ -136,6 +136,12 @@ fn one_agent_lowering_its_coupling_slows_the_whole_group() {
 }
 
 #[test]
+fn one_agent_lowering_its_coupling_slows_the_whole_group() {
+    let mut nw = net(3, Topology::Full { lambda: 0.5 }, CouplingForm::Subtractive);
+    assert_change_slows_the_locked_group(&mut nw, |nw| nw.set_listening(0, 0.7));
+}
+
+#[test]
 fn a_failing_agent_that_lowers_its_frequency_lowers_the_common_one() {
     let params = NetworkParams::new(
         vec![1.2, 1.3, 1.4],
@@ -143,19 +149,5 @@ fn a_failing_agent_that_lowers_its_frequency_lowers_the_common_one() {
         CouplingForm::Diffusive,
     );
     let mut nw = Network::new(params, &[1.0, 0.0, 0.0]).unwrap();
-    let before = measure(&mut nw, 0.01, 400.0, (200.0, 400.0), &mut |_| {});
-    nw.set_omega2(2, 1.0);
-    let after = measure(&mut nw, 0.01, 900.0, (700.0, 900.0), &mut |_| {});
-    assert!(
-        before.locked(1e-4) && after.locked(1e-4),
-        "{:?} {:?}",
-        before.omegas,
-        after.omegas
-    );
-    assert!(
-        after.mean_omega() < before.mean_omega(),
-        "{} -> {}",
-        before.mean_omega(),
-        after.mean_omega()
-    );
+    assert_change_slows_the_locked_group(&mut nw, |nw| nw.set_omega2(2, 1.0));
 }

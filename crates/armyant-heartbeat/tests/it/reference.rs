@@ -27,10 +27,15 @@ fn assert_rel(got: f64, want: f64) {
 }
 
 fn assert_locked_at(lambda: f64, start: [f64; 3], want: f64) {
-    let m = run(lambda, start, None);
+    assert_run_locked_at(lambda, start, None, want);
+}
+
+/// The run of `run(lambda, start, leader)` locks, every oscillator at `want`.
+fn assert_run_locked_at(lambda: f64, start: [f64; 3], leader: Option<usize>, want: f64) {
+    let m = run(lambda, start, leader);
     assert!(
         m.locked(REFERENCE_LOCK_TOLERANCE),
-        "λ = {lambda}: {:?}",
+        "λ = {lambda}, leader {leader:?}: {:?}",
         m.omegas
     );
     for w in m.omegas {
@@ -93,15 +98,7 @@ fn the_literal_form_diverges_at_coupling_0_7_from_every_start() {
 fn a_decoupled_leader_keeps_its_natural_frequency_and_the_others_follow() {
     let natural = [1.0425618, 1.0890647, 1.1337138];
     for (k, &want) in natural.iter().enumerate() {
-        let m = run(0.3, B, Some(k));
-        assert!(
-            m.locked(REFERENCE_LOCK_TOLERANCE),
-            "leader {k}: {:?}",
-            m.omegas
-        );
-        for w in m.omegas {
-            assert_rel(w, want);
-        }
+        assert_run_locked_at(0.3, B, Some(k), want);
     }
 }
 
