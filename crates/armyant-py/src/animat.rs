@@ -57,13 +57,12 @@ impl Task {
                 task.build()?;
                 Ok(task)
             }
-            other => Err(crate::ScenarioError::new_err(format!(
-                "{}: scenario `{}` is a `{}` scenario; the animat environment needs an \
+            _ => Err(crate::scenario::wrong_family(
+                &loaded.file,
+                &s,
+                "the animat environment needs an \
                  `[environment]` animat scenario such as `animat` or `animat-lab`",
-                loaded.file,
-                s.name,
-                other.name()
-            ))),
+            )),
         }
     }
 

@@ -6,7 +6,7 @@
 //! that run's stream of repetition 0 (`rep-0` / `env`).
 
 use crate::animat::env_rng;
-use crate::scenario::{load, to_py};
+use crate::scenario::load_family;
 use armyant_core::{Environment, Outcome, Rng};
 use armyant_envs::cartpole::{
     CartPole, CartPoleParams, CartPoleReward, CartPoleState, ContinuousCartPole, Push,
@@ -38,17 +38,8 @@ impl CartPoleCore {
     #[new]
     #[pyo3(signature = (scenario = "cartpole-qprs", overrides = Vec::new(), continuous = false))]
     fn new(scenario: &str, overrides: Vec<String>, continuous: bool) -> PyResult<Self> {
-        let loaded = load(scenario, &overrides).map_err(to_py)?;
-        let s = loaded.scenario;
-        let Family::Qprs(c) = &s.family else {
-            return Err(crate::ScenarioError::new_err(format!(
-                "{}: scenario `{}` is a `{}` scenario; the cart-pole environment needs a `[qprs]` \
-                 scenario such as `cartpole-qprs`",
-                loaded.file,
-                s.name,
-                s.family.name()
-            )));
-        };
+        let needs = "the cart-pole environment needs a `[qprs]` scenario such as `cartpole-qprs`";
+        let (s, c) = load_family!(scenario, &overrides, Family::Qprs(c) => c, needs);
         let params = CartPoleParams {
             max_steps: Some(u32::try_from(c.max_steps).unwrap_or(u32::MAX)),
             reward: CartPoleReward::Gymnasium,

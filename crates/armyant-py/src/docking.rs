@@ -4,7 +4,7 @@
 //! `DockingParams`, `reset(seed=s)` on repetition 0's `env/seek` stream of a
 //! fresh robot (later resets continue the trial count, as the run does).
 
-use crate::scenario::{load, to_py};
+use crate::scenario::load_family;
 use armyant_core::{Environment, Rng, SeedStreams};
 use armyant_envs::docking::{Docking, DockingCommand, DockingSensors, DockingTask};
 use armyant_scenario::Family;
@@ -40,17 +40,8 @@ impl DockingCore {
     #[new]
     #[pyo3(signature = (scenario = "docking", overrides = Vec::new()))]
     fn new(scenario: &str, overrides: Vec<String>) -> PyResult<Self> {
-        let loaded = load(scenario, &overrides).map_err(to_py)?;
-        let s = loaded.scenario;
-        let Family::Docking(c) = &s.family else {
-            return Err(crate::ScenarioError::new_err(format!(
-                "{}: scenario `{}` is a `{}` scenario; the docking environment needs a \
-                 `[docking]` scenario such as `docking`",
-                loaded.file,
-                s.name,
-                s.family.name()
-            )));
-        };
+        let needs = "the docking environment needs a `[docking]` scenario such as `docking`";
+        let (s, c) = load_family!(scenario, &overrides, Family::Docking(c) => c, needs);
         let env = Docking::new(c.env.clone(), DockingTask::Seek)
             .map_err(|e| crate::ScenarioError::new_err(format!("cannot build docking: {e}")))?;
         Ok(DockingCore {

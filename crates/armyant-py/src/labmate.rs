@@ -7,11 +7,11 @@
 //! run's trials do (orientation reflex after an approach, a random turn
 //! after a timeout).
 
-use crate::scenario::{load, to_py};
+use crate::scenario::load_family;
 use armyant_core::{Environment, Rng, SeedStreams};
-use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, SonarModel};
+use armyant_envs::labmate::{Labmate, LabmateMap};
 use armyant_scenario::Family;
-use armyant_scenario::family::dcs::{DcsTask, Sonar};
+use armyant_scenario::family::dcs::DcsTask;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -39,32 +39,9 @@ impl LabmateCore {
     #[new]
     #[pyo3(signature = (scenario = "labmate-ideal", overrides = Vec::new()))]
     fn new(scenario: &str, overrides: Vec<String>) -> PyResult<Self> {
-        let loaded = load(scenario, &overrides).map_err(to_py)?;
-        let s = loaded.scenario;
-        let config = match &s.family {
-            Family::Dcs(c) if matches!(c.task, DcsTask::Labmate) => c,
-            other => {
-                return Err(crate::ScenarioError::new_err(format!(
-                    "{}: scenario `{}` is a `{}` scenario; the Labmate environment needs a `[dcs]` \
-                     scenario with task = \"labmate\" such as `labmate-ideal`",
-                    loaded.file,
-                    s.name,
-                    other.name()
-                )));
-            }
-        };
-        let sonar = match config.sonar {
-            Sonar::Ideal => SonarModel::ideal(),
-            Sonar::Realistic => SonarModel::realistic(),
-        };
-        let params = LabmateParams {
-            sonar,
-            speed_bonus: config.speed_bonus,
-            straight_bonus: config.straight_bonus,
-            phi_exponent: config.phi_exponent,
-            min_speed: config.min_speed,
-            ..LabmateParams::default()
-        };
+        let needs = "the Labmate environment needs a `[dcs]` scenario with task = \"labmate\" such as `labmate-ideal`";
+        let (s, config) = load_family!(scenario, &overrides, Family::Dcs(c) if matches!(c.task, DcsTask::Labmate) => c, needs);
+        let params = config.labmate_params();
         let map = LabmateMap::builtin("training")
             .map_err(|e| PyRuntimeError::new_err(format!("the training map: {e}")))?;
         let env = Labmate::new(params, map)

@@ -11,24 +11,6 @@ fn bad(what: &str, e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(format!("{what}: {e}"))
 }
 
-/// `LcsParams` from the defaults and a JSON object of overrides.
-fn lcs_params(json: &str) -> PyResult<LcsParams> {
-    let mut v = serde_json::to_value(LcsParams::default()).map_err(|e| bad("LcsParams", e))?;
-    let over: serde_json::Value = serde_json::from_str(json).map_err(|e| bad("params", e))?;
-    let (Some(base), Some(over)) = (v.as_object_mut(), over.as_object()) else {
-        return Err(PyValueError::new_err("params must be a JSON object"));
-    };
-    for (k, val) in over {
-        if !base.contains_key(k) {
-            return Err(PyValueError::new_err(format!(
-                "unknown LCS parameter `{k}`"
-            )));
-        }
-        base.insert(k.clone(), val.clone());
-    }
-    serde_json::from_value(v).map_err(|e| bad("LCS parameters", e))
-}
-
 fn poisoned() -> PyErr {
     pyo3::exceptions::PyRuntimeError::new_err("the LCS panicked earlier and is unusable")
 }
@@ -73,7 +55,7 @@ impl LcsCore {
         table: bool,
         seed: u64,
     ) -> PyResult<Self> {
-        let params = lcs_params(params_json)?;
+        let params = crate::params_with_overrides(LcsParams::default(), params_json, "LCS")?;
         let credit: CreditParams =
             serde_json::from_str(credit_json).map_err(|e| bad("credit", e))?;
         let discovery: DiscoveryParams =

@@ -31,6 +31,31 @@ pyo3::create_exception!(
     "A scenario that `armyant validate` rejects: the message is the CLI's."
 );
 
+/// Parameters `P` from `defaults` and a JSON object of overrides in
+/// `json` (keys as `P`'s fields; `what` names them in errors, e.g. `XCS`).
+fn params_with_overrides<P>(defaults: P, json: &str, what: &str) -> PyResult<P>
+where
+    P: serde::Serialize + serde::de::DeserializeOwned,
+{
+    use pyo3::exceptions::{PyRuntimeError, PyValueError};
+    let mut v =
+        serde_json::to_value(defaults).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let over: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| PyValueError::new_err(format!("params: {e}")))?;
+    let (Some(base), Some(over)) = (v.as_object_mut(), over.as_object()) else {
+        return Err(PyValueError::new_err("params must be a JSON object"));
+    };
+    for (k, val) in over {
+        if !base.contains_key(k) {
+            return Err(PyValueError::new_err(format!(
+                "unknown {what} parameter `{k}`"
+            )));
+        }
+        base.insert(k.clone(), val.clone());
+    }
+    serde_json::from_value(v).map_err(|e| PyValueError::new_err(format!("{what} parameters: {e}")))
+}
+
 /// The module `armyant._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {

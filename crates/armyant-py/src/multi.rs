@@ -5,7 +5,7 @@
 //! the agents' starts as trial 0 of repetition 0 of run seed `s`.
 
 use crate::animat::{OBS_BITS, env_rng, wheels};
-use crate::scenario::{load, to_py};
+use crate::scenario::load_family;
 use armyant_core::Rng;
 use armyant_envs::multi_animat::MultiAnimat;
 use armyant_scenario::Family;
@@ -34,17 +34,8 @@ impl MultiAnimatCore {
     #[new]
     #[pyo3(signature = (scenario = "dlcs-animat", overrides = Vec::new()))]
     fn new(scenario: &str, overrides: Vec<String>) -> PyResult<Self> {
-        let loaded = load(scenario, &overrides).map_err(to_py)?;
-        let s = loaded.scenario;
-        let Family::Dlcs(c) = &s.family else {
-            return Err(crate::ScenarioError::new_err(format!(
-                "{}: scenario `{}` is a `{}` scenario; the multi-agent animat needs a `[dlcs]` \
-                 scenario such as `dlcs-animat`",
-                loaded.file,
-                s.name,
-                s.family.name()
-            )));
-        };
+        let needs = "the multi-agent animat needs a `[dlcs]` scenario such as `dlcs-animat`";
+        let (s, c) = load_family!(scenario, &overrides, Family::Dlcs(c) => c, needs);
         let env = MultiAnimat::new(c.animat.clone(), c.map.clone(), c.agents, c.spacing)
             .map_err(|e| crate::ScenarioError::new_err(format!("cannot build the animats: {e}")))?;
         Ok(MultiAnimatCore {

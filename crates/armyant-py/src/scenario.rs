@@ -1,7 +1,7 @@
 //! Scenarios by name or path, loaded as the CLI loads them.
 
 use crate::ScenarioError;
-use armyant_scenario::{LoadedScenario, Override};
+use armyant_scenario::{LoadedScenario, Override, Scenario};
 use pyo3::prelude::*;
 use std::path::Path;
 
@@ -87,3 +87,30 @@ pub fn validate(scenario: &str, overrides: Vec<String>) -> PyResult<String> {
 pub fn shipped() -> Vec<&'static str> {
     SHIPPED.iter().map(|(n, _)| *n).collect()
 }
+
+/// The error for scenario `s` of `file` when its family is not the one an
+/// environment is built from; `needs` says which it needs.
+pub fn wrong_family(file: &str, s: &Scenario, needs: &str) -> PyErr {
+    ScenarioError::new_err(format!(
+        "{file}: scenario `{}` is a `{}` scenario; {needs}",
+        s.name,
+        s.family.name()
+    ))
+}
+
+/// Loads `$scenario` with the overrides `$sets` (see [`load`]) and takes its
+/// family's configuration, which must match `$pat` (a clone of `$c`); else
+/// returns the [`wrong_family`] error saying what the environment `$needs`.
+/// Gives the scenario and the configuration.
+macro_rules! load_family {
+    ($scenario:expr, $sets:expr, $pat:pat $(if $guard:expr)? => $c:expr, $needs:expr) => {{
+        let loaded = crate::scenario::load($scenario, $sets).map_err(crate::scenario::to_py)?;
+        let s = loaded.scenario;
+        let c = match &s.family {
+            $pat $(if $guard)? => $c.clone(),
+            _ => return Err(crate::scenario::wrong_family(&loaded.file, &s, $needs)),
+        };
+        (s, c)
+    }};
+}
+pub(crate) use load_family;

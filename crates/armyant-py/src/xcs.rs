@@ -16,27 +16,6 @@ fn xcs_err(e: armyant_xcs::XcsError) -> PyErr {
     PyValueError::new_err(format!("xcs: {e}"))
 }
 
-/// Builds XcsParams from the defaults and a JSON object of overrides
-/// (names as in `XcsParams`).
-fn params_from(json: &str) -> PyResult<XcsParams> {
-    let mut v = serde_json::to_value(XcsParams::default())
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    let over: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| PyValueError::new_err(format!("params: {e}")))?;
-    let (Some(base), Some(over)) = (v.as_object_mut(), over.as_object()) else {
-        return Err(PyValueError::new_err("params must be a JSON object"));
-    };
-    for (k, val) in over {
-        if !base.contains_key(k) {
-            return Err(PyValueError::new_err(format!(
-                "unknown XCS parameter `{k}`"
-            )));
-        }
-        base.insert(k.clone(), val.clone());
-    }
-    serde_json::from_value(v).map_err(|e| PyValueError::new_err(format!("XCS parameters: {e}")))
-}
-
 /// One XCS and its random stream.
 #[pyclass(module = "armyant._native")]
 pub struct XcsCore {
@@ -75,7 +54,7 @@ impl XcsCore {
     /// random stream's seed.
     #[new]
     fn new(params_json: &str, input_bits: usize, actions: usize, seed: u64) -> PyResult<Self> {
-        let params = params_from(params_json)?;
+        let params = crate::params_with_overrides(XcsParams::default(), params_json, "XCS")?;
         let xcs = Xcs::new(params, input_bits, actions).map_err(xcs_err)?;
         let words = vec![0; xcs.words()];
         Ok(XcsCore {

@@ -21,10 +21,10 @@ use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
 use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule, Modulation, RuleSet};
-use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, SonarModel, TrialEnd};
+use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, TrialEnd};
 use armyant_plot::{LearningCurve, Path as PlotPath, PlotError, Series, TrajectoryPlot};
 use armyant_scenario::Scenario;
-use armyant_scenario::family::dcs::{DcsConfig, DcsTask, Sonar, TestStarts};
+use armyant_scenario::family::dcs::{DcsConfig, DcsTask, TestStarts};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -123,18 +123,7 @@ pub struct LabmateRecord {
 }
 
 fn labmate(config: &DcsConfig, map: &str) -> Labmate {
-    let sonar = match config.sonar {
-        Sonar::Ideal => SonarModel::ideal(),
-        Sonar::Realistic => SonarModel::realistic(),
-    };
-    let params = LabmateParams {
-        sonar,
-        speed_bonus: config.speed_bonus,
-        straight_bonus: config.straight_bonus,
-        phi_exponent: config.phi_exponent,
-        min_speed: config.min_speed,
-        ..LabmateParams::default()
-    };
+    let params = config.labmate_params();
     // Default Labmate settings and the built-in maps are valid by
     // construction; the sonar model is one of the two fixed ones.
     Labmate::new(params, LabmateMap::builtin(map).expect("built-in map"))

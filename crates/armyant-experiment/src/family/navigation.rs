@@ -58,23 +58,16 @@ pub struct NavigationRecord {
 }
 
 fn driver(v: Vehicle) -> Driver {
+    // (emergency path layer, camera switching) of each CALVIN variant.
+    let calvin = |emergency_path, switching| Driver::Calvin {
+        emergency_path,
+        switching,
+    };
     match v {
-        Vehicle::Calvin => Driver::Calvin {
-            emergency_path: true,
-            switching: true,
-        },
-        Vehicle::CalvinNoSwitch => Driver::Calvin {
-            emergency_path: true,
-            switching: false,
-        },
-        Vehicle::CalvinNoEmergency => Driver::Calvin {
-            emergency_path: false,
-            switching: true,
-        },
-        Vehicle::CalvinBare => Driver::Calvin {
-            emergency_path: false,
-            switching: false,
-        },
+        Vehicle::Calvin => calvin(true, true),
+        Vehicle::CalvinNoSwitch => calvin(true, false),
+        Vehicle::CalvinNoEmergency => calvin(false, true),
+        Vehicle::CalvinBare => calvin(false, false),
         Vehicle::Bob => Driver::Bob {
             emergency_path: false,
         },
@@ -267,6 +260,17 @@ fn run_caves(
     })
 }
 
+/// The corners of the rectangle centred at (`x`, `y`) with half-sides
+/// `hw`, `hh`, turned by `angle` (rad), anticlockwise from the
+/// (−, −) corner.
+fn rect_corners(x: Real, y: Real, hw: Real, hh: Real, angle: Real) -> Vec<(Real, Real)> {
+    let (sn, cs) = angle.sin_cos();
+    [(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)]
+        .iter()
+        .map(|&(u, v)| (x + u * cs - v * sn, y + u * sn + v * cs))
+        .collect()
+}
+
 fn polygon(s: &Shape) -> Vec<(f64, f64)> {
     let ring = |cx: f64, cy: f64, rx: f64, ry: f64, a: f64| {
         let (sn, cs) = a.sin_cos();
@@ -293,18 +297,7 @@ fn polygon(s: &Shape) -> Vec<(f64, f64)> {
             half_width,
             half_height,
             angle,
-        } => {
-            let (sn, cs) = angle.sin_cos();
-            [
-                (-half_width, -half_height),
-                (half_width, -half_height),
-                (half_width, half_height),
-                (-half_width, half_height),
-            ]
-            .iter()
-            .map(|&(u, v)| (x + u * cs - v * sn, y + u * sn + v * cs))
-            .collect()
-        }
+        } => rect_corners(x, y, half_width, half_height, angle),
         Shape::Wall { x1, y1, x2, y2 } => vec![(x1, y1), (x2, y2)],
     }
 }
@@ -609,20 +602,7 @@ impl Recorded for NavigationRecord {
                         half_width,
                         half_height,
                         angle,
-                    } => {
-                        let (sn, cs) = angle.sin_cos();
-                        Some(
-                            [
-                                (-half_width, -half_height),
-                                (half_width, -half_height),
-                                (half_width, half_height),
-                                (-half_width, half_height),
-                            ]
-                            .iter()
-                            .map(|&(u, v)| (x + u * cs - v * sn, y + u * sn + v * cs))
-                            .collect(),
-                        )
-                    }
+                    } => Some(rect_corners(x, y, half_width, half_height, angle)),
                     _ => None,
                 })
                 .collect();

@@ -50,41 +50,26 @@ def make(name_or_path="animat", overrides=None, **kwargs):
     return AnimatEnv(scenario=str(name_or_path), overrides=overrides, **kwargs)
 
 
+# Lazy attributes: gymnasium and scikit-learn are imported only when used.
+_LAZY = {
+    "AnimatEnv": "armyant.envs",
+    "DockingEnv": "armyant.envs",
+    "LabmateEnv": "armyant.envs",
+    "CartPoleEnv": "armyant.envs",
+    "AnimatVectorEnv": "armyant.vector",
+    "XCSClassifier": "armyant.sklearn",
+    "XCS": "armyant.sklearn",
+    "LCS": "armyant.sklearn",
+}
+
+
 def __getattr__(name):
-    # Lazy: gymnasium and scikit-learn are imported only when used.
-    if name == "AnimatEnv":
-        from armyant.envs import AnimatEnv
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'armyant' has no attribute {name!r}")
+    import importlib
 
-        return AnimatEnv
-    if name == "DockingEnv":
-        from armyant.envs import DockingEnv
-
-        return DockingEnv
-    if name == "LabmateEnv":
-        from armyant.envs import LabmateEnv
-
-        return LabmateEnv
-    if name == "CartPoleEnv":
-        from armyant.envs import CartPoleEnv
-
-        return CartPoleEnv
-    if name == "AnimatVectorEnv":
-        from armyant.vector import AnimatVectorEnv
-
-        return AnimatVectorEnv
-    if name == "XCSClassifier":
-        from armyant.sklearn import XCSClassifier
-
-        return XCSClassifier
-    if name == "XCS":
-        from armyant.sklearn import XCS
-
-        return XCS
-    if name == "LCS":
-        from armyant.sklearn import LCS
-
-        return LCS
-    raise AttributeError(f"module 'armyant' has no attribute {name!r}")
+    return getattr(importlib.import_module(module), name)
 
 
 def _register():

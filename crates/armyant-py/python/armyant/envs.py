@@ -66,7 +66,17 @@ class AnimatEnv(gym.Env):
         return self._core.render(w, h)
 
 
-class CartPoleEnv(gym.Env):
+class _CoreEnv(gym.Env):
+    """An environment whose native core starts each episode from a seed:
+    ``reset`` returns the core's first observation and ``{"steps": 0}``."""
+
+    def reset(self, *, seed=None, options=None):
+        seed = _checks.seed(seed)
+        super().reset(seed=seed)
+        return self._core.reset(seed), {"steps": 0}
+
+
+class CartPoleEnv(_CoreEnv):
     """Cart-pole with Gymnasium ``CartPole-v1`` dynamics (armyant-envs
     ``cartpole``) from a ``[qprs]`` scenario (default ``cartpole-qprs``,
     whose ``max_steps`` truncates). Observation ``Box(4)`` float64
@@ -95,11 +105,6 @@ class CartPoleEnv(gym.Env):
             self.action_space = spaces.Discrete(2)
         self.render_mode = None
 
-    def reset(self, *, seed=None, options=None):
-        seed = _checks.seed(seed)
-        super().reset(seed=seed)
-        return self._core.reset(seed), {"steps": 0}
-
     def step(self, action):
         if self.continuous:
             a = np.asarray(action)
@@ -112,7 +117,7 @@ class CartPoleEnv(gym.Env):
         return obs, r, te, tr, {"steps": self._core.steps}
 
 
-class LabmateEnv(gym.Env):
+class LabmateEnv(_CoreEnv):
     """The Labmate (seed 001, SPEC §5.4) of a ``[dcs]`` ``task = "labmate"``
     scenario (default ``labmate-ideal``; ``labmate-realistic`` has the
     noisy sonar), on the training map. Observation ``Box(8)`` float64: the
@@ -140,11 +145,6 @@ class LabmateEnv(gym.Env):
         self.action_space = spaces.Box(np.array([0.0, -1.0], dtype=np.float32),
                                        np.array([1.0, 1.0], dtype=np.float32), dtype=np.float32)
         self.render_mode = None
-
-    def reset(self, *, seed=None, options=None):
-        seed = _checks.seed(seed)
-        super().reset(seed=seed)
-        return self._core.reset(seed), {"steps": 0}
 
     def step(self, action):
         a = np.asarray(action)

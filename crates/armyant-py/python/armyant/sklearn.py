@@ -258,6 +258,41 @@ def _obs_bits(space):
     raise TypeError(f"armyant.XCS needs MultiBinary or Discrete observations, not {space}")
 
 
+def _discrete_env(env, who):
+    """``env``'s observation bits and encoder (see ``_obs_bits``), its number
+    of actions and first action; a ``TypeError`` naming ``armyant.<who>``
+    unless the action space is ``Discrete``."""
+    from gymnasium import spaces
+
+    if not isinstance(env.action_space, spaces.Discrete):
+        raise TypeError(f"armyant.{who} needs a Discrete action space, not {env.action_space}")
+    bits, encode = _obs_bits(env.observation_space)
+    return bits, encode, int(env.action_space.n), int(env.action_space.start)
+
+
+def _episodes(core, env, episodes, seed, max_steps, encode, to_env, close):
+    """Runs ``episodes`` exploring episodes of ``core`` on ``env`` (``seed``
+    seeds the first reset): ``to_env`` maps the core's action to the env's,
+    every reward goes to the core, and ``close(terminated)`` ends an episode
+    that terminated, was truncated or reached ``max_steps``. Returns each
+    episode's return."""
+    returns = []
+    for e in range(int(episodes)):
+        obs, _ = env.reset(seed=None if seed is None or e > 0 else seed)
+        total, steps = 0.0, 0
+        while True:
+            a = core.act(encode(obs), True)
+            obs, r, terminated, truncated, _ = env.step(to_env(a))
+            core.reward(float(r))
+            total += r
+            steps += 1
+            if terminated or truncated or (max_steps is not None and steps >= max_steps):
+                close(terminated)
+                break
+        returns.append(total)
+    return returns
+
+
 class XCS:
     """Multi-step XCS (armyant-xcs; Butz & Wilson 2001) for a Gymnasium env
     with ``MultiBinary`` or ``Discrete`` observations (a Discrete state is
@@ -279,13 +314,7 @@ class XCS:
         self._core = None
 
     def _build(self, env):
-        from gymnasium import spaces
-
-        if not isinstance(env.action_space, spaces.Discrete):
-            raise TypeError(f"armyant.XCS needs a Discrete action space, not {env.action_space}")
-        self._bits, self._encode = _obs_bits(env.observation_space)
-        self._actions = int(env.action_space.n)
-        self._start = int(env.action_space.start)
+        self._bits, self._encode, self._actions, self._start = _discrete_env(env, "XCS")
         est = XCSClassifier(random_state=self.random_state, **self.params)
         self._core = XcsCore(est._params_json(), self._bits, self._actions, est._seed())
 
@@ -293,24 +322,16 @@ class XCS:
         """Explore episodes; returns each episode's return."""
         if self._core is None:
             self._build(env)
-        returns = []
-        for e in range(int(episodes)):
-            obs, _ = env.reset(seed=None if seed is None or e > 0 else seed)
-            total, steps = 0.0, 0
-            while True:
-                a = self._core.act(self._encode(obs), True)
-                obs, r, terminated, truncated, _ = env.step(a + self._start)
-                self._core.reward(float(r))
-                total += r
-                steps += 1
-                if terminated:
-                    self._core.end_episode()
-                    break
-                if truncated or (max_steps is not None and steps >= max_steps):
-                    self._core.interrupt_episode()
-                    break
-            returns.append(total)
-        return returns
+        core = self._core
+
+        def close(terminated):
+            if terminated:
+                core.end_episode()
+            else:  # truncated: the last state was not terminal, drop its update
+                core.interrupt_episode()
+
+        return _episodes(core, env, episodes, seed, max_steps, self._encode,
+                         lambda a: a + self._start, close)
 
     def predict(self, obs):
         """The greedy action for one observation (changes nothing)."""
@@ -358,13 +379,7 @@ class LCS:
         self._core = None
 
     def _build(self, env):
-        from gymnasium import spaces
-
-        if not isinstance(env.action_space, spaces.Discrete):
-            raise TypeError(f"armyant.LCS needs a Discrete action space, not {env.action_space}")
-        self._bits, self._encode = _obs_bits(env.observation_space)
-        self._n = int(env.action_space.n)
-        self._start = int(env.action_space.start)
+        self._bits, self._encode, self._n, self._start = _discrete_env(env, "LCS")
         action_bits = max(1, (self._n - 1).bit_length())
         seed = XCSClassifier(random_state=self.random_state)._seed()
         self._core = LcsCore(self._bits, action_bits, json.dumps(self.params), json.dumps(self.credit),
@@ -377,21 +392,9 @@ class LCS:
         """Learning episodes; returns each episode's return."""
         if self._core is None:
             self._build(env)
-        returns = []
-        for e in range(int(episodes)):
-            obs, _ = env.reset(seed=None if seed is None or e > 0 else seed)
-            total, steps = 0.0, 0
-            while True:
-                a = self._core.act(self._encode(obs), True)
-                obs, r, terminated, truncated, _ = env.step(self._action(a))
-                self._core.reward(float(r))
-                total += r
-                steps += 1
-                if terminated or truncated or (max_steps is not None and steps >= max_steps):
-                    self._core.end_episode()
-                    break
-            returns.append(total)
-        return returns
+        core = self._core
+        return _episodes(core, env, episodes, seed, max_steps, self._encode, self._action,
+                         lambda _terminated: core.end_episode())
 
     def value(self, obs, action):
         """The learner's value of ``action`` in ``obs`` (None if no rule covers it)."""

@@ -334,6 +334,26 @@ fn not_for(ctx: &Ctx<'_>, task: &str, keys: &[(&str, bool)]) -> Result<(), Scena
     ctx.reject_given("dcs", keys, "dcs task", task)
 }
 
+impl DcsConfig {
+    /// The Labmate of these settings (`task = "labmate"`): the sonar model
+    /// and the reward's bonuses and speed floor, the rest the defaults.
+    pub fn labmate_params(&self) -> armyant_envs::labmate::LabmateParams {
+        use armyant_envs::labmate::{LabmateParams, SonarModel};
+        let sonar = match self.sonar {
+            Sonar::Ideal => SonarModel::ideal(),
+            Sonar::Realistic => SonarModel::realistic(),
+        };
+        LabmateParams {
+            sonar,
+            speed_bonus: self.speed_bonus,
+            straight_bonus: self.straight_bonus,
+            phi_exponent: self.phi_exponent,
+            min_speed: self.min_speed,
+            ..LabmateParams::default()
+        }
+    }
+}
+
 impl FamilySpec for DcsConfig {
     type Wire = DcsWire;
 

@@ -454,6 +454,27 @@ impl Control for AnimatControl {
     }
 }
 
+/// The end of a simulated drive: the trace `rows` to `trace` and the
+/// summary to stdout, or (no trace file) the rows to stdout and the summary
+/// to stderr.
+pub(crate) fn write_simulated(
+    trace: Option<&PathBuf>,
+    rows: String,
+    summary: serde_json::Value,
+) -> Result<(), CliError> {
+    match trace {
+        Some(path) => {
+            std::fs::write(path, rows).map_err(|e| failed(anyhow!("{}: {e}", path.display())))?;
+            println!("{summary}");
+        }
+        None => {
+            print!("{rows}");
+            eprintln!("{summary}");
+        }
+    }
+    Ok(())
+}
+
 /// Creates `--trace` with the header of `columns`.
 pub(crate) fn open_trace(
     path: Option<&PathBuf>,

@@ -10,7 +10,7 @@
 
 use super::robot::{
     Loop, RobotArgs, drive_options, finish, open_drive, open_trace, say_common, stop_flag,
-    trace_writer,
+    trace_writer, write_simulated,
 };
 use crate::CliError;
 use anyhow::anyhow;
@@ -27,10 +27,6 @@ use std::time::Duration;
 
 fn bad(e: impl Into<anyhow::Error>) -> CliError {
     CliError::BadInput(e.into())
-}
-
-fn failed(e: impl Into<anyhow::Error>) -> CliError {
-    CliError::Failed(e.into())
 }
 
 /// The `[navigation]` config of a cave scenario, or `None`.
@@ -178,17 +174,7 @@ pub fn in_process(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result
     let score = cave.score();
     let summary =
         serde_json::json!({"steps": k, "reached": score.reached, "collisions": score.collisions});
-    match &a.trace {
-        Some(path) => {
-            std::fs::write(path, rows).map_err(|e| failed(anyhow!("{}: {e}", path.display())))?;
-            println!("{summary}");
-        }
-        None => {
-            print!("{rows}");
-            eprintln!("{summary}");
-        }
-    }
-    Ok(())
+    write_simulated(a.trace.as_ref(), rows, summary)
 }
 
 /// `armyant robot` on a cave scenario.

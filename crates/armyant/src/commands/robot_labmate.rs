@@ -6,7 +6,7 @@
 
 use super::robot::{
     Loop, RobotArgs, RosArgs, drive_options, finish, open_drive, open_trace, say_common, stop_flag,
-    trace_writer,
+    trace_writer, write_simulated,
 };
 use crate::CliError;
 use anyhow::anyhow;
@@ -160,17 +160,7 @@ pub fn in_process(a: &RobotArgs, config: &DcsConfig, seed: u64) -> Result<(), Cl
     let p = s.env.pose().unwrap_or_default();
     let summary =
         serde_json::json!({"steps": steps, "crashes": crashes, "pose": [p.x, p.y, p.theta]});
-    match &a.trace {
-        Some(path) => {
-            std::fs::write(path, rows).map_err(|e| failed(anyhow!("{}: {e}", path.display())))?;
-            println!("{summary}");
-        }
-        None => {
-            print!("{rows}");
-            eprintln!("{summary}");
-        }
-    }
-    Ok(())
+    write_simulated(a.trace.as_ref(), rows, summary)
 }
 
 /// `armyant robot` on a Labmate scenario.
