@@ -9,17 +9,10 @@ mod common;
 use armyant_core::AgentId;
 use armyant_dol::Shaping;
 use armyant_dol::distributed::ThreadedDol;
-use armyant_transport::zenoh::{ZenohOptions, ZenohTransport};
+use armyant_transport::zenoh::{ZenohOptions, ZenohTransport, free_local_port};
 use armyant_transport::{SwarmKey, swarm_id};
 use common::*;
 use std::time::Duration;
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .map(|a| a.port())
-        .unwrap()
-}
 
 #[test]
 fn agents_over_zenoh_learn_exactly_as_the_local_dol() {
@@ -28,7 +21,7 @@ fn agents_over_zenoh_learn_exactly_as_the_local_dol() {
 
     // Mediator, two thinkers, combiner: four sessions.
     let swarm = format!("dock-{}", std::process::id());
-    let seed = format!("tcp/127.0.0.1:{}", free_port());
+    let seed = format!("tcp/127.0.0.1:{}", free_local_port().unwrap());
     let mut eps: Vec<Option<ZenohTransport>> = (0..4)
         .map(|i| {
             let (listen, connect) = if i == 0 {

@@ -189,6 +189,33 @@ fn usize_of(p: &Path, s: &str) -> Result<usize, ReplayError> {
     })
 }
 
+/// The track among `tracks` (one per `chosen` condition) of row `r`'s
+/// condition (column `ic`) with the row's position (columns `ix`, `iy`;
+/// an empty cell is NaN) appended; `None` for a condition not chosen. The
+/// row's step (column `is`) must be the track's next.
+fn next_position<'t>(
+    p: &Path,
+    r: &[String],
+    chosen: &[String],
+    tracks: &'t mut [Track],
+    (ic, is, ix, iy): (usize, usize, usize, usize),
+) -> Result<Option<&'t mut Track>, ReplayError> {
+    let Some(k) = chosen.iter().position(|c| c == cell(r, ic)) else {
+        return Ok(None);
+    };
+    let tr = &mut tracks[k];
+    let step = usize_of(p, cell(r, is))?;
+    if step != tr.len() {
+        return Err(ReplayError::BadFile {
+            path: p.to_path_buf(),
+            why: format!("{}: step {step} follows {} steps", tr.name, tr.len()),
+        });
+    }
+    tr.x.push(num(p, cell(r, ix))?.unwrap_or(f64::NAN));
+    tr.y.push(num(p, cell(r, iy))?.unwrap_or(f64::NAN));
+    Ok(Some(tr))
+}
+
 /// Trials (animat) and `[dlcs]`: `steps.csv`, else `trajectories.csv`.
 fn animat(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayError> {
     let (file, (p, t)) = match run.table("steps.csv")? {
@@ -507,19 +534,9 @@ fn course(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayE
         .map(|c| Track::new(c, radius, fields))
         .collect();
     for r in &t.rows {
-        let Some(k) = chosen.iter().position(|c| c == cell(r, ic)) else {
+        let Some(tr) = next_position(&p, r, &chosen, &mut tracks, (ic, is, ix, iy))? else {
             continue;
         };
-        let tr = &mut tracks[k];
-        let step = usize_of(&p, cell(r, is))?;
-        if step != tr.len() {
-            return Err(ReplayError::BadFile {
-                path: p.clone(),
-                why: format!("{}: step {step} follows {} steps", tr.name, tr.len()),
-            });
-        }
-        tr.x.push(num(&p, cell(r, ix))?.unwrap_or(f64::NAN));
-        tr.y.push(num(&p, cell(r, iy))?.unwrap_or(f64::NAN));
         let layer = cell(r, il).to_string();
         tr.fields[0].1.push(layer.clone());
         tr.key.push((layer != "none").then_some(layer));
@@ -634,19 +651,9 @@ fn cave(run: &RunDir, sel: &Selection, world: &Value) -> Result<Built, ReplayErr
         .map(|c| Track::new(c, radius, &["dominant behaviour"]))
         .collect();
     for r in t.rows.iter().filter(|r| cell(r, im) == map.to_string()) {
-        let Some(k) = chosen.iter().position(|c| c == cell(r, ic)) else {
+        let Some(tr) = next_position(&p, r, &chosen, &mut tracks, (ic, is, ix, iy))? else {
             continue;
         };
-        let tr = &mut tracks[k];
-        let step = usize_of(&p, cell(r, is))?;
-        if step != tr.len() {
-            return Err(ReplayError::BadFile {
-                path: p.clone(),
-                why: format!("{}: step {step} follows {} steps", tr.name, tr.len()),
-            });
-        }
-        tr.x.push(num(&p, cell(r, ix))?.unwrap_or(f64::NAN));
-        tr.y.push(num(&p, cell(r, iy))?.unwrap_or(f64::NAN));
         tr.th.push(None);
         let d = cell(r, id);
         let label = match (tr.name.as_str(), d) {

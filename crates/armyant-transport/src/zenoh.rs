@@ -49,6 +49,14 @@ use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::CongestionControl;
 use zenoh::sample::{Locality, Sample};
 
+/// A free TCP port on 127.0.0.1 (bound, then released): where a local
+/// swarm, or a test, can listen.
+pub fn free_local_port() -> std::io::Result<u16> {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+}
+
 /// How a session takes part in the Zenoh network.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ZenohMode {

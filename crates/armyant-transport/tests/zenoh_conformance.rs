@@ -3,16 +3,8 @@
 
 use armyant_core::AgentId;
 use armyant_transport::conformance::{self, Swarm};
-use armyant_transport::zenoh::{ZenohOptions, ZenohTransport};
+use armyant_transport::zenoh::{ZenohOptions, ZenohTransport, free_local_port};
 use std::time::Duration;
-
-/// A free TCP port on 127.0.0.1 (bound, then released).
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .and_then(|l| l.local_addr())
-        .map(|a| a.port())
-        .unwrap()
-}
 
 struct Net {
     swarms: u32,
@@ -25,7 +17,7 @@ impl Swarm for Net {
         // sessions may still be closing) cannot arrive.
         self.swarms += 1;
         let swarm = format!("conf-{}-{}", std::process::id(), self.swarms);
-        let seed = format!("tcp/127.0.0.1:{}", free_port());
+        let seed = format!("tcp/127.0.0.1:{}", free_local_port().unwrap());
         let mut eps = Vec::new();
         for i in 0..n {
             let (listen, connect) = if i == 0 {

@@ -31,14 +31,14 @@ fn greedy(l: usize) -> LcsParams {
 /// State `00` has one rule (Q 5); state `10` two (Q 2 and 8).
 const RULES: [&str; 3] = ["0# : 00 S=5", "1# : 01 S=2", "1# : 11 S=8"];
 
+/// A greedy QLCS of [`RULES`] under `convention`, without discovery.
+fn greedy_q(convention: QConvention) -> ClassifierSystem {
+    system(greedy(2), &RULES, qlcs(convention), DiscoveryParams::None)
+}
+
 #[test]
 fn cost_convention_updates_with_the_minimum_over_the_next_eligible_set() {
-    let mut lcs = system(
-        greedy(2),
-        &RULES,
-        qlcs(QConvention::Cost),
-        DiscoveryParams::None,
-    );
+    let mut lcs = greedy_q(QConvention::Cost);
     let mut r = rng(1);
     lcs.cycle(&[msg("00")], &mut r);
     assert_eq!(lcs.winners(), &[0]);
@@ -57,12 +57,7 @@ fn cost_convention_updates_with_the_minimum_over_the_next_eligible_set() {
 
 #[test]
 fn reward_convention_updates_with_the_maximum() {
-    let mut lcs = system(
-        greedy(2),
-        &RULES,
-        qlcs(QConvention::Reward),
-        DiscoveryParams::None,
-    );
+    let mut lcs = greedy_q(QConvention::Reward);
     let mut r = rng(2);
     lcs.cycle(&[msg("00")], &mut r);
     lcs.reinforce(3.0, &mut r);
@@ -99,12 +94,7 @@ fn the_previous_winner_is_updated_before_the_next_selection() {
 
 #[test]
 fn q_values_are_not_clamped_to_the_strength_floor() {
-    let mut lcs = system(
-        greedy(2),
-        &RULES,
-        qlcs(QConvention::Reward),
-        DiscoveryParams::None,
-    );
+    let mut lcs = greedy_q(QConvention::Reward);
     assert_eq!(lcs.params().strength_floor, 0.0);
     let mut r = rng(4);
     lcs.cycle(&[msg("00")], &mut r);
@@ -115,12 +105,7 @@ fn q_values_are_not_clamped_to_the_strength_floor() {
 
 #[test]
 fn with_no_eligible_successor_the_pending_update_is_dropped() {
-    let mut lcs = system(
-        greedy(2),
-        &RULES,
-        qlcs(QConvention::Cost),
-        DiscoveryParams::None,
-    );
+    let mut lcs = greedy_q(QConvention::Cost);
     let mut r = rng(5);
     lcs.cycle(&[msg("00")], &mut r);
     lcs.reinforce(-3.0, &mut r);
@@ -145,12 +130,7 @@ fn with_no_eligible_successor_the_pending_update_is_dropped() {
 
 #[test]
 fn switching_learning_off_freezes_q_and_forgets_the_pending_update() {
-    let mut lcs = system(
-        greedy(2),
-        &RULES,
-        qlcs(QConvention::Cost),
-        DiscoveryParams::None,
-    );
+    let mut lcs = greedy_q(QConvention::Cost);
     let mut r = rng(6);
     lcs.cycle(&[msg("00")], &mut r);
     lcs.reinforce(-3.0, &mut r);
