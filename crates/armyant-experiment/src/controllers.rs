@@ -2,7 +2,7 @@
 
 use armyant_core::{Controller, Real, Rng};
 use armyant_envs::animat::{AnimatSensors, Wheels, interface};
-use armyant_lcs::{ClassifierSystem, CreditParams, DiscoveryParams, Message, RuleBase};
+use armyant_lcs::{ClassifierSystem, CreditParams, DiscoveryParams, LcsParams, Message, RuleBase};
 use armyant_scenario::ControllerKind;
 use rand::Rng as _;
 
@@ -117,68 +117,51 @@ impl AnimatController {
             name: name.to_string(),
             reason: e.to_string(),
         };
-        Ok(match kind {
-            ControllerKind::Random => AnimatController::Random(RandomWheels),
-            ControllerKind::Rules { rules, params, .. } => {
-                let lcs = ClassifierSystem::from_rules(
-                    params.clone(),
-                    rules.clone(),
-                    CreditParams::None,
-                    DiscoveryParams::None,
-                )
-                .map_err(err)?;
-                AnimatController::Lcs(Box::new(LcsAgent::new(lcs)))
-            }
+        let mut random =
+            |params: &LcsParams, credit: &CreditParams, discovery: &DiscoveryParams| {
+                ClassifierSystem::random(params.clone(), credit.clone(), discovery.clone(), init)
+            };
+        let lcs = match kind {
+            ControllerKind::Random => return Ok(AnimatController::Random(RandomWheels)),
+            ControllerKind::Rules { rules, params, .. } => ClassifierSystem::from_rules(
+                params.clone(),
+                rules.clone(),
+                CreditParams::None,
+                DiscoveryParams::None,
+            ),
             ControllerKind::Lcs {
                 params,
                 credit,
                 discovery,
                 initial,
-            } => {
-                let lcs = match initial {
-                    Some((_, rules)) => ClassifierSystem::from_rules(
-                        params.clone(),
-                        rules.clone(),
-                        credit.clone(),
-                        discovery.clone(),
-                    ),
-                    None => ClassifierSystem::random(
-                        params.clone(),
-                        credit.clone(),
-                        discovery.clone(),
-                        init,
-                    ),
-                }
-                .map_err(err)?;
-                AnimatController::Lcs(Box::new(LcsAgent::new(lcs)))
-            }
+            } => match initial {
+                Some((_, rules)) => ClassifierSystem::from_rules(
+                    params.clone(),
+                    rules.clone(),
+                    credit.clone(),
+                    discovery.clone(),
+                ),
+                None => random(params, credit, discovery),
+            },
             ControllerKind::Qlcs {
                 params,
                 credit,
                 discovery,
                 table,
             } => {
-                let lcs = if *table {
+                if *table {
                     let mut p = params.clone();
                     p.population = 64;
-                    ClassifierSystem::from_rules(
-                        p,
-                        animat_table(params.initial_strength),
-                        credit.clone(),
-                        discovery.clone(),
-                    )
+                    let rules = animat_table(params.initial_strength);
+                    ClassifierSystem::from_rules(p, rules, credit.clone(), discovery.clone())
                 } else {
-                    ClassifierSystem::random(
-                        params.clone(),
-                        credit.clone(),
-                        discovery.clone(),
-                        init,
-                    )
+                    random(params, credit, discovery)
                 }
-                .map_err(err)?;
-                AnimatController::Lcs(Box::new(LcsAgent::new(lcs)))
             }
-        })
+        };
+        Ok(AnimatController::Lcs(Box::new(LcsAgent::new(
+            lcs.map_err(err)?,
+        ))))
     }
 
     /// The rule base, for classifier systems.

@@ -186,6 +186,41 @@ pub(crate) fn plain_chart<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
+/// A chart over `f64` × `f64`.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The mesh of the data figures (curves, time lines): labels at 16 pt, axis
+/// descriptions at 18 pt, faint grid lines; the caller adds its labels and
+/// draws it.
+pub(crate) fn data_mesh<'m, 'a, DB: DrawingBackend>(
+    chart: &'m mut Chart<'a, DB>,
+) -> plotters::chart::MeshStyle<'a, 'm, RangedCoordf64, RangedCoordf64, DB> {
+    let mut mesh = chart.configure_mesh();
+    mesh.label_style((FONT, 16))
+        .axis_desc_style((FONT, 18))
+        .bold_line_style(BLACK.mix(0.12))
+        .light_line_style(BLACK.mix(0.04));
+    mesh
+}
+
+/// Draws the legend of `chart`'s labelled series at `position`: labels at
+/// `font_size`, a 12 px margin, a translucent white box with a grey border.
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+    font_size: u32,
+) -> Result<(), PlotError> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .margin(12)
+        .label_font((FONT, font_size))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .draw()
+        .map_err(draw_err)
+}
+
 /// Equal aspect for a figure of pixel `size` drawn by [`plain_chart`]: widens
 /// the narrower of the ranges `x`, `y` (about its centre) to the plotting
 /// area's proportions.

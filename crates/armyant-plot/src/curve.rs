@@ -4,7 +4,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::common::{
-    FONT, Figure, axis_range, colour, draw_err, finite_extent, finite_runs, legend_corner,
+    FONT, Figure, axis_range, colour, data_mesh, draw_err, draw_legend, finite_extent, finite_runs,
+    legend_corner,
 };
 use crate::{LearningCurve, PlotError, Series};
 
@@ -101,14 +102,9 @@ impl Figure for CurvePlan<'_> {
         let mut chart = builder
             .build_cartesian_2d(self.x.0..self.x.1, self.y.0..self.y.1)
             .map_err(draw_err)?;
-        chart
-            .configure_mesh()
+        data_mesh(&mut chart)
             .x_desc(fig.x_label.as_str())
             .y_desc(fig.y_label.as_str())
-            .label_style((FONT, 16))
-            .axis_desc_style((FONT, 18))
-            .bold_line_style(BLACK.mix(0.12))
-            .light_line_style(BLACK.mix(0.04))
             .draw()
             .map_err(draw_err)?;
 
@@ -177,15 +173,7 @@ impl Figure for CurvePlan<'_> {
         }
 
         if any_label {
-            chart
-                .configure_series_labels()
-                .position(self.legend.clone())
-                .margin(12)
-                .label_font((FONT, 16))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .draw()
-                .map_err(draw_err)?;
+            draw_legend(&mut chart, self.legend.clone(), 16)?;
         }
         Ok(())
     }

@@ -7,7 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::PlotError;
-use crate::common::{FONT, Figure, colour, draw_err, write_figure};
+use crate::common::{FONT, Figure, colour, data_mesh, draw_err, write_figure};
 
 /// Size in pixels (width, height) of a time-line PNG; the SVG has the same
 /// nominal size.
@@ -78,16 +78,11 @@ impl Figure for Plan<'_> {
                 String::new()
             }
         };
-        chart
-            .configure_mesh()
+        data_mesh(&mut chart)
             .x_desc(fig.x_label.as_str())
             .y_labels(n)
             .y_label_formatter(&fmt)
             .disable_y_mesh()
-            .label_style((FONT, 16))
-            .axis_desc_style((FONT, 18))
-            .bold_line_style(BLACK.mix(0.12))
-            .light_line_style(BLACK.mix(0.04))
             .draw()
             .map_err(draw_err)?;
         for (i, lane) in fig.lanes.iter().enumerate() {

@@ -5,7 +5,9 @@ use std::f64::consts::TAU;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::common::{FONT, Figure, axis_range, colour, draw_err, finite_runs, legend_corner};
+use crate::common::{
+    FONT, Figure, axis_range, colour, draw_err, draw_legend, finite_runs, legend_corner,
+};
 use crate::{MapShape, NOT_REACHED_SUFFIX, PlotError, TrajectoryPlot};
 
 /// Vertices used to approximate a circle or ellipse.
@@ -322,15 +324,7 @@ impl Figure for TrajectoryPlan<'_> {
                 .legend(|(x, y)| TriangleMarker::new((x + 12, y), 7, BLACK.filled()));
         }
 
-        chart
-            .configure_series_labels()
-            .position(self.legend.clone())
-            .margin(12)
-            .label_font((FONT, 15))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.4))
-            .draw()
-            .map_err(draw_err)?;
+        draw_legend(&mut chart, self.legend.clone(), 15)?;
         Ok(())
     }
 }

@@ -100,23 +100,35 @@ fn a_key_of_another_task_is_rejected_with_its_place() {
         violation(&RING.replace("task = \"ring\"", "task = \"ring\"\nsonar = \"ideal\""));
     assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
     assert_eq!((key.as_str(), line), ("dcs.sonar", 8));
-    let (v, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "max_failures = 10"));
-    assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
-    assert_eq!(key, "dcs.max_failures");
-    let (v, key, _) = violation(&RING.replace("task = \"ring\"", "task = \"ring\"\ngamma = 0.9"));
-    assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
-    assert_eq!(key, "dcs.gamma");
+    for (text, want) in [
+        (
+            LABMATE.replace("sonar = \"ideal\"", "max_failures = 10"),
+            "dcs.max_failures",
+        ),
+        (
+            RING.replace("task = \"ring\"", "task = \"ring\"\ngamma = 0.9"),
+            "dcs.gamma",
+        ),
+    ] {
+        let (v, key, _) = violation(&text);
+        assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
+        assert_eq!(key, want);
+    }
 }
 
 #[test]
 fn an_unknown_task_or_test_start_is_rejected() {
-    let (v, key, _) = violation(&RING.replace("\"ring\"", "\"mountain-car\""));
-    assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
-    assert_eq!(key, "dcs.task");
-    let (v, key, _) =
-        violation(&LABMATE.replace("sonar = \"ideal\"", "test_starts = \"teleport\""));
-    assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
-    assert_eq!(key, "dcs.test_starts");
+    for (text, want) in [
+        (RING.replace("\"ring\"", "\"mountain-car\""), "dcs.task"),
+        (
+            LABMATE.replace("sonar = \"ideal\"", "test_starts = \"teleport\""),
+            "dcs.test_starts",
+        ),
+    ] {
+        let (v, key, _) = violation(&text);
+        assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
+        assert_eq!(key, want);
+    }
     let (v, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "straight_bonus = -1.0"));
     assert!(matches!(v, Violation::MustNotBeNegative { .. }), "{v:?}");
     assert_eq!(key, "dcs.straight_bonus");

@@ -271,36 +271,33 @@ fn a_missing_rules_file_is_rejected() {
     assert!(matches!(v, Violation::RulesUnreadable { .. }));
 }
 
-#[test]
-fn a_malformed_rules_file_is_rejected() {
+/// The violation of GOOD with its baseline's rules read from a file of
+/// `content`.
+fn rules_file_violation(content: &str) -> Violation {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("bad.rules"),
-        "# armyant rules v1\n01x1 : 11\n",
-    )
-    .unwrap();
-    let text = good_with("builtin:animat-boolean", "bad.rules");
+    std::fs::write(dir.path().join("test.rules"), content).unwrap();
+    let text = good_with("builtin:animat-boolean", "test.rules");
     match load_str(&text, "t.toml", dir.path(), &[]) {
-        Err(ScenarioError::Invalid { violation, .. })
-            if matches!(*violation, Violation::RulesMustParse { .. }) => {}
+        Err(ScenarioError::Invalid { violation, .. }) => *violation,
         other => panic!("{other:?}"),
     }
 }
 
 #[test]
+fn a_malformed_rules_file_is_rejected() {
+    let v = rules_file_violation("# armyant rules v1\n01x1 : 11\n");
+    assert!(matches!(v, Violation::RulesMustParse { .. }), "{v:?}");
+}
+
+#[test]
 fn rules_must_fit_the_interface() {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("long.rules"),
+    let v = rules_file_violation(
         "# armyant rules v1\n# l=8 k=1 n=1\n01###### : 11####11  S=1 age=0 exp=0 fired=0\n",
-    )
-    .unwrap();
-    let text = good_with("builtin:animat-boolean", "long.rules");
-    match load_str(&text, "t.toml", dir.path(), &[]) {
-        Err(ScenarioError::Invalid { violation, .. })
-            if matches!(*violation, Violation::RulesMustFitTheInterface { .. }) => {}
-        other => panic!("{other:?}"),
-    }
+    );
+    assert!(
+        matches!(v, Violation::RulesMustFitTheInterface { .. }),
+        "{v:?}"
+    );
 }
 
 #[test]
