@@ -8,7 +8,7 @@ use armyant_xcs::{Xcs, XcsParams, pack_bits};
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rand::{Rng as _, SeedableRng};
 
