@@ -16,10 +16,7 @@ sonar = "ideal"
 
 #[test]
 fn a_dcs_scenario_takes_the_documented_defaults() {
-    let s = load(LABMATE).unwrap().scenario;
-    let Family::Dcs(d) = &s.family else {
-        panic!("{:?}", s.family)
-    };
+    let d = family_of!(LABMATE, Dcs);
     assert_eq!(d.sonar, Sonar::Ideal);
     assert_eq!((d.window, d.units_max, d.lambda), (100, 150, 0.0));
 }
@@ -90,12 +87,10 @@ fn each_task_takes_its_own_defaults_and_resolves_back() {
         let again = load(&first.resolved_toml).unwrap();
         assert_eq!(first.scenario, again.scenario, "{}", first.resolved_toml);
     }
-    let c = load(CARTPOLE).unwrap().scenario;
-    let Family::Dcs(d) = &c.family else { panic!() };
+    let d = family_of!(CARTPOLE, Dcs);
     // Cart-pole uses traces by default; the Labmate the seed's TD(0).
     assert_eq!((d.lambda, d.units_max), (0.9, 300));
-    let r = load(RING).unwrap().scenario;
-    let Family::Dcs(d) = &r.family else { panic!() };
+    let d = family_of!(RING, Dcs);
     assert_eq!(d.units_max, 40);
 }
 
@@ -105,23 +100,35 @@ fn a_key_of_another_task_is_rejected_with_its_place() {
         violation(&RING.replace("task = \"ring\"", "task = \"ring\"\nsonar = \"ideal\""));
     assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
     assert_eq!((key.as_str(), line), ("dcs.sonar", 8));
-    let (v, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "max_failures = 10"));
-    assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
-    assert_eq!(key, "dcs.max_failures");
-    let (v, key, _) = violation(&RING.replace("task = \"ring\"", "task = \"ring\"\ngamma = 0.9"));
-    assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
-    assert_eq!(key, "dcs.gamma");
+    for (text, want) in [
+        (
+            LABMATE.replace("sonar = \"ideal\"", "max_failures = 10"),
+            "dcs.max_failures",
+        ),
+        (
+            RING.replace("task = \"ring\"", "task = \"ring\"\ngamma = 0.9"),
+            "dcs.gamma",
+        ),
+    ] {
+        let (v, key, _) = violation(&text);
+        assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
+        assert_eq!(key, want);
+    }
 }
 
 #[test]
 fn an_unknown_task_or_test_start_is_rejected() {
-    let (v, key, _) = violation(&RING.replace("\"ring\"", "\"mountain-car\""));
-    assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
-    assert_eq!(key, "dcs.task");
-    let (v, key, _) =
-        violation(&LABMATE.replace("sonar = \"ideal\"", "test_starts = \"teleport\""));
-    assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
-    assert_eq!(key, "dcs.test_starts");
+    for (text, want) in [
+        (RING.replace("\"ring\"", "\"mountain-car\""), "dcs.task"),
+        (
+            LABMATE.replace("sonar = \"ideal\"", "test_starts = \"teleport\""),
+            "dcs.test_starts",
+        ),
+    ] {
+        let (v, key, _) = violation(&text);
+        assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
+        assert_eq!(key, want);
+    }
     let (v, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "straight_bonus = -1.0"));
     assert!(matches!(v, Violation::MustNotBeNegative { .. }), "{v:?}");
     assert_eq!(key, "dcs.straight_bonus");
