@@ -15,7 +15,11 @@ use std::time::Instant;
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let calls: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(5000).max(2);
+    let calls: usize = args
+        .next()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5000)
+        .max(2);
     let out = args.next().unwrap_or_else(|| "fuzzy_out.txt".into());
     let m = Mamdani::nine_rule_example();
     let inputs: Vec<[f64; 2]> = (0..calls)

@@ -1,4 +1,5 @@
-//! Reading an input file whole, with a size cap.
+//! Files in and out: reading an input file whole with a size cap
+//! ([`read_text`]), and writing a file atomically ([`write_atomic`]).
 //!
 //! Scenario, rule and model files are small text files. [`read_text`]
 //! refuses what is not a regular file (a FIFO would block for ever,
@@ -6,7 +7,7 @@
 //! its cap, before reading, and reads at most the cap even if the file
 //! grows meanwhile.
 
-use std::io::Read as _;
+use std::io::{Read as _, Write as _};
 use std::path::Path;
 
 /// The cap of [`read_text`] for scenario, rule and model files: 64 MiB.
@@ -37,6 +38,31 @@ pub fn read_text(path: &Path, cap: u64) -> std::io::Result<String> {
         )));
     }
     String::from_utf8(bytes).map_err(|_| invalid("not UTF-8 text".into()))
+}
+
+/// Writes `contents` to `path` atomically: a temporary file in the same
+/// folder (made if missing), synced, then renamed over `path`, so a reader
+/// sees the old file or the new one, never half of one.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::fs::create_dir_all(dir)?;
+    let name = path
+        .file_name()
+        .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }
 
 #[cfg(test)]
@@ -83,6 +109,19 @@ mod tests {
                 .unwrap_err()
                 .to_string()
                 .contains("UTF-8")
+        );
+    }
+
+    #[test]
+    fn an_atomic_write_replaces_the_file_whole_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("sub/a.json");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        assert_eq!(
+            std::fs::read_dir(dir.path().join("sub")).unwrap().count(),
+            1
         );
     }
 }

@@ -461,6 +461,20 @@ pub fn rfc3339_utc(unix_secs: u64) -> String {
 mod tests {
     use super::*;
 
+    fn meta() -> Meta {
+        Meta {
+            armyant_version: "0".into(),
+            git_commit: None,
+            scenario: "s".into(),
+            scenario_file: "s.toml".into(),
+            seed: 1,
+            config_hash: "h".into(),
+            started: "t".into(),
+            threads: None,
+            timing: Default::default(),
+        }
+    }
+
     #[test]
     fn rfc3339_formats_known_instants() {
         assert_eq!(rfc3339_utc(0), "1970-01-01T00:00:00Z");
@@ -480,17 +494,7 @@ mod tests {
     fn an_existing_non_empty_destination_is_refused() {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("x"), "1").unwrap();
-        let meta = Meta {
-            armyant_version: "0".into(),
-            git_commit: None,
-            scenario: "s".into(),
-            scenario_file: "s.toml".into(),
-            seed: 1,
-            config_hash: "h".into(),
-            started: "t".into(),
-            threads: None,
-            timing: Default::default(),
-        };
+        let meta = meta();
         let err = stage(&crate::TrialsRecord::default(), &meta, "", dir.path()).unwrap_err();
         assert!(matches!(err, OutputError::Exists(_)));
     }
@@ -534,17 +538,7 @@ mod tests {
     fn a_staged_run_dropped_without_commit_leaves_nothing() {
         let dir = tempfile::tempdir().unwrap();
         let dest = dir.path().join("run");
-        let meta = Meta {
-            armyant_version: "0".into(),
-            git_commit: None,
-            scenario: "s".into(),
-            scenario_file: "s.toml".into(),
-            seed: 1,
-            config_hash: "h".into(),
-            started: "t".into(),
-            threads: None,
-            timing: Default::default(),
-        };
+        let meta = meta();
         let staged = stage(&crate::TrialsRecord::default(), &meta, "", &dest).unwrap();
         assert!(staged.path().join("summary.json").exists());
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {

@@ -226,27 +226,21 @@ fn parse_header(no: usize, line: &str) -> Result<Header, RuleFileError> {
     let (l, lcol) = l.ok_or_else(|| err(no, Some(end), "the key `l=<bits>`", "end of line"))?;
     let (k, kcol) =
         k.ok_or_else(|| err(no, Some(end), "the key `k=<conditions>`", "end of line"))?;
-    if l == 0 {
-        return Err(err(no, Some(lcol), "l ≥ 1", "l=0"));
-    }
-    if k == 0 {
-        return Err(err(no, Some(kcol), "k ≥ 1", "k=0"));
-    }
-    if l > MAX_MESSAGE_BITS {
-        return Err(err(
-            no,
-            Some(lcol),
-            format!("l ≤ {MAX_MESSAGE_BITS}"),
-            format!("l={l}"),
-        ));
-    }
-    if k > MAX_CONDITIONS {
-        return Err(err(
-            no,
-            Some(kcol),
-            format!("k ≤ {MAX_CONDITIONS}"),
-            format!("k={k}"),
-        ));
+    for (key, v, col, max) in [
+        ("l", l, lcol, MAX_MESSAGE_BITS),
+        ("k", k, kcol, MAX_CONDITIONS),
+    ] {
+        if v == 0 {
+            return Err(err(no, Some(col), format!("{key} ≥ 1"), format!("{key}=0")));
+        }
+        if v > max {
+            return Err(err(
+                no,
+                Some(col),
+                format!("{key} ≤ {max}"),
+                format!("{key}={v}"),
+            ));
+        }
     }
     Ok((l, k, n))
 }

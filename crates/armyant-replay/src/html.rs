@@ -1,7 +1,6 @@
 //! HTML helpers and the atomic write.
 
 use crate::error::ReplayError;
-use std::io::Write as _;
 use std::path::Path;
 
 /// `s` escaped for HTML text and attribute values.
@@ -28,31 +27,12 @@ pub(crate) fn script_json(v: &serde_json::Value) -> String {
         .replace('<', "\\u003c")
 }
 
-/// Writes `contents` to `path` atomically: a temporary file in the same
-/// folder, synced, then renamed over `path`.
+/// Writes `contents` to `path` atomically ([`armyant_core::input::write_atomic`]).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), ReplayError> {
-    let io = |source| ReplayError::Io {
+    armyant_core::input::write_atomic(path, contents).map_err(|source| ReplayError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path
-        .file_name()
-        .map_or_else(|| "page".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(io)
+    })
 }
 
 #[cfg(test)]

@@ -175,15 +175,6 @@ fn collect(table: &toml::de::DeTable<'_>, prefix: &[String], out: &mut Vec<KeySp
     }
 }
 
-/// 1-based line and column of a byte offset.
-pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rfind('\n').map_or(offset, |i| offset - i - 1) + 1;
-    (line, column)
-}
-
 /// The key as a sweep author reads it: `vary."environment.crash"`.
 fn shown(path: &[&str]) -> String {
     path.iter()
@@ -208,7 +199,7 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn origin_at(&self, offset: usize, key: String) -> Origin {
-        let (line, column) = line_col(self.text, offset);
+        let (line, column) = armyant_scenario::load::line_col(self.text, offset);
         Origin {
             file: self.file.to_string(),
             line,
@@ -272,7 +263,7 @@ pub fn parse(text: &str, file: &str, stem: &str, base_dir: &Path) -> Result<Swee
     };
     let wire: SweepWire = toml::from_str(text).map_err(|e| {
         let offset = e.span().map_or(0, |s| s.start);
-        let (line, column) = line_col(text, offset);
+        let (line, column) = armyant_scenario::load::line_col(text, offset);
         SweepError::Syntax {
             file: file.to_string(),
             line,

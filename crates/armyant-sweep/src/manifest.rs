@@ -159,34 +159,11 @@ impl Manifest {
     }
 }
 
-/// Writes `contents` to `path` through a temporary file in the same folder
-/// and a rename, so a reader sees the old file or the new one, never half.
+/// Writes `contents` to `path` atomically ([`armyant_core::input::write_atomic`]),
+/// so a reader sees the old file or the new one, never half.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), SweepError> {
-    use std::io::Write as _;
-    let bad = |e: &dyn std::fmt::Display| SweepError::Write {
+    armyant_core::input::write_atomic(path, contents).map_err(|e| SweepError::Write {
         path: path.to_path_buf(),
         reason: e.to_string(),
-    };
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let dir = if dir.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        dir
-    };
-    std::fs::create_dir_all(dir).map_err(|e| bad(&e))?;
-    let name = path
-        .file_name()
-        .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(bad(&e));
-    }
-    Ok(())
+    })
 }

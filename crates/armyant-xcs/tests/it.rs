@@ -56,7 +56,15 @@ fn shared_suite_determinism() {
 }
 
 fn trained_mux6(problems: usize, seed: u64) -> (Xcs, armyant_xcs::protocol::SingleStepRun) {
-    let mut xcs = Xcs::new(XcsParams::default(), 6, 2).unwrap();
+    trained_mux6_with(XcsParams::default(), problems, seed)
+}
+
+fn trained_mux6_with(
+    params: XcsParams,
+    problems: usize,
+    seed: u64,
+) -> (Xcs, armyant_xcs::protocol::SingleStepRun) {
+    let mut xcs = Xcs::new(params, 6, 2).unwrap();
     let mut task = Mux(Multiplexer::new(6).unwrap());
     let s = SeedStreams::new(seed);
     let (mut env, mut rng) = (s.stream("env"), s.stream("xcs"));
@@ -303,18 +311,7 @@ fn a_tiny_alpha_never_makes_fitness_nan() {
         alpha: 5e-324,
         ..XcsParams::default()
     };
-    let mut xcs = Xcs::new(p, 6, 2).unwrap();
-    let mut task = Mux(Multiplexer::new(6).unwrap());
-    let s = SeedStreams::new(3);
-    let (mut env, mut rng) = (s.stream("env"), s.stream("xcs"));
-    let opts = SingleStepOptions {
-        problems: 2000,
-        reward_correct: 1.0,
-        reward_wrong: 0.0,
-        sample_every: 500,
-        stop_after_100: None,
-    };
-    let run = run_single_step(&mut xcs, &mut task, &opts, &mut env, &mut rng).unwrap();
+    let (xcs, run) = trained_mux6_with(p, 2000, 3);
     assert_eq!(run.problems_run, 2000);
     let pop = xcs.export();
     let json = serde_json::to_string(&pop).unwrap();

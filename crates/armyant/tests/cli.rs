@@ -1,24 +1,11 @@
 //! The CLI end to end: bad input exits 2 and writes nothing; `list` and
 //! `rules show`. (Every shipped scenario's run: `family_suite.rs`.)
 
+mod common;
+
+use common::{armyant, repo, text};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn armyant(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armyant"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn repo() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use std::process::Command;
 
 #[test]
 fn an_invalid_scenario_exits_2_names_file_line_and_key_and_writes_nothing() {

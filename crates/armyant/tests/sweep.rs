@@ -4,22 +4,13 @@
 //! table; the Slurm array script; bad sweep files exit 2 naming the file,
 //! line and key.
 
+mod common;
+
+use common::{armyant, text};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::SystemTime;
-
-fn armyant(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_armyant"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
 
 fn ok(o: &Output) -> String {
     assert_eq!(

@@ -90,14 +90,14 @@ fn a_key_the_experiment_ignores_is_rejected_and_the_resolved_form_omits_it() {
 /// validate and then panic in the pallet experiment.
 #[test]
 fn a_heartbeat_run_lasts_at_least_one_step() {
-    let text = SWEEP.replace(
+    let short = SWEEP.replace(
         "form = \"diffusive\"",
         "form = \"diffusive\"\nduration = 0.001",
     );
-    let err = load(&text).unwrap_err();
+    let err = load(&short).unwrap_err();
+    let must_fit = matches!(err.violation(), Some(Violation::MustFit { .. }));
     assert!(
-        matches!(err.violation(), Some(Violation::MustFit { .. })),
+        must_fit && err.to_string().contains("heartbeat.duration"),
         "{err}"
     );
-    assert!(err.to_string().contains("heartbeat.duration"), "{err}");
 }

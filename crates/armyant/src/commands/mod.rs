@@ -49,3 +49,25 @@ pub fn load(scenario: &str, sets: &[String]) -> Result<LoadedScenario, CliError>
         ))),
     }
 }
+
+/// A progress bar over `total` runs on a terminal's stderr (hidden
+/// otherwise), as `run` and `sweep` show it.
+pub fn progress_bar(total: usize, name: &str) -> Result<indicatif::ProgressBar, CliError> {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use std::io::IsTerminal as _;
+    let bar = ProgressBar::with_draw_target(
+        Some(total as u64),
+        if std::io::stderr().is_terminal() {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        },
+    );
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, eta {eta})")
+            .map_err(|e| CliError::Failed(e.into()))?
+            .progress_chars("=> "),
+    );
+    bar.set_message(name.to_string());
+    Ok(bar)
+}

@@ -4,8 +4,6 @@ use crate::CliError;
 use crate::args::RunArgs;
 use anyhow::anyhow;
 use armyant_experiment::{Claim, Meta, RunOptions, output};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::io::Write as _;
 
 /// Runs a scenario and writes its run folder.
@@ -45,21 +43,8 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         _ => CliError::BadInput(e.into()),
     })?;
 
-    let jobs = armyant_experiment::jobs(scenario) as u64;
-    let bar = ProgressBar::with_draw_target(
-        Some(jobs),
-        if std::io::stderr().is_terminal() {
-            ProgressDrawTarget::stderr()
-        } else {
-            ProgressDrawTarget::hidden()
-        },
-    );
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, eta {eta})")
-            .map_err(|e| CliError::Failed(e.into()))?
-            .progress_chars("=> "),
-    );
-    bar.set_message(scenario.name.clone());
+    let jobs = armyant_experiment::jobs(scenario);
+    let bar = super::progress_bar(jobs, &scenario.name)?;
     let progress = |done: usize, total: usize| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);

@@ -5,8 +5,7 @@ use crate::args::{SweepArgs, SweepCollectArgs, SweepCommand, SweepRunOneArgs};
 use crate::{CliError, builtin};
 use anyhow::anyhow;
 use armyant_sweep::{Event, Manifest, RunEnv, SweepError};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
+use indicatif::ProgressBar;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -37,23 +36,8 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     }
 }
 
-/// A progress bar over `total` runs on a terminal's stderr (hidden otherwise).
 fn bar(total: usize, name: &str) -> Result<ProgressBar, CliError> {
-    let bar = ProgressBar::with_draw_target(
-        Some(total as u64),
-        if std::io::stderr().is_terminal() {
-            ProgressDrawTarget::stderr()
-        } else {
-            ProgressDrawTarget::hidden()
-        },
-    );
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} runs ({elapsed}, eta {eta})")
-            .map_err(|e| CliError::Failed(e.into()))?
-            .progress_chars("=> "),
-    );
-    bar.set_message(name.to_string());
-    Ok(bar)
+    super::progress_bar(total, name)
 }
 
 fn on_event<'a>(bar: &'a ProgressBar, name: &'a str) -> impl FnMut(Event) + 'a {
