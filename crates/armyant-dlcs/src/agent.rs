@@ -534,6 +534,13 @@ impl<T: Transport> DlcsAgent<T> {
         }
     }
 
+    /// Sets what the agent's classifier system does in a cycle no rule
+    /// matches ([`ClassifierSystem::set_no_match`]; default
+    /// [`NoMatch::Stop`](armyant_lcs::NoMatch::Stop)).
+    pub fn set_no_match(&mut self, policy: armyant_lcs::NoMatch) {
+        self.lcs.set_no_match(policy);
+    }
+
     /// The classifier system.
     pub fn lcs(&self) -> &ClassifierSystem {
         &self.lcs

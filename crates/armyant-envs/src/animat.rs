@@ -113,6 +113,67 @@ impl Default for AnimatSensorParams {
     }
 }
 
+/// What a move that hits an obstacle does to the robot's motion (a
+/// reconstruction choice, issue 14). Both seed papers give only the
+/// payoff: "Crashing is always penalized" (SPIE 2591 §3); "the agent is
+/// penalized … for crashing into an obstacle" (DLCS §IV). The penalty
+/// `W_crash` applies under every model.
+///
+/// Wire form: `"block" | "slide" | "pass"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CrashModel {
+    /// The robot keeps its place; its heading still turns as commanded (the
+    /// tread slips against the obstacle). armyant's model before issue 14.
+    Block,
+    /// The robot's round body moves to the first contact, then along the
+    /// obstacle's surface by the tangential part of the rest of the move
+    /// (frictionless contact, [`World::slide_disc`]); the heading turns as
+    /// commanded. The default: the seed's robot is a round rigid body
+    /// (radius 1) under a kinematic model, and the seed names no friction
+    /// or other contact law that would stop the tangential motion.
+    #[default]
+    Slide,
+    /// The robot moves as commanded, through obstacles; a move that ends
+    /// overlapping one is a crash (penalised). The arena walls still block
+    /// (as `block`), so a robot cannot leave a bounded map.
+    Pass,
+}
+
+impl CrashModel {
+    /// Every model, in documentation order.
+    pub const ALL: [CrashModel; 3] = [CrashModel::Block, CrashModel::Slide, CrashModel::Pass];
+
+    /// The wire name.
+    pub fn name(self) -> &'static str {
+        match self {
+            CrashModel::Block => "block",
+            CrashModel::Slide => "slide",
+            CrashModel::Pass => "pass",
+        }
+    }
+
+    /// The model with this wire name.
+    pub fn from_name(name: &str) -> Option<CrashModel> {
+        CrashModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The wire names, comma separated (for error messages).
+    pub fn names() -> String {
+        CrashModel::ALL.map(CrashModel::name).join(", ")
+    }
+}
+
+/// Default trial length of the animat and the multi-animat, in steps (a
+/// reconstruction choice, issue 14). The seed gives no step limit: its
+/// trials end at the goal, and its figures (SPIE Figure 4 a–d, DLCS
+/// Figure 2) show complete trajectories from start to goal. A cap is
+/// still needed so a robot that never arrives ends its trial; 2,000 steps
+/// of 15 is about 30 straight-line start-to-goal distances on either map
+/// (about 990 units on `spie`, 700 on `dlcs-two-walls`), so the cap
+/// ends only trials that are lost, not slow ones.
+pub const DEFAULT_MAX_STEPS: u32 = 2000;
+
 /// Settings of the animat task.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -127,8 +188,11 @@ pub struct AnimatParams {
     pub half_track: Real,
     /// The trial succeeds when the robot centre is this close to the goal.
     pub goal_radius: Real,
-    /// Steps before a trial times out.
+    /// Steps before a trial times out (default [`DEFAULT_MAX_STEPS`]).
     pub max_steps: u32,
+    /// What a crash does to the motion (the penalty always applies).
+    #[serde(default)]
+    pub crash: CrashModel,
     /// Start positions are drawn uniformly within this distance of the map's start.
     pub start_jitter: Real,
     /// When true the start heading is uniform in [0, 2π); else the map's heading.
@@ -146,7 +210,8 @@ impl Default for AnimatParams {
             radius: 1.0,
             half_track: 15.0,
             goal_radius: 25.0,
-            max_steps: 400,
+            max_steps: DEFAULT_MAX_STEPS,
+            crash: CrashModel::default(),
             start_jitter: 40.0,
             random_heading: true,
             sensors: AnimatSensorParams::default(),
@@ -507,12 +572,33 @@ impl Environment for Animat {
             self.params.half_track,
             1.0,
         );
-        let crashed = self.world.disc_collides(next.x, next.y, self.params.radius);
+        let r = self.params.radius;
+        let crashed = self.world.disc_collides(next.x, next.y, r);
         if crashed {
-            // The tread slips against the obstacle: the robot keeps its place
-            // but its heading turns, so a stuck robot can still turn away.
-            self.pose.theta = next.theta;
             self.crashes += 1;
+            match self.params.crash {
+                // The tread slips against the obstacle: the robot keeps its
+                // place but its heading turns, so it can still turn away.
+                CrashModel::Block => self.pose.theta = next.theta,
+                CrashModel::Slide => {
+                    let (x, y) = self.world.slide_disc(
+                        self.pose.x,
+                        self.pose.y,
+                        next.x - self.pose.x,
+                        next.y - self.pose.y,
+                        r,
+                    );
+                    self.pose = Pose {
+                        x,
+                        y,
+                        theta: next.theta,
+                    };
+                }
+                CrashModel::Pass if self.world.disc_inside_bounds(next.x, next.y, r) => {
+                    self.pose = next;
+                }
+                CrashModel::Pass => self.pose.theta = next.theta,
+            }
         } else {
             self.pose = next;
         }
@@ -762,6 +848,84 @@ mod tests {
         assert_eq!(e.crashes(), 1);
         assert!(out.payoff < -1.0);
         assert!(!e.world.disc_collides(e.pose.x, e.pose.y, 1.0));
+    }
+
+    fn with_crash(crash: CrashModel) -> Animat {
+        let params = AnimatParams {
+            crash,
+            ..AnimatParams::default()
+        };
+        Animat::new(params, crate::multi_animat::two_walls()).unwrap()
+    }
+
+    /// A robot at 45° below the first wall of `dlcs-two-walls` (its bottom
+    /// face at y = 90, x from −450 to 150), driving forward into it.
+    fn drive_obliquely_into_the_wall(e: &mut Animat) -> (Pose, Pose, Outcome<AnimatSensors>) {
+        let mut rng = SeedStreams::new(0).stream("env");
+        e.reset(&mut rng);
+        e.pose = Pose {
+            x: -100.0,
+            y: 80.0,
+            theta: PI / 4.0,
+        };
+        let before = e.pose;
+        let out = e.step(
+            &Wheels {
+                left: true,
+                right: true,
+            },
+            &mut rng,
+        );
+        (before, e.pose, out)
+    }
+
+    #[test]
+    fn the_default_crash_model_is_slide() {
+        assert_eq!(AnimatParams::default().crash, CrashModel::Slide);
+        assert_eq!(AnimatParams::default().max_steps, DEFAULT_MAX_STEPS);
+    }
+
+    #[test]
+    fn a_sliding_crash_moves_along_the_obstacle_surface() {
+        let mut e = with_crash(CrashModel::Slide);
+        let (before, after, out) = drive_obliquely_into_the_wall(&mut e);
+        assert_eq!(e.crashes(), 1);
+        assert!(out.payoff < 0.0, "the crash is penalised: {}", out.payoff);
+        // It reaches the wall's face (centre one radius below y = 90) and
+        // moves along it (+x): further than to the contact point alone.
+        assert!((after.y - 89.0).abs() < 1e-6, "{after:?}");
+        let to_contact = 9.0; // (89 − 80) along x at 45°
+        assert!(after.x - before.x > to_contact + 1.0, "{before:?} -> {after:?}");
+        assert!(!e.world.disc_collides(after.x, after.y, 1.0));
+    }
+
+    #[test]
+    fn a_blocked_crash_keeps_the_robot_in_place() {
+        let mut e = with_crash(CrashModel::Block);
+        let (before, after, out) = drive_obliquely_into_the_wall(&mut e);
+        assert_eq!(e.crashes(), 1);
+        assert!(out.payoff < 0.0);
+        assert_eq!((after.x, after.y), (before.x, before.y));
+    }
+
+    #[test]
+    fn a_passing_crash_moves_into_the_obstacle_and_is_penalised() {
+        let mut e = with_crash(CrashModel::Pass);
+        let (before, after, out) = drive_obliquely_into_the_wall(&mut e);
+        assert_eq!(e.crashes(), 1);
+        assert!(out.payoff < 0.0);
+        let step = 15.0 / 2f64.sqrt();
+        assert!((after.x - before.x - step).abs() < 1e-9, "{after:?}");
+        assert!(e.world.disc_collides(after.x, after.y, 1.0), "inside the wall");
+    }
+
+    #[test]
+    fn crash_model_names_round_trip_and_unknown_names_are_refused() {
+        for m in CrashModel::ALL {
+            assert_eq!(CrashModel::from_name(m.name()), Some(m));
+        }
+        assert_eq!(CrashModel::from_name("bounce"), None);
+        assert_eq!(CrashModel::names(), "block, slide, pass");
     }
 
     #[test]

@@ -51,6 +51,57 @@ pub fn two_walls() -> AnimatMap {
     }
 }
 
+/// Name of the map-sensitivity variant with the goal off the walls' middle.
+pub const GOAL_ASIDE: &str = "dlcs-goal-aside";
+
+/// Name of the map-sensitivity variant with a third wall.
+pub const THREE_WALLS: &str = "dlcs-three-walls";
+
+/// The multi-animat's built-in maps: [`TWO_WALLS`] (the seed's Figure 2)
+/// and two map-sensitivity variants, [`GOAL_ASIDE`] and [`THREE_WALLS`]
+/// (issue 14: where does the DLCS result hold?).
+pub const MAPS: [&str; 3] = [TWO_WALLS, GOAL_ASIDE, THREE_WALLS];
+
+/// A built-in multi-animat map by name (see [`MAPS`]).
+pub fn builtin(name: &str) -> Option<AnimatMap> {
+    match name {
+        TWO_WALLS => Some(two_walls()),
+        GOAL_ASIDE => Some(goal_aside()),
+        THREE_WALLS => Some(three_walls()),
+        _ => None,
+    }
+}
+
+/// [`two_walls`] with the goal moved from above the walls' middle to
+/// (−300, 450), above the left part of the second wall's gap: the
+/// straight line from the start area still crosses the first wall, not
+/// the second, and a rule that only steers at the goal now has to get
+/// round the first wall on the side away from the goal.
+pub fn goal_aside() -> AnimatMap {
+    AnimatMap {
+        name: GOAL_ASIDE.into(),
+        goal: (-300.0, 450.0),
+        ..two_walls()
+    }
+}
+
+/// [`two_walls`] with a third long wall at y = −50 (x from −150 to 450,
+/// the second wall's extent) between the start area and the first wall:
+/// the gaps alternate left, right, left, so the path must zigzag three
+/// times.
+pub fn three_walls() -> AnimatMap {
+    let mut m = two_walls();
+    m.name = THREE_WALLS.into();
+    m.obstacles.push(Shape::Rect {
+        x: 150.0,
+        y: -50.0,
+        half_width: 300.0,
+        half_height: 10.0,
+        angle: 0.0,
+    });
+    m
+}
+
 /// Several animats on one map.
 #[derive(Debug, Clone)]
 pub struct MultiAnimat {
@@ -158,6 +209,16 @@ mod tests {
             });
             assert!(blocked, "agent {i} at ({x0}, {y0}) sees a clear line");
         }
+    }
+
+    #[test]
+    fn every_multi_animat_map_builds_with_its_start_and_goal_free() {
+        for name in MAPS {
+            let m = builtin(name).unwrap();
+            assert_eq!(m.name, name);
+            MultiAnimat::new(AnimatParams::default(), m, 2, 200.0).unwrap();
+        }
+        assert!(builtin("moon").is_none());
     }
 
     /// The hand-coded Boolean rules of the single animat get round both

@@ -32,7 +32,8 @@ impl Controller<AnimatSensors, Wheels> for LcsAgent {
     fn act(&mut self, observation: &AnimatSensors, rng: &mut Rng) -> Wheels {
         interface::encode(observation, &mut self.message);
         let out = self.lcs.cycle(std::slice::from_ref(&self.message), rng);
-        // No eligible rule means no posting: the treads stay off.
+        // No posting (no rule matched under `NoMatch::Stop`, or `hold`
+        // before the trial's first posting): the treads stay off.
         out.first().map(interface::decode).unwrap_or_default()
     }
 
@@ -119,14 +120,20 @@ impl AnimatController {
         };
         Ok(match kind {
             ControllerKind::Random => AnimatController::Random(RandomWheels),
-            ControllerKind::Rules { rules, params, .. } => {
-                let lcs = ClassifierSystem::from_rules(
+            ControllerKind::Rules {
+                rules,
+                params,
+                no_match,
+                ..
+            } => {
+                let mut lcs = ClassifierSystem::from_rules(
                     params.clone(),
                     rules.clone(),
                     CreditParams::None,
                     DiscoveryParams::None,
                 )
                 .map_err(err)?;
+                lcs.set_no_match(*no_match);
                 AnimatController::Lcs(Box::new(LcsAgent::new(lcs)))
             }
             ControllerKind::Lcs {
@@ -134,8 +141,9 @@ impl AnimatController {
                 credit,
                 discovery,
                 initial,
+                no_match,
             } => {
-                let lcs = match initial {
+                let mut lcs = match initial {
                     Some((_, rules)) => ClassifierSystem::from_rules(
                         params.clone(),
                         rules.clone(),
@@ -150,6 +158,7 @@ impl AnimatController {
                     ),
                 }
                 .map_err(err)?;
+                lcs.set_no_match(*no_match);
                 AnimatController::Lcs(Box::new(LcsAgent::new(lcs)))
             }
             ControllerKind::Qlcs {
@@ -157,8 +166,9 @@ impl AnimatController {
                 credit,
                 discovery,
                 table,
+                no_match,
             } => {
-                let lcs = if *table {
+                let mut lcs = if *table {
                     let mut p = params.clone();
                     p.population = 64;
                     ClassifierSystem::from_rules(
@@ -176,6 +186,7 @@ impl AnimatController {
                     )
                 }
                 .map_err(err)?;
+                lcs.set_no_match(*no_match);
                 AnimatController::Lcs(Box::new(LcsAgent::new(lcs)))
             }
         })
@@ -268,6 +279,95 @@ mod tests {
             assert_eq!(cmds.len(), 4);
         }
         assert!(t.rules.iter().all(|r| r.strength == 0.5));
+    }
+
+    /// An LCS of fully specific random rules (`dont_care_probability = 0`)
+    /// matches few of the 16 detector states; `no_match` is as given (or the
+    /// default when `None`).
+    fn specific_lcs(no_match: Option<&str>) -> AnimatController {
+        let nm = no_match.map_or(String::new(), |p| format!("no_match = \"{p}\"\n"));
+        let text = format!(
+            "[scenario]\nname = \"q\"\nseeds = 1\ntrials = 1\n\n[environment]\ntype = \"animat\"\n\n\
+             [controllers.l]\ntype = \"lcs\"\npopulation = 4\ndont_care_probability = 0.0\n\
+             discovery = {{ type = \"none\" }}\n{nm}"
+        );
+        let s = armyant_scenario::load_str(&text, "q.toml", std::path::Path::new("."), &[])
+            .unwrap()
+            .scenario;
+        let armyant_scenario::Family::Trials(t) = &s.family else {
+            panic!()
+        };
+        let mut rng = SeedStreams::new(3).stream("init");
+        AnimatController::build("l", &t.controllers[0].kind, &mut rng).unwrap()
+    }
+
+    /// Every detector state in turn, 4 times; the number of cycles in
+    /// which the classifier system posted nothing.
+    fn silent_cycles(c: &mut AnimatController) -> usize {
+        let mut rng = SeedStreams::new(4).stream("controller");
+        let mut silent = 0;
+        for k in 0..64u8 {
+            let bits = k % 16;
+            let s = AnimatSensors {
+                left_obstacle: bits & 8 != 0,
+                right_obstacle: bits & 4 != 0,
+                left_goal: bits & 2 != 0,
+                right_goal: bits & 1 != 0,
+            };
+            let _ = c.act(&s, &mut rng);
+            let AnimatController::Lcs(a) = &*c else {
+                panic!()
+            };
+            silent += usize::from(a.lcs().outputs().is_empty());
+            c.reinforce(0.5, &mut rng);
+        }
+        silent
+    }
+
+    #[test]
+    fn under_the_default_no_match_policy_an_agent_posts_an_action_every_cycle() {
+        let mut c = specific_lcs(None);
+        let AnimatController::Lcs(a) = &c else {
+            panic!()
+        };
+        assert_eq!(a.lcs().no_match(), armyant_lcs::NoMatch::Cover);
+        assert_eq!(silent_cycles(&mut c), 0);
+        let AnimatController::Lcs(a) = &c else {
+            panic!()
+        };
+        assert!(a.lcs().covered() > 0, "the rules never failed to match");
+        // `random` posts every cycle too; `stop` leaves the treads off.
+        assert_eq!(silent_cycles(&mut specific_lcs(Some("random"))), 0);
+        assert!(silent_cycles(&mut specific_lcs(Some("stop"))) > 0);
+    }
+
+    #[test]
+    fn an_unknown_no_match_policy_is_refused_with_its_key_and_the_alternatives() {
+        let text = "[scenario]\nname = \"q\"\nseeds = 1\ntrials = 1\n\n[environment]\ntype = \"animat\"\ncrash = \"bounce\"\n\n[controllers.l]\ntype = \"lcs\"\nno_match = \"freeze\"\n";
+        let e = armyant_scenario::load_str(text, "q.toml", std::path::Path::new("."), &[])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("q.toml:8:") && e.contains("environment.crash") && e.contains("block, slide, pass"),
+            "{e}"
+        );
+        let fixed = text.replace("bounce", "pass");
+        let e = armyant_scenario::load_str(&fixed, "q.toml", std::path::Path::new("."), &[])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("controllers.l.no_match")
+                && e.contains("unknown no-match policy `freeze`")
+                && e.contains("stop, random, hold, cover"),
+            "{e}"
+        );
+        // `--set` values are checked the same way.
+        let o = armyant_scenario::Override::parse("controllers.l.no_match=\"later\"").unwrap();
+        let ok = text.replace("crash = \"bounce\"\n", "").replace("no_match = \"freeze\"\n", "");
+        let e = armyant_scenario::load_str(&ok, "q.toml", std::path::Path::new("."), &[o])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("controllers.l.no_match") && e.contains("later"), "{e}");
     }
 
     #[test]

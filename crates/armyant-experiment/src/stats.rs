@@ -56,8 +56,100 @@ pub fn median(mut xs: Vec<Real>) -> Real {
     }
 }
 
+/// The complementary error function, `erfc(x) = 1 − erf(x)`, by the
+/// Chebyshev fit of Numerical Recipes (2nd ed., §6.2, `erfcc`): fractional
+/// error below 1.2·10⁻⁷ everywhere.
+pub fn erfc(x: Real) -> Real {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87
+                                    + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 { r } else { 2.0 - r }
+}
+
+/// Two-sided p-value of the pooled two-proportion z-test of `k1` of `n1`
+/// against `k2` of `n2`: `z = (p̂₁ − p̂₂) / √(p̂(1 − p̂)(1/n₁ + 1/n₂))` with
+/// the pooled `p̂ = (k₁ + k₂)/(n₁ + n₂)`, `p = erfc(|z|/√2)`. 1 when both
+/// proportions are 0 or both 1 (no evidence of a difference); NaN when a
+/// sample is empty. The normal approximation wants `n·p̂` and `n·(1 − p̂)`
+/// of at least about 5 in each sample.
+pub fn two_proportion_p_value(k1: usize, n1: usize, k2: usize, n2: usize) -> Real {
+    if n1 == 0 || n2 == 0 {
+        return Real::NAN;
+    }
+    let (n1f, n2f) = (n1 as Real, n2 as Real);
+    let pooled = (k1 + k2) as Real / (n1f + n2f);
+    let var = pooled * (1.0 - pooled) * (1.0 / n1f + 1.0 / n2f);
+    if var <= 0.0 {
+        return 1.0;
+    }
+    let z = (k1 as Real / n1f - k2 as Real / n2f) / var.sqrt();
+    erfc(z.abs() / std::f64::consts::SQRT_2).min(1.0)
+}
+
+/// Two-sided exact sign test: the probability, under a fair coin, of a
+/// split of `wins + losses` untied pairs at least as uneven as the one
+/// seen (`min(1, 2·P(X ≤ min(wins, losses)))`, `X ~ Binomial(n, ½)`). 1
+/// when there are no untied pairs.
+pub fn sign_test_p_value(wins: usize, losses: usize) -> Real {
+    let n = wins + losses;
+    if n == 0 {
+        return 1.0;
+    }
+    let k = wins.min(losses);
+    // Sum C(n, i)·2⁻ⁿ for i ≤ k in log space (n may be large).
+    let ln_half_n = -(n as Real) * std::f64::consts::LN_2;
+    let mut ln_c = 0.0; // ln C(n, 0)
+    let mut tail = 0.0;
+    for i in 0..=k {
+        if i > 0 {
+            ln_c += ((n - i + 1) as Real).ln() - (i as Real).ln();
+        }
+        tail += (ln_c + ln_half_n).exp();
+    }
+    (2.0 * tail).min(1.0)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn the_two_proportion_test_matches_hand_computed_values() {
+        use super::two_proportion_p_value as p;
+        // 30/100 vs 10/100: p̂ = 0.2, se = √(0.2·0.8·0.02) = 0.05657, z = 3.536,
+        // two-sided p = 4.07e-4.
+        assert!((p(30, 100, 10, 100) - 4.07e-4).abs() < 1e-5, "{}", p(30, 100, 10, 100));
+        assert_eq!(p(0, 100, 0, 100), 1.0);
+        assert!((p(10, 100, 10, 100) - 1.0).abs() < 1e-6);
+        assert!(p(0, 0, 1, 2).is_nan());
+        // Symmetric in the two samples.
+        assert!((p(12, 50, 20, 60) - p(20, 60, 12, 50)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn erfc_matches_known_values() {
+        assert!((super::erfc(0.0) - 1.0).abs() < 1e-7);
+        assert!((super::erfc(1.0) - 0.157_299_207).abs() < 1e-7);
+        assert!((super::erfc(-1.0) - 1.842_700_793).abs() < 1e-7);
+    }
+
+    #[test]
+    fn the_sign_test_matches_the_binomial_tail() {
+        use super::sign_test_p_value as p;
+        // 9 of 10: 2·(1 + 10)/1024 = 0.021484375.
+        assert!((p(9, 1) - 0.021_484_375).abs() < 1e-12);
+        assert!((p(1, 9) - p(9, 1)).abs() < 1e-15);
+        assert_eq!(p(5, 5), 1.0);
+        assert_eq!(p(0, 0), 1.0);
+    }
+
     use super::*;
 
     #[test]

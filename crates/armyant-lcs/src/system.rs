@@ -7,12 +7,15 @@ use crate::classifier::Classifier;
 use crate::credit::{CreditAssignment, CreditContext, CreditParams};
 use crate::discovery::{DiscoveryContext, DiscoveryParams, RuleDiscovery};
 use crate::error::LcsError;
+use crate::condition::{Symbol, Ternary};
 use crate::message::{Message, MessageList};
-use crate::population::random_population;
+use crate::no_match::NoMatch;
+use crate::population::{random_population, random_word};
 use crate::rulefile::RuleBase;
 use crate::selection::{Selection, select_winners};
 use crate::tags::{TagKind, TagLayout};
 use armyant_core::Rng;
+use rand::Rng as _;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -173,6 +176,13 @@ pub struct ClassifierSystem {
     tick: u64,
     last_discovery_tick: Option<u64>,
     learning: bool,
+    no_match: NoMatch,
+    /// The last effector posting of this trial (for [`NoMatch::Hold`]).
+    last_output: Option<Message>,
+    /// Cycles in which no rule matched (before any covering).
+    no_match_cycles: u64,
+    /// Rules created by covering.
+    covered: u64,
 }
 
 impl fmt::Debug for ClassifierSystem {
@@ -269,6 +279,10 @@ impl ClassifierSystem {
             tick: 0,
             last_discovery_tick: None,
             learning: true,
+            no_match: NoMatch::Stop,
+            last_output: None,
+            no_match_cycles: 0,
+            covered: 0,
             params,
             population,
             credit,
@@ -317,14 +331,15 @@ impl ClassifierSystem {
         self.winners.clear();
         self.winner_positions.clear();
         self.suppliers.clear();
-        let messages = self.board.messages();
-        for (i, c) in self.population.iter().enumerate() {
-            let Some(first) = match_all(c, messages) else {
-                continue;
-            };
-            self.eligible.push(i);
-            c.action
-                .resolve_into(&messages[first], self.actions.push_slot());
+        self.match_board();
+        if self.eligible.is_empty() {
+            self.no_match_cycles += 1;
+            if self.no_match == NoMatch::Cover
+                && let Some(m) = sensor_messages.iter().find(|m| m.len() == l)
+            {
+                self.cover(m, rng);
+                self.match_board();
+            }
         }
         if self.learning {
             self.with_credit(|credit, ctx| credit.before_selection(ctx));
@@ -382,6 +397,31 @@ impl ClassifierSystem {
             }
         }
         std::mem::swap(&mut self.board, &mut self.next_board);
+        if self.outputs.len() == 0 && self.eligible.is_empty() {
+            match self.no_match {
+                NoMatch::Stop | NoMatch::Cover => {}
+                NoMatch::Random => {
+                    let mut m = Message::zeros(l);
+                    for i in 0..l {
+                        m.set(i, rng.random::<bool>());
+                    }
+                    let tags = &self.params.tags;
+                    tags.stamp_message(&mut m, &tags.effector);
+                    self.outputs.push_copy(&m);
+                }
+                NoMatch::Hold => {
+                    if let Some(m) = &self.last_output {
+                        self.outputs.push_copy(m);
+                    }
+                }
+            }
+        }
+        if let Some(m) = self.outputs.as_slice().first() {
+            match &mut self.last_output {
+                Some(last) if last.len() == m.len() => last.clone_from(m),
+                slot => *slot = Some(m.clone()),
+            }
+        }
 
         for c in &mut self.population {
             c.age += 1;
@@ -394,6 +434,90 @@ impl ClassifierSystem {
         }
         self.tick += 1;
         self.outputs.as_slice()
+    }
+
+    /// Step 2's matching: the eligible set and each eligible rule's action
+    /// resolved against the message its first condition matched.
+    fn match_board(&mut self) {
+        self.eligible.clear();
+        self.actions.clear();
+        let messages = self.board.messages();
+        for (i, c) in self.population.iter().enumerate() {
+            let Some(first) = match_all(c, messages) else {
+                continue;
+            };
+            self.eligible.push(i);
+            c.action
+                .resolve_into(&messages[first], self.actions.push_slot());
+        }
+    }
+
+    /// [`NoMatch::Cover`]: writes a rule matching `message` over a weak rule
+    /// and returns its index. Every condition is `message` with each
+    /// non-tag bit generalised to `#` with probability
+    /// `dont_care_probability`; the action is random from {0, 1, #} with the
+    /// effector tag; the strength is the population's mean (at least the
+    /// floor); the victim is drawn by roulette on `max_j S_j − S_i`
+    /// (uniformly when all strengths are equal), so the strongest rule is
+    /// never replaced. Board messages the victim posted are retired.
+    fn cover(&mut self, message: &Message, rng: &mut Rng) -> usize {
+        let l = self.params.message_len;
+        let p = self.params.dont_care_probability;
+        let k = self.params.conditions_per_rule;
+        let mut condition = Ternary::all_hash(l);
+        for i in 0..l {
+            let general = !self.protected.get(i).copied().unwrap_or(false)
+                && rng.random::<f64>() < p;
+            let s = if general {
+                Symbol::Hash
+            } else {
+                Symbol::from_bit(message.get(i))
+            };
+            condition.set(i, s);
+        }
+        let mut action = random_word(l, p, rng);
+        let tags = &self.params.tags;
+        tags.stamp(&mut action, &tags.effector);
+        let n = self.population.len();
+        let mean = self.population.iter().map(|c| c.strength).sum::<Real>() / n.max(1) as Real;
+        let strength = if mean.is_finite() {
+            mean.max(self.params.strength_floor)
+        } else {
+            self.params.initial_strength
+        };
+        let victim = weak_rule(&self.population, rng);
+        let slot = &mut self.population[victim];
+        slot.conditions = vec![condition; k];
+        slot.action = action;
+        slot.strength = strength;
+        slot.age = 0;
+        slot.experience = 0;
+        slot.fired = 0;
+        self.board.retire(victim);
+        self.credit.replaced(victim);
+        self.covered += 1;
+        victim
+    }
+
+    /// Sets the [`NoMatch`] policy (the default is [`NoMatch::Stop`]).
+    pub fn set_no_match(&mut self, policy: NoMatch) {
+        self.no_match = policy;
+    }
+
+    /// The [`NoMatch`] policy in use.
+    pub fn no_match(&self) -> NoMatch {
+        self.no_match
+    }
+
+    /// Cycles so far in which no rule matched the board (counted before
+    /// any covering).
+    pub fn no_match_cycles(&self) -> u64 {
+        self.no_match_cycles
+    }
+
+    /// Rules created by covering so far.
+    pub fn covered(&self) -> u64 {
+        self.covered
     }
 
     /// [`cycle`](Self::cycle), but a sensor message of the wrong length is
@@ -526,6 +650,7 @@ impl ClassifierSystem {
         self.winner_positions.clear();
         self.suppliers.clear();
         self.outputs.clear();
+        self.last_output = None;
         self.credit.end_trial();
     }
 
@@ -628,6 +753,31 @@ fn match_all(c: &Classifier, messages: &[Message]) -> Option<usize> {
         }
     }
     first
+}
+
+/// A rule drawn by roulette on `max_j S_j − S_i`; uniform when all are
+/// equal (the population is never empty: `population ≥ 1` is checked).
+fn weak_rule(population: &[Classifier], rng: &mut Rng) -> usize {
+    let max = population
+        .iter()
+        .map(|c| c.strength)
+        .fold(Real::NEG_INFINITY, Real::max);
+    let total: Real = population.iter().map(|c| max - c.strength).sum();
+    if !(total > 0.0 && total.is_finite()) {
+        return rng.random_range(0..population.len());
+    }
+    let mut spin = rng.random::<Real>() * total;
+    for (i, c) in population.iter().enumerate() {
+        spin -= max - c.strength;
+        if spin < 0.0 {
+            return i;
+        }
+    }
+    population
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.strength.total_cmp(&b.1.strength))
+        .map_or(0, |(i, _)| i)
 }
 
 fn clamp(population: &mut [Classifier], floor: Real) {

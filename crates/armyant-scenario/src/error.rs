@@ -95,6 +95,17 @@ pub enum Violation {
         /// The accepted values.
         expected: String,
     },
+    /// A reconstruction choice (issue 14) with an unknown value, e.g.
+    /// `environment.crash = "bounce"`.
+    #[error("unknown {choice} `{got}`, expected one of: {expected}")]
+    UnknownChoice {
+        /// What is chosen, e.g. `"crash model"`.
+        choice: &'static str,
+        /// The value found.
+        got: String,
+        /// The accepted values.
+        expected: String,
+    },
     /// A key that means nothing for this `type`.
     #[error("does not apply to a `{kind}` {family}")]
     KeyDoesNotApply {

@@ -22,7 +22,8 @@
 //!
 //! A scenario's shapes → [`World::new`] (validated once) → each step the
 //! caller turns commands into new poses with the kinematics, checks
-//! [`World::disc_collides`] (a crash: keep the old pose), then reads sensors
+//! [`World::disc_collides`] (a crash: keep the old pose, or slide along the
+//! surface with [`World::slide_disc`], as the caller chooses), then reads sensors
 //! from the new pose. Randomness (sensor noise) is always passed in as
 //! `&mut` [`armyant_core::Rng`]; the same seed gives the same run. The
 //! library never prints.

@@ -360,6 +360,97 @@ impl World {
         hit
     }
 
+    /// Whether a disc of `radius` at `(x, y)` lies inside the arena walls
+    /// (always true without [`Bounds`]). False for NaN.
+    pub fn disc_inside_bounds(&self, x: Real, y: Real, radius: Real) -> bool {
+        self.bounds.is_none_or(|b| {
+            x - radius >= b.min_x
+                && x + radius <= b.max_x
+                && y - radius >= b.min_y
+                && y + radius <= b.max_y
+        })
+    }
+
+    /// The largest fraction `t ∈ [0, 1]` of the move `(x, y) → (x, y) +
+    /// (dx, dy)` a disc of `radius` makes without colliding (by bisection
+    /// on [`World::disc_collides`], 40 halvings: `t` is within `2⁻⁴⁰` of the
+    /// first contact). 1 when the end is free, 0 when the start collides.
+    /// Only the end of each bisection interval is tested, so an obstacle
+    /// thinner than the step that the disc would cross entirely between
+    /// two tested points is missed as [`World::disc_collides`] at the end
+    /// point alone would miss it.
+    pub fn free_fraction(&self, x: Real, y: Real, dx: Real, dy: Real, radius: Real) -> Real {
+        if !self.disc_collides(x + dx, y + dy, radius) {
+            return 1.0;
+        }
+        if self.disc_collides(x, y, radius) {
+            return 0.0;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if self.disc_collides(x + mid * dx, y + mid * dy, radius) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        lo
+    }
+
+    /// The unit contact normal (pointing from the surfaces to the disc) of
+    /// a disc of `radius` at `(x, y)` touching obstacles or arena walls
+    /// within `radius + margin`: the normalised sum of the directions from
+    /// each contact's nearest surface point to the centre. `None` when
+    /// nothing is in contact, the centre is inside an obstacle, or the
+    /// contacts cancel out.
+    pub fn contact_normal(&self, x: Real, y: Real, radius: Real, margin: Real) -> Option<(Real, Real)> {
+        let (mut nx, mut ny) = (0.0, 0.0);
+        let mut inside = false;
+        self.for_each_contact(x, y, radius + margin.max(0.0), |cx, cy, is_inside| {
+            if is_inside {
+                inside = true;
+                return;
+            }
+            let (ux, uy) = (x - cx, y - cy);
+            let d = ux.hypot(uy);
+            if d > 0.0 {
+                nx += ux / d;
+                ny += uy / d;
+            }
+        });
+        let n = nx.hypot(ny);
+        (!inside && n > 1e-12).then(|| (nx / n, ny / n))
+    }
+
+    /// Moves a disc of `radius` from `(x, y)` by `(dx, dy)`, sliding along
+    /// the surface it meets: it travels to the first contact
+    /// ([`World::free_fraction`]), then the rest of the move loses its
+    /// component into the surface ([`World::contact_normal`]) and the
+    /// tangential rest is travelled as far as it stays free (one slide: a
+    /// second contact, such as the inside of a corner, stops it). A free
+    /// move is returned unchanged; a disc that starts in collision stays.
+    pub fn slide_disc(&self, x: Real, y: Real, dx: Real, dy: Real, radius: Real) -> (Real, Real) {
+        let t = self.free_fraction(x, y, dx, dy, radius);
+        if t >= 1.0 {
+            return (x + dx, y + dy);
+        }
+        let (cx, cy) = (x + t * dx, y + t * dy);
+        let (rx, ry) = ((1.0 - t) * dx, (1.0 - t) * dy);
+        let margin = 1e-6 * (1.0 + radius + dx.hypot(dy));
+        let Some((nx, ny)) = self.contact_normal(cx, cy, radius, margin) else {
+            return (cx, cy);
+        };
+        let into = rx * nx + ry * ny;
+        let (tx, ty) = if into < 0.0 {
+            (rx - into * nx, ry - into * ny)
+        } else {
+            (rx, ry)
+        };
+        let s = self.free_fraction(cx, cy, tx, ty, radius);
+        (cx + s * tx, cy + s * ty)
+    }
+
     /// Whether `(x, y)` is inside an obstacle or outside the arena.
     pub fn contains_point(&self, x: Real, y: Real) -> bool {
         if let Some(b) = &self.bounds

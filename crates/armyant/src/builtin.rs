@@ -10,6 +10,10 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         include_str!("../../../scenarios/dlcs-animat.toml"),
     ),
     (
+        "dlcs-animat-maps",
+        include_str!("../../../scenarios/dlcs-animat-maps.toml"),
+    ),
+    (
         "animat-lab",
         include_str!("../../../scenarios/animat-lab.toml"),
     ),

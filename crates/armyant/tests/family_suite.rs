@@ -70,8 +70,22 @@ const TRIALS: &[&str] = &[
     "steps.csv",
     "world.json",
     "rules/*/rep-*.rules",
+    "first_trial_windows.csv",
     "plots/learning_curve",
+    "plots/first_trial_payoff",
     "plots/trajectories",
+];
+const DLCS: &[&str] = &[
+    "metrics.csv",
+    "paired.csv",
+    "trajectories.csv",
+    "steps.csv",
+    "world.json",
+    "rules/*/rep-000-agent-*.rules",
+    "plots/trajectories_side_by_side",
+    "plots/trajectories_*",
+    "plots/success_per_trial",
+    "plots/success_vs_seeds",
 ];
 const ENTRAINMENT: &[&str] = &[
     "metrics.csv",
@@ -146,10 +160,10 @@ family_suite! {
     // dlcs
     dlcs_animat: "dlcs-animat",
         sets &["scenario.seeds=2", "dlcs.max_steps=40"],
-        files &["metrics.csv", "trajectories.csv", "steps.csv", "world.json",
-               "rules/*/rep-000-agent-*.rules",
-               "plots/trajectories_side_by_side", "plots/trajectories_*",
-               "plots/success_per_trial", "plots/success_vs_seeds"];
+        files DLCS;
+    dlcs_animat_maps: "dlcs-animat-maps",
+        sets &["scenario.seeds=2", "dlcs.max_steps=40"],
+        files DLCS;
     // heartbeat
     heartbeat: "heartbeat",
         sets SHORT_ENTRAINMENT,

@@ -16,7 +16,7 @@ use crate::controllers::BuildError;
 use crate::figures::map_shape;
 use crate::recorded::{Recorded, doc_table};
 use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
-use crate::stats::{Spread, mean_sd};
+use crate::stats::{Spread, mean_sd, sign_test_p_value, two_proportion_p_value};
 use armyant_core::{AgentId, Real, SeedStreams};
 use armyant_dlcs::{DlcsAgent, DlcsParams, DlcsStats};
 use armyant_envs::animat::interface;
@@ -24,7 +24,7 @@ use armyant_envs::multi_animat::MultiAnimat;
 use armyant_lcs::{Classifier, Message, RuleBase, population::random_population};
 use armyant_plot::{LearningCurve, Path as PlotPath, PlotError, Series, TrajectoryPlot};
 use armyant_scenario::Scenario;
-use armyant_scenario::family::dlcs::DlcsConfig;
+use armyant_scenario::family::dlcs::{DlcsConfig, InitialRules};
 use armyant_transport::{
     BusStats, DropCounts, Encoder, FaultModel, LocalBus, LocalEndpoint, SecureChannel, SwarmKey,
     Transport, swarm_id,
@@ -190,14 +190,22 @@ pub fn rep_streams(seed: u64, rep: usize) -> SeedStreams {
 
 /// Agent `i`'s random initial rule list in repetition `streams`: the same
 /// in every mode and in every process.
+///
+/// With `initial_rules = "identical"` (the default) every agent gets the
+/// list drawn from agent 0's stream; with `"independent"` agent `i` draws
+/// from its own stream `rules/agent-i`.
 pub(crate) fn initial_rules(
     config: &DlcsConfig,
     streams: &SeedStreams,
     i: usize,
 ) -> Vec<Classifier> {
+    let from = match config.initial_rules {
+        InitialRules::Identical => 0,
+        InitialRules::Independent => i,
+    };
     random_population(
         &config.lcs,
-        &mut streams.stream(&format!("rules/agent-{i}")),
+        &mut streams.stream(&format!("rules/agent-{from}")),
     )
 }
 
@@ -218,7 +226,7 @@ pub fn make_agent<T: Transport>(
         epoch,
     )
     .with_max_frame(MAX_FRAME);
-    DlcsAgent::new(
+    let mut agent = DlcsAgent::new(
         config.lcs.clone(),
         initial_rules(config, streams, i),
         &config.credit,
@@ -231,7 +239,9 @@ pub fn make_agent<T: Transport>(
             name: format!("dlcs agent {i}"),
             reason: e.to_string(),
         })
-    })
+    })?;
+    agent.set_no_match(config.no_match);
+    Ok(agent)
 }
 
 fn run_mode(
@@ -489,6 +499,75 @@ impl DlcsRecord {
             .collect()
     }
 
+    /// `(reached, agent trials)` of `mode`.
+    fn counts(&self, mode: &str) -> (usize, usize) {
+        self.rows_of(mode).fold((0, 0), |(k, n), r| {
+            (k + usize::from(r.reached), n + 1)
+        })
+    }
+
+    /// Compares `a` with `b` (issue 14): the difference of success rates,
+    /// the two-proportion test over agent trials, and the paired
+    /// per-repetition comparison (repetitions where `a`'s share of agents
+    /// reaching the goal is higher, lower, equal; the sign test over the
+    /// untied ones). Nothing when either mode did not run.
+    fn compare(&self, a: &str, b: &str, out: &mut BTreeMap<String, Real>) {
+        if !self.modes.contains(&a) || !self.modes.contains(&b) {
+            return;
+        }
+        let ((ka, na), (kb, nb)) = (self.counts(a), self.counts(b));
+        let key = |m: &str| format!("{a}_vs_{b}.{m}");
+        out.insert(key("p_value"), two_proportion_p_value(ka, na, kb, nb));
+        out.insert(
+            key("difference"),
+            self.success_rate(a) - self.success_rate(b),
+        );
+        let (pa, pb) = (self.per_rep(a), self.per_rep(b));
+        let (mut better, mut worse, mut tied) = (0usize, 0usize, 0usize);
+        for (x, y) in pa.iter().zip(&pb) {
+            match x.total_cmp(y) {
+                std::cmp::Ordering::Greater => better += 1,
+                std::cmp::Ordering::Less => worse += 1,
+                std::cmp::Ordering::Equal => tied += 1,
+            }
+        }
+        out.insert(key("reps_better"), better as Real);
+        out.insert(key("reps_worse"), worse as Real);
+        out.insert(key("reps_tied"), tied as Real);
+        out.insert(key("sign_test_p_value"), sign_test_p_value(better, worse));
+    }
+
+    /// `paired.csv`: per repetition, the agent trials that reached the goal
+    /// in each mode (out of `agents × trials`).
+    fn paired_csv(&self) -> String {
+        let mut s = String::from("rep,agent_trials");
+        for m in &self.modes {
+            let _ = write!(s, ",{m}");
+        }
+        s.push('\n');
+        let per: Vec<Vec<(usize, usize)>> = self
+            .modes
+            .iter()
+            .map(|m| {
+                let mut v = vec![(0usize, 0usize); self.reps];
+                for r in self.rows_of(m) {
+                    v[r.rep].0 += usize::from(r.reached);
+                    v[r.rep].1 += 1;
+                }
+                v
+            })
+            .collect();
+        for rep in 0..self.reps {
+            let n = per.first().map_or(0, |v| v[rep].1);
+            let _ = write!(s, "{rep},{n}");
+            for v in &per {
+                let _ = write!(s, ",{}", v[rep].0);
+            }
+            s.push('\n');
+        }
+        s
+    }
+
     /// Share of repetitions of `mode` in which every agent reached the goal
     /// in the first trial.
     pub fn all_agents_first_trial(&self, mode: &str) -> Real {
@@ -609,7 +688,14 @@ type Curve = (Vec<Real>, Vec<Real>, Vec<Real>);
 const DLCS_RECORD_DOCS: &str = r#"
 success_rate | share of agent trials that reached the goal (all seeds, trials and agents)
 mean_steps | mean steps to the goal over the agent trials that reached it
-all_agents_first_trial | share of seeds in which every agent reached the goal in its first trial
+all_agents_first_trial | share of seeds (repetitions) in which every agent (with two agents: both) reached the goal in its first trial
+dlcs_vs_lcs.p_value | two-sided p-value of the pooled two-proportion z-test of dlcs.success_rate against lcs.success_rate (agent trials; normal approximation)
+dlcs_vs_lcs.difference | dlcs.success_rate − lcs.success_rate
+dlcs_vs_lcs.reps_better | repetitions (same rules, same starts) in which a larger share of DLCS agents than of isolated agents reached the goal
+dlcs_vs_lcs.reps_worse | repetitions in which a smaller share of DLCS agents reached the goal
+dlcs_vs_lcs.reps_tied | repetitions with equal shares
+dlcs_vs_lcs.sign_test_p_value | two-sided exact sign test over the untied repetitions (paired comparison)
+dlcs_faulty_vs_lcs. | the same comparison for the DLCS over the faulty bus against the isolated LCS
 replaced_rules | rules replaced by received classifier messages (all seeds)
 sent_classifiers | classifier messages broadcast (all seeds)
 dlcs | DLCS agents over a perfect in-process bus
@@ -635,6 +721,8 @@ impl Recorded for DlcsRecord {
                 s.insert(format!("{m}.sent_classifiers"), st.sent_classifiers as Real);
             }
         }
+        self.compare("dlcs", "lcs", &mut s);
+        self.compare("dlcs_faulty", "lcs", &mut s);
         let mut drops = DropCounts::default();
         for d in self.drops.values() {
             drops.merge(d);
@@ -672,6 +760,7 @@ impl Recorded for DlcsRecord {
                 "trajectories.csv".to_string(),
                 self.trajectories_csv().into_bytes(),
             ),
+            ("paired.csv".to_string(), self.paired_csv().into_bytes()),
             // Replay (issue 17): per-step poses, sensors, commands, rule exchanges.
             (
                 "steps.csv".to_string(),
@@ -802,6 +891,56 @@ mod tests {
         let (s, c) = scenario();
         let opts = crate::family::test_support::opts(threads);
         run(&RunCtx::new(&s, &opts, &|_, _| {}), &c).unwrap()
+    }
+
+    #[test]
+    fn the_agents_start_from_identical_rule_lists_by_default() {
+        let (s, c) = scenario();
+        assert_eq!(c.initial_rules, InitialRules::Identical);
+        let streams = rep_streams(s.seed, 0);
+        let a = initial_rules(&c, &streams, 0);
+        let b = initial_rules(&c, &streams, 1);
+        assert_eq!(a, b);
+        // and so do the agents the runs build
+        let bus = LocalBus::new(FaultModel::perfect(), streams.stream("bus"));
+        let ag: Vec<_> = (0..2)
+            .map(|i| {
+                make_agent(&c, &streams, i, c.net.clone(), bus.endpoint(AgentId(i as u32)), 0)
+                    .unwrap()
+            })
+            .collect();
+        assert_eq!(ag[0].lcs().population(), ag[1].lcs().population());
+        assert_eq!(ag[0].lcs().no_match(), armyant_lcs::NoMatch::Cover);
+        let independent = DlcsConfig {
+            initial_rules: InitialRules::Independent,
+            ..c
+        };
+        assert_ne!(
+            initial_rules(&independent, &streams, 0),
+            initial_rules(&independent, &streams, 1)
+        );
+    }
+
+    #[test]
+    fn the_comparison_metrics_are_in_the_summary() {
+        let r = run_with(1);
+        let s = r.summary();
+        for k in [
+            "dlcs_vs_lcs.p_value",
+            "dlcs_vs_lcs.difference",
+            "dlcs_vs_lcs.reps_better",
+            "dlcs_vs_lcs.reps_worse",
+            "dlcs_vs_lcs.reps_tied",
+            "dlcs_vs_lcs.sign_test_p_value",
+            "dlcs_faulty_vs_lcs.p_value",
+        ] {
+            assert!(s.contains_key(k), "{k}");
+        }
+        let reps = s["dlcs_vs_lcs.reps_better"] + s["dlcs_vs_lcs.reps_worse"] + s["dlcs_vs_lcs.reps_tied"];
+        assert_eq!(reps, 3.0);
+        let paired = r.paired_csv();
+        assert_eq!(paired.lines().count(), 4, "{paired}");
+        assert!(paired.starts_with("rep,agent_trials,dlcs,lcs,dlcs_faulty\n"));
     }
 
     #[test]

@@ -5,7 +5,7 @@
 pub mod figures;
 pub mod record;
 
-pub use record::{FinalRules, TrajectoryRecord, TrialRow, TrialsRecord};
+pub use record::{FinalRules, FirstTrialWindows, TrajectoryRecord, TrialRow, TrialsRecord};
 
 use crate::controllers::AnimatController;
 use crate::family::FamilyRun;
@@ -31,6 +31,7 @@ struct JobOutput {
     rows: Vec<TrialRow>,
     paths: Vec<TrajectoryRecord>,
     rules: Option<FinalRules>,
+    first_trial: Option<FirstTrialWindows>,
     // Replay (issue 17): per-step traces of the recorded trials.
     steps: Vec<crate::trace::StepTrace>,
 }
@@ -63,6 +64,7 @@ pub fn run_trials(
         record.rows.extend(o.rows);
         record.trajectories.extend(o.paths);
         record.rules.extend(o.rules);
+        record.first_trial.extend(o.first_trial);
         record.steps.extend(o.steps);
     }
     Ok(record)
@@ -87,6 +89,7 @@ fn run_job(
     let mut rows = Vec::with_capacity(scenario.trials);
     let mut paths = Vec::new();
     let mut traces = Vec::new();
+    let mut windows: Vec<(u32, f64)> = Vec::new();
     for trial in 0..scenario.trials {
         let mut obs = env.reset(&mut env_rng);
         let keep = record_paths && (trial == 0 || trial + 1 == scenario.trials);
@@ -103,6 +106,14 @@ fn run_job(
             let out = env.step(&action, &mut env_rng);
             controller.reinforce(out.payoff, &mut rng);
             payoff += out.payoff;
+            if trial == 0 {
+                let w = ((env.steps() - 1) / record::WINDOW) as usize;
+                if windows.len() <= w {
+                    windows.resize(w + 1, (0, 0.0));
+                }
+                windows[w].0 += 1;
+                windows[w].1 += out.payoff;
+            }
             if keep {
                 points.push((env.pose().x, env.pose().y));
                 let rule = match &controller {
@@ -158,6 +169,11 @@ fn run_job(
         rows,
         paths,
         rules,
+        first_trial: (scenario.trials > 0).then(|| FirstTrialWindows {
+            controller: cfg.name.clone(),
+            rep,
+            windows,
+        }),
         steps: traces,
     })
 }

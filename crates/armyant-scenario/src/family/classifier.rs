@@ -10,7 +10,8 @@
 use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
 use armyant_envs::animat;
-use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, Selection};
+use armyant_envs::animat::CrashModel;
+use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, NoMatch, Selection};
 
 /// The classifier-system keys as a family's table writes them (`None`:
 /// not written, the default applies).
@@ -161,6 +162,60 @@ pub(crate) fn check(
         credit,
         discovery,
     })
+}
+
+/// The default [`NoMatch`] policy of every classifier system on the
+/// animat's interface: [`NoMatch::Cover`]. The SPIE LCS posts an action
+/// "at every iteration" (seed 000, SPIE 2591 §3: "When any classifier posts
+/// an action to the output interface (which happens in this case at every
+/// iteration …)"): a classifier posts every cycle, which of the four
+/// policies only covering keeps true when no rule matches; it is the
+/// "create" operator of Wilson's animat, whose problem and reward the
+/// SPIE paper follows.
+pub const DEFAULT_NO_MATCH: NoMatch = NoMatch::Cover;
+
+/// Checks a `no_match` key (`stop | random | hold | cover`), default
+/// [`DEFAULT_NO_MATCH`].
+pub(crate) fn no_match(
+    ctx: &Ctx<'_>,
+    key: &str,
+    given: Option<&str>,
+) -> Result<NoMatch, ScenarioError> {
+    match given {
+        None => Ok(DEFAULT_NO_MATCH),
+        Some(v) => NoMatch::from_name(v).ok_or_else(|| {
+            ctx.invalid(
+                key,
+                Violation::UnknownChoice {
+                    choice: "no-match policy",
+                    got: v.to_string(),
+                    expected: NoMatch::names(),
+                },
+            )
+        }),
+    }
+}
+
+/// Checks a `crash` key (`block | slide | pass`), default
+/// [`CrashModel::default`] (`slide`).
+pub(crate) fn crash(
+    ctx: &Ctx<'_>,
+    key: &str,
+    given: Option<&str>,
+) -> Result<CrashModel, ScenarioError> {
+    match given {
+        None => Ok(CrashModel::default()),
+        Some(v) => CrashModel::from_name(v).ok_or_else(|| {
+            ctx.invalid(
+                key,
+                Violation::UnknownChoice {
+                    choice: "crash model",
+                    got: v.to_string(),
+                    expected: CrashModel::names(),
+                },
+            )
+        }),
+    }
 }
 
 fn check_selection(

@@ -15,7 +15,7 @@ use crate::wire::ScenarioWire;
 use armyant_dlcs::{DlcsParams, Threshold};
 use armyant_envs::animat::{AnimatMap, AnimatParams};
 use armyant_envs::multi_animat;
-use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, Selection};
+use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, NoMatch, Selection};
 use armyant_transport::FaultModel;
 use serde::{Deserialize, Serialize};
 
@@ -50,6 +50,40 @@ pub struct FaultsWire {
     pub jitter: Option<i64>,
 }
 
+/// Where the agents' initial rule lists come from (a reconstruction
+/// choice, issue 14).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum InitialRules {
+    /// Every agent starts from the same random list (drawn once per
+    /// repetition, from agent 0's stream). The default: "In each case, the
+    /// agents' classifier lists are initialized to the same identical set
+    /// of random rules" (seed 000, DLCS §IV).
+    #[default]
+    Identical,
+    /// Every agent draws its own random list ("each agent's classifier
+    /// list is initialized with random rules", the same section's
+    /// settings paragraph, read on its own).
+    Independent,
+}
+
+impl InitialRules {
+    /// Every alternative, in documentation order.
+    pub const ALL: [InitialRules; 2] = [InitialRules::Identical, InitialRules::Independent];
+
+    /// The wire name.
+    pub fn name(self) -> &'static str {
+        match self {
+            InitialRules::Identical => "identical",
+            InitialRules::Independent => "independent",
+        }
+    }
+
+    /// The alternative with this wire name.
+    pub fn from_name(name: &str) -> Option<InitialRules> {
+        InitialRules::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
 /// The `[dlcs]` table as written.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -66,6 +100,16 @@ pub struct DlcsWire {
     /// Steps before an agent's trial times out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<i64>,
+    /// What a crash does to an agent's motion: `block | slide | pass`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crash: Option<String>,
+    /// What an agent's classifier system does when no rule matches:
+    /// `stop | random | hold | cover`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_match: Option<String>,
+    /// The agents' initial rule lists: `identical | independent`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_rules: Option<String>,
     /// Start positions are drawn within this distance of each agent's start.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start_jitter: Option<f64>,
@@ -180,6 +224,10 @@ pub struct DlcsConfig {
     pub credit: CreditParams,
     /// Rule discovery.
     pub discovery: DiscoveryParams,
+    /// What an agent's classifier system does when no rule matches.
+    pub no_match: NoMatch,
+    /// Identical or independent initial rule lists.
+    pub initial_rules: InitialRules,
     /// Rationing and pacing.
     pub net: DlcsParams,
     /// Run isolated LCSs too.
@@ -262,18 +310,18 @@ impl FamilySpec for DlcsConfig {
         ctx: &Ctx<'_>,
     ) -> Result<DlcsConfig, ScenarioError> {
         let map_name = w.map.as_deref().unwrap_or(multi_animat::TWO_WALLS);
-        let map = match map_name {
-            multi_animat::TWO_WALLS => multi_animat::two_walls(),
-            other => match AnimatMap::builtin(other) {
+        let map = match multi_animat::builtin(map_name) {
+            Some(m) => m,
+            None => match AnimatMap::builtin(map_name) {
                 Some(m) => m,
                 None => {
                     return Err(ctx.invalid(
                         &key("map"),
                         Violation::UnknownMap {
-                            got: other.to_string(),
+                            got: map_name.to_string(),
                             expected: format!(
                                 "{}, {}",
-                                multi_animat::TWO_WALLS,
+                                multi_animat::MAPS.join(", "),
                                 armyant_envs::animat::BUILTIN_MAPS.join(", ")
                             ),
                         },
@@ -283,7 +331,9 @@ impl FamilySpec for DlcsConfig {
         };
         let d = AnimatParams::default();
         let animat = AnimatParams {
-            max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, 400)? as u32,
+            max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, d.max_steps as usize)?
+                as u32,
+            crash: classifier::crash(ctx, &key("crash"), w.crash.as_deref())?,
             start_jitter: ctx.non_negative_real(&key("start_jitter"), w.start_jitter, 40.0)?,
             random_heading: w.random_heading.unwrap_or(true),
             goal_radius: ctx.positive(&key("goal_radius"), w.goal_radius, d.goal_radius)?,
@@ -314,6 +364,20 @@ impl FamilySpec for DlcsConfig {
                 discovery: DiscoveryParams::None,
             },
         )?;
+        let no_match = classifier::no_match(ctx, &key("no_match"), w.no_match.as_deref())?;
+        let initial_rules = match w.initial_rules.as_deref() {
+            None => InitialRules::default(),
+            Some(v) => InitialRules::from_name(v).ok_or_else(|| {
+                ctx.invalid(
+                    &key("initial_rules"),
+                    Violation::UnknownChoice {
+                        choice: "initial rule lists",
+                        got: v.to_string(),
+                        expected: InitialRules::ALL.map(InitialRules::name).join(", "),
+                    },
+                )
+            })?,
+        };
         let count = |k: &str, v: Option<i64>| ctx.at_least_one(&key(k), v, 1);
         let net = DlcsParams {
             action_passing: w.action_passing.unwrap_or(false),
@@ -364,6 +428,8 @@ impl FamilySpec for DlcsConfig {
             lcs,
             credit,
             discovery,
+            no_match,
+            initial_rules,
             net,
             compare_isolated: w.compare_isolated.unwrap_or(true),
             run_faulty: w.run_faulty.unwrap_or(true),
@@ -382,6 +448,9 @@ impl FamilySpec for DlcsConfig {
             spacing: Some(c.spacing),
             map: Some(c.map.name.clone()),
             max_steps: Some(i64::from(c.animat.max_steps)),
+            crash: Some(c.animat.crash.name().to_string()),
+            no_match: Some(c.no_match.name().to_string()),
+            initial_rules: Some(c.initial_rules.name().to_string()),
             start_jitter: Some(c.animat.start_jitter),
             random_heading: Some(c.animat.random_heading),
             goal_radius: Some(c.animat.goal_radius),
@@ -450,6 +519,37 @@ mod tests {
     }
 
     #[test]
+    fn the_reconstruction_choices_default_to_the_seeds_reading() {
+        let c = load("").unwrap();
+        assert_eq!(c.initial_rules, super::InitialRules::Identical);
+        assert_eq!(c.no_match, armyant_lcs::NoMatch::Cover);
+        assert_eq!(c.animat.crash, armyant_envs::animat::CrashModel::Slide);
+        assert_eq!(
+            c.animat.max_steps,
+            armyant_envs::animat::DEFAULT_MAX_STEPS
+        );
+        let c = load("crash = \"block\"\nno_match = \"random\"\ninitial_rules = \"independent\"\nmap = \"dlcs-three-walls\"\n").unwrap();
+        assert_eq!(c.initial_rules, super::InitialRules::Independent);
+        assert_eq!(c.no_match, armyant_lcs::NoMatch::Random);
+        assert_eq!(c.animat.crash, armyant_envs::animat::CrashModel::Block);
+        assert_eq!(c.map.obstacles.len(), 3);
+    }
+
+    #[test]
+    fn an_unknown_choice_names_the_key_the_value_and_the_alternatives() {
+        let e = load("crash = \"bounce\"\n").unwrap_err().to_string();
+        assert!(e.starts_with("d.toml:9:"), "{e}");
+        assert!(
+            e.contains("dlcs.crash")
+                && e.contains("unknown crash model `bounce`")
+                && e.contains("block, slide, pass"),
+            "{e}"
+        );
+        let e = load("no_match = \"freeze\"\n").unwrap_err().to_string();
+        assert!(e.contains("stop, random, hold, cover"), "{e}");
+    }
+
+    #[test]
     fn a_threshold_with_both_forms_names_file_line_and_key() {
         let e = load("agents = 2\ns_rx = { relative = 0.8, absolute = 3.0 }\n")
             .unwrap_err()
@@ -470,6 +570,9 @@ mod tests {
             ("swarm = \"a b\"\n", "dlcs.swarm"),
             ("swarm_key = \"\"\n", "dlcs.swarm_key"),
             ("bogus = 1\n", "bogus"),
+            ("crash = \"bounce\"\n", "dlcs.crash"),
+            ("no_match = \"freeze\"\n", "dlcs.no_match"),
+            ("initial_rules = \"shared\"\n", "dlcs.initial_rules"),
         ] {
             let e = load(body).unwrap_err().to_string();
             assert!(e.contains(key), "{body}: {e}");
@@ -499,5 +602,8 @@ mod tests {
         };
         assert_eq!(again.net, c.net);
         assert_eq!(again.faults, c.faults);
+        assert_eq!(again.animat, c.animat);
+        assert_eq!(again.no_match, c.no_match);
+        assert_eq!(again.initial_rules, c.initial_rules);
     }
 }

@@ -9,7 +9,9 @@ use crate::family::FamilySpec;
 use crate::family::classifier::{self, CheckedLcs, LcsDefaults, LcsKeys, Strengths};
 use crate::wire::ScenarioWire;
 use armyant_envs::animat::{self, AnimatMap, AnimatParams, BUILTIN_MAPS};
-use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, QConvention, RuleBase, Selection};
+use armyant_lcs::{
+    CreditParams, DiscoveryParams, LcsParams, NoMatch, QConvention, RuleBase, Selection,
+};
 use indexmap::IndexMap;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -75,6 +77,8 @@ pub enum ControllerKind {
         rules: RuleBase,
         /// Engine settings fitted to the environment's interface.
         params: LcsParams,
+        /// What happens in a cycle no rule matches.
+        no_match: NoMatch,
     },
     /// Uniformly random actions.
     Random,
@@ -88,6 +92,8 @@ pub enum ControllerKind {
         discovery: DiscoveryParams,
         /// Initial rules (`None`: random).
         initial: Option<(String, RuleBase)>,
+        /// What happens in a cycle no rule matches.
+        no_match: NoMatch,
     },
     /// A Q-learning classifier system (SPEC §2.2, Chapman & Bay): strengths
     /// are Q-values updated by relaxed Q-learning, selection ε-greedy or
@@ -104,6 +110,8 @@ pub enum ControllerKind {
         /// The complete table of fully specific rules (every input with
         /// every action) instead of `params.population` random rules.
         table: bool,
+        /// What happens in a cycle no rule matches.
+        no_match: NoMatch,
     },
 }
 
@@ -132,6 +140,10 @@ pub struct EnvironmentWire {
     /// Steps before a trial times out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<i64>,
+    /// What a crash does to the motion: `block | slide | pass` (the
+    /// penalty always applies).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crash: Option<String>,
     /// Start positions are jittered within this distance.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start_jitter: Option<f64>,
@@ -234,6 +246,10 @@ pub struct ControllerWire {
     /// Effector postings also return to the board.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub echo_effectors: Option<bool>,
+    /// What happens in a cycle no rule matches: `stop | random | hold |
+    /// cover` (rules, lcs, qlcs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_match: Option<String>,
 }
 
 impl FamilySpec for TrialsConfig {
@@ -354,6 +370,7 @@ fn validate_environment(
         max_steps: u32::try_from(max_steps).unwrap_or(u32::MAX),
         start_jitter: ctx.non_negative_real(&k("start_jitter"), e.start_jitter, d.start_jitter)?,
         random_heading: e.random_heading.unwrap_or(d.random_heading),
+        crash: classifier::crash(ctx, &k("crash"), e.crash.as_deref())?,
         sensors,
         payoff,
     };
@@ -417,6 +434,7 @@ fn validate_controller(
                 .first()
                 .copied()
                 .or(c.selection.as_ref().map(|_| "selection"))
+                .or(c.no_match.as_ref().map(|_| "no_match"))
             {
                 return Err(not_for(f));
             }
@@ -442,6 +460,7 @@ fn validate_controller(
                 source,
                 rules,
                 params,
+                no_match: no_match(c, key, ctx)?,
             })
         }
         "lcs" => {
@@ -463,6 +482,7 @@ fn validate_controller(
                 credit,
                 discovery,
                 initial,
+                no_match: no_match(c, key, ctx)?,
             })
         }
         "qlcs" => qlcs_controller(c, key, ctx),
@@ -543,7 +563,13 @@ fn qlcs_controller(
         credit,
         discovery,
         table,
+        no_match: no_match(c, key, ctx)?,
     })
+}
+
+/// The controller's `no_match` key (default [`classifier::DEFAULT_NO_MATCH`]).
+fn no_match(c: &ControllerWire, key: &str, ctx: &Ctx<'_>) -> Result<NoMatch, ScenarioError> {
+    classifier::no_match(ctx, &format!("{key}.no_match"), c.no_match.as_deref())
 }
 
 /// What a controller's classifier-system keys configure.
@@ -674,6 +700,7 @@ fn resolve_environment(t: &TrialsConfig) -> EnvironmentWire {
         half_track: Some(params.half_track),
         goal_radius: Some(params.goal_radius),
         max_steps: Some(i64::from(params.max_steps)),
+        crash: Some(params.crash.name().to_string()),
         start_jitter: Some(params.start_jitter),
         random_heading: Some(params.random_heading),
         sensors: Some(SensorsWire {
@@ -701,9 +728,12 @@ fn resolve_controllers(t: &TrialsConfig) -> IndexMap<String, ControllerWire> {
                     kind: "random".into(),
                     ..Default::default()
                 },
-                ControllerKind::Rules { source, .. } => ControllerWire {
+                ControllerKind::Rules {
+                    source, no_match, ..
+                } => ControllerWire {
                     kind: "rules".into(),
                     rules: Some(source.clone()),
+                    no_match: Some(no_match.name().to_string()),
                     ..Default::default()
                 },
                 ControllerKind::Qlcs {
@@ -711,8 +741,10 @@ fn resolve_controllers(t: &TrialsConfig) -> IndexMap<String, ControllerWire> {
                     credit,
                     discovery,
                     table,
+                    no_match,
                 } => ControllerWire {
                     kind: "qlcs".into(),
+                    no_match: Some(no_match.name().to_string()),
                     rules: table.then(|| QLCS_TABLE.to_string()),
                     population: (!table).then_some(params.population as i64),
                     board_capacity: Some(params.board_capacity as i64),
@@ -728,8 +760,10 @@ fn resolve_controllers(t: &TrialsConfig) -> IndexMap<String, ControllerWire> {
                     credit,
                     discovery,
                     initial,
+                    no_match,
                 } => ControllerWire {
                     kind: "lcs".into(),
+                    no_match: Some(no_match.name().to_string()),
                     rules: initial.as_ref().map(|(src, _)| src.clone()),
                     population: if initial.is_some() {
                         None

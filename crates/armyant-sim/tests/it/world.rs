@@ -220,3 +220,58 @@ fn the_world_keeps_the_shapes_it_was_given() {
     }];
     assert_eq!(World::new(shapes.clone()).unwrap().shapes(), &shapes[..]);
 }
+
+// ---------------------------------------------------------------- sliding contact (issue 14)
+
+#[test]
+fn a_disc_driven_obliquely_into_a_wall_slides_along_it() {
+    // A wall along y = 10 (rect from y = 10 to 12); the disc (r = 1) moves
+    // up and right by (10, 10) from (0, 0).
+    let w = World::new(vec![Shape::rect_from_corners(-100.0, 10.0, 100.0, 12.0)]).unwrap();
+    let (x, y) = w.slide_disc(0.0, 0.0, 10.0, 10.0, 1.0);
+    // First contact at y = 9 (after 9 of 10 units along each axis); the
+    // rest (1, 1) loses its normal (y) part: the disc ends at (10, 9).
+    assert!((y - 9.0).abs() < 1e-6, "y = {y}");
+    assert!((x - 10.0).abs() < 1e-6, "x = {x}");
+    assert!(!w.disc_collides(x, y, 1.0));
+}
+
+#[test]
+fn a_disc_driven_head_on_into_a_wall_stops_at_the_contact() {
+    let w = World::new(vec![Shape::rect_from_corners(-100.0, 10.0, 100.0, 12.0)]).unwrap();
+    let (x, y) = w.slide_disc(0.0, 0.0, 0.0, 9.5, 1.0);
+    assert!(x.abs() < 1e-9 && (y - 9.0).abs() < 1e-6, "({x}, {y})");
+}
+
+#[test]
+fn a_free_move_is_unchanged_by_sliding() {
+    let w = World::new(vec![Shape::Circle {
+        x: 50.0,
+        y: 50.0,
+        radius: 5.0,
+    }])
+    .unwrap();
+    assert_eq!(w.slide_disc(0.0, 0.0, 3.0, 4.0, 1.0), (3.0, 4.0));
+    assert_eq!(w.free_fraction(0.0, 0.0, 3.0, 4.0, 1.0), 1.0);
+}
+
+#[test]
+fn the_contact_normal_of_a_disc_on_a_circle_points_from_its_centre() {
+    let w = World::new(vec![Shape::Circle {
+        x: 0.0,
+        y: 0.0,
+        radius: 5.0,
+    }])
+    .unwrap();
+    let (nx, ny) = w.contact_normal(0.0, 6.0, 1.0, 1e-6).unwrap();
+    assert!(nx.abs() < 1e-9 && (ny - 1.0).abs() < 1e-9, "({nx}, {ny})");
+    assert_eq!(w.contact_normal(0.0, 20.0, 1.0, 1e-6), None);
+}
+
+#[test]
+fn sliding_along_an_arena_wall_keeps_the_disc_inside() {
+    let w = World::new(vec![]).unwrap().with_bounds(0.0, 0.0, 100.0, 100.0);
+    let (x, y) = w.slide_disc(50.0, 95.0, 10.0, 10.0, 1.0);
+    assert!((y - 99.0).abs() < 1e-6 && (x - 60.0).abs() < 1e-6, "({x}, {y})");
+    assert!(w.disc_inside_bounds(x, y, 1.0));
+}

@@ -34,6 +34,40 @@ pub fn learning_curve(record: &TrialsRecord, scenario: &Scenario) -> LearningCur
     }
 }
 
+/// Learning inside the first trial: mean payoff per step in windows of
+/// [`super::record::WINDOW`] steps, mean ± sd over the repetitions whose
+/// first trial lasted into the window.
+pub fn first_trial_payoff(record: &TrialsRecord, scenario: &Scenario) -> LearningCurve {
+    let w = super::record::WINDOW;
+    let series = record
+        .controllers
+        .iter()
+        .map(|c| {
+            let pts: Vec<(f64, f64, f64)> = (0..record.windows())
+                .filter_map(|i| {
+                    let (m, sd, n) = record.window_curve(c, i);
+                    (n > 0).then(|| (f64::from(i as u32 * w + w / 2), m, sd))
+                })
+                .collect();
+            Series {
+                name: c.clone(),
+                x: pts.iter().map(|p| p.0).collect(),
+                mean: pts.iter().map(|p| p.1).collect(),
+                sd: Some(pts.iter().map(|p| p.2).collect()),
+            }
+        })
+        .collect();
+    LearningCurve {
+        title: format!(
+            "{}: payoff per step in {w}-step windows of the first trial (mean ± sd over the seeds still running)",
+            scenario.name
+        ),
+        x_label: "step of the first trial (window centre)".into(),
+        y_label: "payoff per step".into(),
+        series,
+    }
+}
+
 /// The trajectory plot (like the SPIE paper's Figure 4): the map, the goal,
 /// and each controller's recorded paths (first and last trials).
 pub fn trajectories(record: &TrialsRecord, map: &AnimatMap, goal_radius: f64) -> TrajectoryPlot {
@@ -72,6 +106,13 @@ pub fn render(
 ) -> Result<Vec<PathBuf>, PlotError> {
     let mut files =
         armyant_plot::learning_curve(&learning_curve(record, scenario), dir, "learning_curve")?;
+    if record.windows() > 0 {
+        files.extend(armyant_plot::learning_curve(
+            &first_trial_payoff(record, scenario),
+            dir,
+            "first_trial_payoff",
+        )?);
+    }
     let EnvironmentConfig::Animat { map, params } = &trials.environment;
     if !record.trajectories.is_empty() {
         files.extend(armyant_plot::trajectories(

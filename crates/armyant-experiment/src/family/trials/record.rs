@@ -58,6 +58,24 @@ pub struct FinalRules {
     pub distinct: usize,
 }
 
+/// Steps per window of [`FirstTrialWindows`].
+pub const WINDOW: u32 = 50;
+
+/// The first trial of one controller in one repetition, cut into windows
+/// of [`WINDOW`] steps: where learning shows inside one trial (issue 14:
+/// at 2,000 steps the LCS reaches the goal in most first trials, so a
+/// per-trial curve alone is flat).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FirstTrialWindows {
+    /// Controller name.
+    pub controller: String,
+    /// Repetition index.
+    pub rep: usize,
+    /// Per window, in order: `(steps in it, summed payoff)`; the last
+    /// window may be short (the trial ended in it).
+    pub windows: Vec<(u32, Real)>,
+}
+
 /// Everything a run recorded, in a deterministic order (controller in
 /// scenario order, then repetition, then trial).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -74,6 +92,8 @@ pub struct TrialsRecord {
     pub rules: Vec<FinalRules>,
     /// Per-step traces of the recorded trials (`steps.csv`, for the replay).
     pub steps: Vec<crate::trace::StepTrace>,
+    /// The first trial of every job in windows of [`WINDOW`] steps.
+    pub first_trial: Vec<FirstTrialWindows>,
 }
 
 /// What each summary metric means (`<controller>.<metric>`).
@@ -87,6 +107,7 @@ first_success_rate | success rate over the first quarter of the trials of each r
 mean_crashes | mean crashes per trial
 mean_payoff | mean summed payoff per trial
 final_rules | mean number of distinct rules in the final population (classifier systems only)
+first_trial_payoff_w | mean payoff per step in window N (steps 50·(N−1)+1 … 50·N) of the first trial, over the repetitions whose first trial lasted into that window (N = 1 and 5): learning within the first trial
 "#;
 
 impl TrialsRecord {
@@ -107,6 +128,31 @@ impl TrialsRecord {
                 mean_sd(&v, Spread::Sample)
             })
             .collect()
+    }
+
+    /// Mean ± sd (over the repetitions whose first trial reached window
+    /// `w`, 0-based) of the payoff per step in that window, and how many
+    /// repetitions that is.
+    pub fn window_curve(&self, controller: &str, w: usize) -> (Real, Real, usize) {
+        let v: Vec<Real> = self
+            .first_trial
+            .iter()
+            .filter(|f| f.controller == controller)
+            .filter_map(|f| f.windows.get(w))
+            .filter(|(n, _)| *n > 0)
+            .map(|&(n, p)| p / Real::from(n))
+            .collect();
+        let (m, sd) = mean_sd(&v, Spread::Sample);
+        (m, sd, v.len())
+    }
+
+    /// The number of windows of the longest recorded first trial.
+    pub fn windows(&self) -> usize {
+        self.first_trial
+            .iter()
+            .map(|f| f.windows.len())
+            .max()
+            .unwrap_or(0)
     }
 
     /// The summary metrics, `controller.metric → value`, sorted by name.
@@ -169,6 +215,9 @@ impl TrialsRecord {
                 )
                 .0,
             );
+            for n in [1usize, 5] {
+                put(&format!("first_trial_payoff_w{n}"), self.window_curve(c, n - 1).0);
+            }
             let finals: Vec<Real> = self
                 .rules
                 .iter()
@@ -213,6 +262,10 @@ impl Recorded for TrialsRecord {
                 crate::trace::trials_steps_csv(&self.steps).into_bytes(),
             ),
         ];
+        files.push((
+            "first_trial_windows.csv".to_string(),
+            first_trial_csv(self).into_bytes(),
+        ));
         for f in &self.rules {
             files.push((
                 format!("rules/{}/rep-{:03}.rules", f.controller, f.rep),
@@ -245,6 +298,26 @@ pub fn metrics_csv(record: &TrialsRecord) -> String {
             r.crashes,
             r.payoff
         );
+    }
+    s
+}
+
+/// `first_trial_windows.csv`: a row per window of every first trial
+/// (`window` 1-based; `first_step` its first step; `steps` in it; summed
+/// `payoff`).
+pub fn first_trial_csv(record: &TrialsRecord) -> String {
+    let mut s = String::from("controller,rep,window,first_step,steps,payoff\n");
+    for f in &record.first_trial {
+        for (i, (n, p)) in f.windows.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{n},{p}",
+                f.controller,
+                f.rep,
+                i + 1,
+                i as u32 * WINDOW + 1
+            );
+        }
     }
     s
 }
