@@ -895,7 +895,10 @@ mod tests {
         // moves along it (+x): further than to the contact point alone.
         assert!((after.y - 89.0).abs() < 1e-6, "{after:?}");
         let to_contact = 9.0; // (89 − 80) along x at 45°
-        assert!(after.x - before.x > to_contact + 1.0, "{before:?} -> {after:?}");
+        assert!(
+            after.x - before.x > to_contact + 1.0,
+            "{before:?} -> {after:?}"
+        );
         assert!(!e.world.disc_collides(after.x, after.y, 1.0));
     }
 
@@ -916,7 +919,10 @@ mod tests {
         assert!(out.payoff < 0.0);
         let step = 15.0 / 2f64.sqrt();
         assert!((after.x - before.x - step).abs() < 1e-9, "{after:?}");
-        assert!(e.world.disc_collides(after.x, after.y, 1.0), "inside the wall");
+        assert!(
+            e.world.disc_collides(after.x, after.y, 1.0),
+            "inside the wall"
+        );
     }
 
     #[test]

@@ -348,7 +348,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.starts_with("q.toml:8:") && e.contains("environment.crash") && e.contains("block, slide, pass"),
+            e.starts_with("q.toml:8:")
+                && e.contains("environment.crash")
+                && e.contains("block, slide, pass"),
             "{e}"
         );
         let fixed = text.replace("bounce", "pass");
@@ -363,11 +365,16 @@ mod tests {
         );
         // `--set` values are checked the same way.
         let o = armyant_scenario::Override::parse("controllers.l.no_match=\"later\"").unwrap();
-        let ok = text.replace("crash = \"bounce\"\n", "").replace("no_match = \"freeze\"\n", "");
+        let ok = text
+            .replace("crash = \"bounce\"\n", "")
+            .replace("no_match = \"freeze\"\n", "");
         let e = armyant_scenario::load_str(&ok, "q.toml", std::path::Path::new("."), &[o])
             .unwrap_err()
             .to_string();
-        assert!(e.contains("controllers.l.no_match") && e.contains("later"), "{e}");
+        assert!(
+            e.contains("controllers.l.no_match") && e.contains("later"),
+            "{e}"
+        );
     }
 
     #[test]

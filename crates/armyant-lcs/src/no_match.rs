@@ -89,7 +89,10 @@ mod tests {
     /// One rule that matches only "an obstacle on the left": every other
     /// input matches nothing.
     fn system(policy: NoMatch) -> ClassifierSystem {
-        let rules = RuleBase::parse("# armyant rules v1\n# l=6 k=1 n=2\n0110## : 110001  S=5\n0110## : 110001  S=1\n").unwrap();
+        let rules = RuleBase::parse(
+            "# armyant rules v1\n# l=6 k=1 n=2\n0110## : 110001  S=5\n0110## : 110001  S=1\n",
+        )
+        .unwrap();
         let mut lcs = ClassifierSystem::from_rules(
             LcsParams::default(),
             rules,
@@ -146,9 +149,18 @@ mod tests {
     fn hold_repeats_the_last_posting_of_the_trial() {
         let mut lcs = system(NoMatch::Hold);
         let mut rng = SeedStreams::new(1).stream("t");
-        assert!(lcs.cycle(&[msg("010011")], &mut rng).is_empty(), "effectors start off");
-        assert_eq!(lcs.cycle(&[msg("011000")], &mut rng)[0].to_string(), "110001");
-        assert_eq!(lcs.cycle(&[msg("010011")], &mut rng)[0].to_string(), "110001");
+        assert!(
+            lcs.cycle(&[msg("010011")], &mut rng).is_empty(),
+            "effectors start off"
+        );
+        assert_eq!(
+            lcs.cycle(&[msg("011000")], &mut rng)[0].to_string(),
+            "110001"
+        );
+        assert_eq!(
+            lcs.cycle(&[msg("010011")], &mut rng)[0].to_string(),
+            "110001"
+        );
         lcs.end_trial();
         assert!(lcs.cycle(&[msg("010011")], &mut rng).is_empty());
     }

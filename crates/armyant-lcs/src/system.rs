@@ -4,10 +4,10 @@
 use crate::Real;
 use crate::board::{Board, Supplier};
 use crate::classifier::Classifier;
+use crate::condition::{Symbol, Ternary};
 use crate::credit::{CreditAssignment, CreditContext, CreditParams};
 use crate::discovery::{DiscoveryContext, DiscoveryParams, RuleDiscovery};
 use crate::error::LcsError;
-use crate::condition::{Symbol, Ternary};
 use crate::message::{Message, MessageList};
 use crate::no_match::NoMatch;
 use crate::population::{random_population, random_word};
@@ -466,8 +466,8 @@ impl ClassifierSystem {
         let k = self.params.conditions_per_rule;
         let mut condition = Ternary::all_hash(l);
         for i in 0..l {
-            let general = !self.protected.get(i).copied().unwrap_or(false)
-                && rng.random::<f64>() < p;
+            let general =
+                !self.protected.get(i).copied().unwrap_or(false) && rng.random::<f64>() < p;
             let s = if general {
                 Symbol::Hash
             } else {

@@ -404,7 +404,13 @@ impl World {
     /// each contact's nearest surface point to the centre. `None` when
     /// nothing is in contact, the centre is inside an obstacle, or the
     /// contacts cancel out.
-    pub fn contact_normal(&self, x: Real, y: Real, radius: Real, margin: Real) -> Option<(Real, Real)> {
+    pub fn contact_normal(
+        &self,
+        x: Real,
+        y: Real,
+        radius: Real,
+        margin: Real,
+    ) -> Option<(Real, Real)> {
         let (mut nx, mut ny) = (0.0, 0.0);
         let mut inside = false;
         self.for_each_contact(x, y, radius + margin.max(0.0), |cx, cy, is_inside| {

@@ -501,9 +501,8 @@ impl DlcsRecord {
 
     /// `(reached, agent trials)` of `mode`.
     fn counts(&self, mode: &str) -> (usize, usize) {
-        self.rows_of(mode).fold((0, 0), |(k, n), r| {
-            (k + usize::from(r.reached), n + 1)
-        })
+        self.rows_of(mode)
+            .fold((0, 0), |(k, n), r| (k + usize::from(r.reached), n + 1))
     }
 
     /// Compares `a` with `b` (issue 14): the difference of success rates,
@@ -905,8 +904,15 @@ mod tests {
         let bus = LocalBus::new(FaultModel::perfect(), streams.stream("bus"));
         let ag: Vec<_> = (0..2)
             .map(|i| {
-                make_agent(&c, &streams, i, c.net.clone(), bus.endpoint(AgentId(i as u32)), 0)
-                    .unwrap()
+                make_agent(
+                    &c,
+                    &streams,
+                    i,
+                    c.net.clone(),
+                    bus.endpoint(AgentId(i as u32)),
+                    0,
+                )
+                .unwrap()
             })
             .collect();
         assert_eq!(ag[0].lcs().population(), ag[1].lcs().population());
@@ -936,7 +942,8 @@ mod tests {
         ] {
             assert!(s.contains_key(k), "{k}");
         }
-        let reps = s["dlcs_vs_lcs.reps_better"] + s["dlcs_vs_lcs.reps_worse"] + s["dlcs_vs_lcs.reps_tied"];
+        let reps =
+            s["dlcs_vs_lcs.reps_better"] + s["dlcs_vs_lcs.reps_worse"] + s["dlcs_vs_lcs.reps_tied"];
         assert_eq!(reps, 3.0);
         let paired = r.paired_csv();
         assert_eq!(paired.lines().count(), 4, "{paired}");

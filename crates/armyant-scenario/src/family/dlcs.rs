@@ -524,10 +524,7 @@ mod tests {
         assert_eq!(c.initial_rules, super::InitialRules::Identical);
         assert_eq!(c.no_match, armyant_lcs::NoMatch::Cover);
         assert_eq!(c.animat.crash, armyant_envs::animat::CrashModel::Slide);
-        assert_eq!(
-            c.animat.max_steps,
-            armyant_envs::animat::DEFAULT_MAX_STEPS
-        );
+        assert_eq!(c.animat.max_steps, armyant_envs::animat::DEFAULT_MAX_STEPS);
         let c = load("crash = \"block\"\nno_match = \"random\"\ninitial_rules = \"independent\"\nmap = \"dlcs-three-walls\"\n").unwrap();
         assert_eq!(c.initial_rules, super::InitialRules::Independent);
         assert_eq!(c.no_match, armyant_lcs::NoMatch::Random);

@@ -270,8 +270,13 @@ fn the_contact_normal_of_a_disc_on_a_circle_points_from_its_centre() {
 
 #[test]
 fn sliding_along_an_arena_wall_keeps_the_disc_inside() {
-    let w = World::new(vec![]).unwrap().with_bounds(0.0, 0.0, 100.0, 100.0);
+    let w = World::new(vec![])
+        .unwrap()
+        .with_bounds(0.0, 0.0, 100.0, 100.0);
     let (x, y) = w.slide_disc(50.0, 95.0, 10.0, 10.0, 1.0);
-    assert!((y - 99.0).abs() < 1e-6 && (x - 60.0).abs() < 1e-6, "({x}, {y})");
+    assert!(
+        (y - 99.0).abs() < 1e-6 && (x - 60.0).abs() < 1e-6,
+        "({x}, {y})"
+    );
     assert!(w.disc_inside_bounds(x, y, 1.0));
 }

@@ -216,7 +216,10 @@ impl TrialsRecord {
                 .0,
             );
             for n in [1usize, 5] {
-                put(&format!("first_trial_payoff_w{n}"), self.window_curve(c, n - 1).0);
+                put(
+                    &format!("first_trial_payoff_w{n}"),
+                    self.window_curve(c, n - 1).0,
+                );
             }
             let finals: Vec<Real> = self
                 .rules
