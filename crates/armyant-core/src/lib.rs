@@ -26,11 +26,13 @@
 //! ```
 #![warn(missing_docs)]
 
+mod choice;
 mod env;
 pub mod input;
 mod seed;
 mod valid;
 
+pub use choice::Choice;
 pub use env::{Controller, Environment, Outcome};
 pub use seed::{Rng, SeedStreams, derive_seed};
 pub use valid::{Valid, Validate};

@@ -8,9 +8,9 @@ use armyant_core::{AgentId, Real, Rng};
 use armyant_lcs::{
     Classifier, ClassifierSystem, CreditParams, DiscoveryParams, LcsParams, Message,
     discovery::{DiscoveryContext, RuleDiscovery},
+    selection::weak_rule,
 };
 use armyant_transport::{DropCounts, SecureChannel, Transport};
-use rand::Rng as _;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex, MutexGuard};
 
@@ -89,34 +89,6 @@ impl RuleDiscovery for NetHook {
             }
         }
     }
-}
-
-/// A rule drawn by roulette on `max_j S_j − S_i`; uniform when all are equal.
-fn weak_rule(population: &[Classifier], rng: &mut Rng) -> Option<usize> {
-    if population.is_empty() {
-        return None;
-    }
-    let max = population
-        .iter()
-        .map(|c| c.strength)
-        .fold(Real::NEG_INFINITY, Real::max);
-    let total: Real = population.iter().map(|c| max - c.strength).sum();
-    if !(total > 0.0 && total.is_finite()) {
-        return Some(rng.random_range(0..population.len()));
-    }
-    let mut spin = rng.random::<Real>() * total;
-    for (i, c) in population.iter().enumerate() {
-        spin -= max - c.strength;
-        if spin < 0.0 {
-            return Some(i);
-        }
-    }
-    // Rounding left a sliver: the weakest rule takes it.
-    population
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.strength.total_cmp(&b.1.strength))
-        .map(|(i, _)| i)
 }
 
 fn max_strength(population: &[Classifier]) -> Real {

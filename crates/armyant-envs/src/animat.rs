@@ -140,27 +140,15 @@ pub enum CrashModel {
     Pass,
 }
 
-impl CrashModel {
-    /// Every model, in documentation order.
-    pub const ALL: [CrashModel; 3] = [CrashModel::Block, CrashModel::Slide, CrashModel::Pass];
+impl armyant_core::Choice for CrashModel {
+    const ALL: &'static [CrashModel] = &[CrashModel::Block, CrashModel::Slide, CrashModel::Pass];
 
-    /// The wire name.
-    pub fn name(self) -> &'static str {
+    fn name(self) -> &'static str {
         match self {
             CrashModel::Block => "block",
             CrashModel::Slide => "slide",
             CrashModel::Pass => "pass",
         }
-    }
-
-    /// The model with this wire name.
-    pub fn from_name(name: &str) -> Option<CrashModel> {
-        CrashModel::ALL.into_iter().find(|m| m.name() == name)
-    }
-
-    /// The wire names, comma separated (for error messages).
-    pub fn names() -> String {
-        CrashModel::ALL.map(CrashModel::name).join(", ")
     }
 }
 
@@ -749,7 +737,7 @@ pub mod interface {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use armyant_core::SeedStreams;
+    use armyant_core::{Choice, SeedStreams};
 
     fn env(map: &str) -> Animat {
         Animat::new(AnimatParams::default(), AnimatMap::builtin(map).unwrap()).unwrap()
@@ -927,7 +915,7 @@ mod tests {
 
     #[test]
     fn crash_model_names_round_trip_and_unknown_names_are_refused() {
-        for m in CrashModel::ALL {
+        for &m in CrashModel::ALL {
             assert_eq!(CrashModel::from_name(m.name()), Some(m));
         }
         assert_eq!(CrashModel::from_name("bounce"), None);

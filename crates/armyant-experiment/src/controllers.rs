@@ -331,9 +331,12 @@ mod tests {
     #[test]
     fn an_unknown_no_match_policy_is_refused_with_its_key_and_the_alternatives() {
         let text = "[scenario]\nname = \"q\"\nseeds = 1\ntrials = 1\n\n[environment]\ntype = \"animat\"\ncrash = \"bounce\"\n\n[controllers.l]\ntype = \"lcs\"\nno_match = \"freeze\"\n";
-        let e = armyant_scenario::load_str(text, "q.toml", std::path::Path::new("."), &[])
-            .unwrap_err()
-            .to_string();
+        let error = |t: &str| {
+            armyant_scenario::load_str(t, "q.toml", std::path::Path::new("."), &[])
+                .unwrap_err()
+                .to_string()
+        };
+        let e = error(text);
         assert!(
             e.starts_with("q.toml:8:")
                 && e.contains("environment.crash")
@@ -341,9 +344,7 @@ mod tests {
             "{e}"
         );
         let fixed = text.replace("bounce", "pass");
-        let e = armyant_scenario::load_str(&fixed, "q.toml", std::path::Path::new("."), &[])
-            .unwrap_err()
-            .to_string();
+        let e = error(&fixed);
         assert!(
             e.contains("controllers.l.no_match")
                 && e.contains("unknown no-match policy `freeze`")

@@ -8,6 +8,7 @@
 //! passing this does happen, and a robot whose treads stay off in a static
 //! world never sees a new input again: it freezes for the rest of the trial.
 
+use armyant_core::Choice as _;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -44,33 +45,21 @@ pub enum NoMatch {
     Cover,
 }
 
-impl NoMatch {
-    /// Every policy, in documentation order.
-    pub const ALL: [NoMatch; 4] = [
+impl armyant_core::Choice for NoMatch {
+    const ALL: &'static [NoMatch] = &[
         NoMatch::Stop,
         NoMatch::Random,
         NoMatch::Hold,
         NoMatch::Cover,
     ];
 
-    /// The wire name.
-    pub fn name(self) -> &'static str {
+    fn name(self) -> &'static str {
         match self {
             NoMatch::Stop => "stop",
             NoMatch::Random => "random",
             NoMatch::Hold => "hold",
             NoMatch::Cover => "cover",
         }
-    }
-
-    /// The policy with this wire name.
-    pub fn from_name(name: &str) -> Option<NoMatch> {
-        NoMatch::ALL.into_iter().find(|p| p.name() == name)
-    }
-
-    /// The wire names, comma separated (for error messages).
-    pub fn names() -> String {
-        NoMatch::ALL.map(NoMatch::name).join(", ")
     }
 }
 
@@ -84,7 +73,7 @@ impl fmt::Display for NoMatch {
 mod tests {
     use super::NoMatch;
     use crate::{ClassifierSystem, CreditParams, DiscoveryParams, LcsParams, Message, RuleBase};
-    use armyant_core::SeedStreams;
+    use armyant_core::{Choice, SeedStreams};
 
     /// One rule that matches only "an obstacle on the left": every other
     /// input matches nothing.
@@ -110,7 +99,7 @@ mod tests {
 
     #[test]
     fn names_round_trip_and_unknown_names_are_refused() {
-        for p in NoMatch::ALL {
+        for &p in NoMatch::ALL {
             assert_eq!(NoMatch::from_name(p.name()), Some(p));
             let json = serde_json::to_string(&p).unwrap();
             assert_eq!(json, format!("\"{p}\""));

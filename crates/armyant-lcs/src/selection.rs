@@ -1,7 +1,7 @@
 //! Conflict resolution: choosing the auction's winners among the eligible
 //! classifiers' bids (SPEC §1 step 4).
 
-use crate::Real;
+use crate::{Classifier, Real};
 use armyant_core::Rng;
 use rand::Rng as _;
 use serde::{Deserialize, Serialize};
@@ -161,6 +161,35 @@ pub(crate) fn spin(
     }
     // Rounding left `u` at or beyond the accumulated total.
     last_positive
+}
+
+/// A weak rule to replace, drawn by roulette on `max_j S_j − S_i`: uniform
+/// when all are equal; the weakest when rounding leaves a sliver; `None` for
+/// an empty population. Covering and the DLCS's received rules use it.
+pub fn weak_rule(population: &[Classifier], rng: &mut Rng) -> Option<usize> {
+    if population.is_empty() {
+        return None;
+    }
+    let max = population
+        .iter()
+        .map(|c| c.strength)
+        .fold(Real::NEG_INFINITY, Real::max);
+    let total: Real = population.iter().map(|c| max - c.strength).sum();
+    if !(total > 0.0 && total.is_finite()) {
+        return Some(rng.random_range(0..population.len()));
+    }
+    let mut spin = rng.random::<Real>() * total;
+    for (i, c) in population.iter().enumerate() {
+        spin -= max - c.strength;
+        if spin < 0.0 {
+            return Some(i);
+        }
+    }
+    population
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.strength.total_cmp(&b.1.strength))
+        .map(|(i, _)| i)
 }
 
 #[cfg(test)]

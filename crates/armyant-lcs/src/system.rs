@@ -12,7 +12,7 @@ use crate::message::{Message, MessageList};
 use crate::no_match::NoMatch;
 use crate::population::{random_population, random_word};
 use crate::rulefile::RuleBase;
-use crate::selection::{Selection, select_winners};
+use crate::selection::{Selection, select_winners, weak_rule};
 use crate::tags::{TagKind, TagLayout};
 use armyant_core::Rng;
 use rand::Rng as _;
@@ -485,7 +485,8 @@ impl ClassifierSystem {
         } else {
             self.params.initial_strength
         };
-        let victim = weak_rule(&self.population, rng);
+        // `population ≥ 1` is checked, so there is always a victim.
+        let victim = weak_rule(&self.population, rng).unwrap_or(0);
         let slot = &mut self.population[victim];
         slot.conditions = vec![condition; k];
         slot.action = action;
@@ -753,31 +754,6 @@ fn match_all(c: &Classifier, messages: &[Message]) -> Option<usize> {
         }
     }
     first
-}
-
-/// A rule drawn by roulette on `max_j S_j − S_i`; uniform when all are
-/// equal (the population is never empty: `population ≥ 1` is checked).
-fn weak_rule(population: &[Classifier], rng: &mut Rng) -> usize {
-    let max = population
-        .iter()
-        .map(|c| c.strength)
-        .fold(Real::NEG_INFINITY, Real::max);
-    let total: Real = population.iter().map(|c| max - c.strength).sum();
-    if !(total > 0.0 && total.is_finite()) {
-        return rng.random_range(0..population.len());
-    }
-    let mut spin = rng.random::<Real>() * total;
-    for (i, c) in population.iter().enumerate() {
-        spin -= max - c.strength;
-        if spin < 0.0 {
-            return i;
-        }
-    }
-    population
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.strength.total_cmp(&b.1.strength))
-        .map_or(0, |(i, _)| i)
 }
 
 fn clamp(population: &mut [Classifier], floor: Real) {

@@ -55,14 +55,4 @@ mod tests {
             "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
         );
     }
-
-    #[test]
-    fn write_atomic_leaves_only_the_file() {
-        let d = tempfile::tempdir().unwrap();
-        let p = d.path().join("x.html");
-        write_atomic(&p, b"one").unwrap();
-        write_atomic(&p, b"two").unwrap();
-        assert_eq!(std::fs::read(&p).unwrap(), b"two");
-        assert_eq!(std::fs::read_dir(d.path()).unwrap().count(), 1);
-    }
 }

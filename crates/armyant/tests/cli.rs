@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{armyant, repo, text};
+use common::{armyant, assert_refused, repo, text};
 use std::path::Path;
 use std::process::Command;
 
@@ -163,16 +163,10 @@ fn a_taken_or_claimed_destination_fails_before_computing() {
     std::fs::create_dir(tmp.path().join("full")).unwrap();
     std::fs::write(tmp.path().join("full/x"), "1").unwrap();
     let o = armyant(&["run", "heartbeat", "--out", "full"], tmp.path());
-    assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("not empty"), "{}", text(&o.stderr));
+    assert_refused(&o, "not empty");
     std::fs::write(tmp.path().join(".busy.claim"), "1").unwrap();
     let o = armyant(&["run", "heartbeat", "--out", "busy"], tmp.path());
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        text(&o.stderr).contains("another run"),
-        "{}",
-        text(&o.stderr)
-    );
+    assert_refused(&o, "another run");
     assert!(!tmp.path().join("busy").exists());
 }
 
@@ -234,12 +228,7 @@ fn a_very_long_key_path_is_refused() {
         &["validate", "heartbeat", "--set", &format!("{key}=1")],
         tmp.path(),
     );
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
-    assert!(
-        text(&o.stderr).contains("at most 16 parts"),
-        "{}",
-        text(&o.stderr)
-    );
+    assert_refused(&o, "at most 16 parts");
 }
 
 /// Issue 21, defect 3: `dcs rules` on a rule set whose `sigma` is shorter
@@ -252,24 +241,14 @@ fn a_broken_dcs_rule_set_or_a_device_is_refused() {
         "action": [0.2, 0.3], "sigma": [0.1], "certainty": [10.0]}]}"#;
     std::fs::write(tmp.path().join("r.json"), json).unwrap();
     let o = armyant(&["dcs", "rules", "r.json"], tmp.path());
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
-    assert!(
-        text(&o.stderr).contains("rule sigma"),
-        "{}",
-        text(&o.stderr)
-    );
+    assert_refused(&o, "rule sigma");
     if Path::new("/dev/zero").exists() {
         for args in [
             &["rules", "show", "/dev/zero"][..],
             &["validate", "/dev/zero"],
         ] {
             let o = armyant(args, tmp.path());
-            assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o.stderr));
-            assert!(
-                text(&o.stderr).contains("not a regular file"),
-                "{}",
-                text(&o.stderr)
-            );
+            assert_refused(&o, "not a regular file");
         }
     }
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{armyant, text};
+use common::{armyant, assert_refused, text};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -225,12 +225,7 @@ fn a_grid_sweep_runs_resumes_and_collects_the_metrics_of_the_same_cells_run_one_
     // The same file planned again with other cells is refused.
     std::fs::write(t.join("grid.toml"), GRID.replace("[60, 200]", "[60, 300]")).unwrap();
     let o = armyant(&["sweep", "grid.toml"], t);
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
-    assert!(
-        text(&o.stderr).contains("different sweep"),
-        "{}",
-        text(&o.stderr)
-    );
+    assert_refused(&o, "different sweep");
 }
 
 #[test]
@@ -362,10 +357,8 @@ fn refused(sweep: &str, expect: &[&str]) {
     let t = tmp.path();
     std::fs::write(t.join("bad.toml"), sweep).unwrap();
     let o = armyant(&["sweep", "bad.toml", "--local"], t);
-    let err = text(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
     for e in expect {
-        assert!(err.contains(e), "expected `{e}` in: {err}");
+        assert_refused(&o, e);
     }
     assert!(!t.join("sweeps-runs").exists(), "nothing may be written");
 }
@@ -433,11 +426,9 @@ fn run_one_past_the_last_cell_exits_2() {
     std::fs::write(t.join("grid.toml"), GRID).unwrap();
     ok(&armyant(&["sweep", "grid.toml", "--out", "g"], t));
     let o = armyant(&["sweep", "run-one", "g/manifest.json", "--index", "4"], t);
-    let err = text(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("g/manifest.json: --index 4 is out of range: the sweep has 4 cells (0–3)"),
-        "{err}"
+    assert_refused(
+        &o,
+        "g/manifest.json: --index 4 is out of range: the sweep has 4 cells (0–3)",
     );
     assert!(!t.join("g/cells").exists());
     let o = armyant(&["sweep", "run-one", "g/nothing.json", "--index", "0"], t);
@@ -471,8 +462,6 @@ fn a_csv_design_makes_one_cell_per_row() {
     )
     .unwrap();
     let o = armyant(&["sweep", "d.toml", "--out", "e"], t);
-    let err = text(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("design.csv:3"), "{err}");
-    assert!(err.contains("environment.max_steps"), "{err}");
+    assert_refused(&o, "design.csv:3");
+    assert!(text(&o.stderr).contains("environment.max_steps"));
 }

@@ -9,6 +9,7 @@
 
 use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
+use armyant_core::Choice;
 use armyant_envs::animat;
 use armyant_envs::animat::CrashModel;
 use armyant_lcs::{CreditParams, DiscoveryParams, LcsParams, NoMatch, Selection};
@@ -181,19 +182,7 @@ pub(crate) fn no_match(
     key: &str,
     given: Option<&str>,
 ) -> Result<NoMatch, ScenarioError> {
-    match given {
-        None => Ok(DEFAULT_NO_MATCH),
-        Some(v) => NoMatch::from_name(v).ok_or_else(|| {
-            ctx.invalid(
-                key,
-                Violation::UnknownChoice {
-                    choice: "no-match policy",
-                    got: v.to_string(),
-                    expected: NoMatch::names(),
-                },
-            )
-        }),
-    }
+    choice(ctx, key, given, DEFAULT_NO_MATCH, "no-match policy")
 }
 
 /// Checks a `crash` key (`block | slide | pass`), default
@@ -203,15 +192,27 @@ pub(crate) fn crash(
     key: &str,
     given: Option<&str>,
 ) -> Result<CrashModel, ScenarioError> {
+    choice(ctx, key, given, CrashModel::default(), "crash model")
+}
+
+/// Checks a key naming one alternative of a [`Choice`]; `default` when
+/// absent, else an error naming the alternatives.
+fn choice<C: Choice>(
+    ctx: &Ctx<'_>,
+    key: &str,
+    given: Option<&str>,
+    default: C,
+    what: &'static str,
+) -> Result<C, ScenarioError> {
     match given {
-        None => Ok(CrashModel::default()),
-        Some(v) => CrashModel::from_name(v).ok_or_else(|| {
+        None => Ok(default),
+        Some(v) => C::from_name(v).ok_or_else(|| {
             ctx.invalid(
                 key,
                 Violation::UnknownChoice {
-                    choice: "crash model",
+                    choice: what,
                     got: v.to_string(),
-                    expected: CrashModel::names(),
+                    expected: C::names(),
                 },
             )
         }),

@@ -12,6 +12,7 @@ use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
 use crate::family::classifier::{self, CheckedLcs, LcsDefaults, LcsKeys, Strengths};
 use crate::wire::ScenarioWire;
+use armyant_core::Choice;
 use armyant_dlcs::{DlcsParams, Threshold};
 use armyant_envs::animat::{AnimatMap, AnimatParams};
 use armyant_envs::multi_animat;

@@ -8,6 +8,7 @@ use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
 use crate::family::classifier::{self, CheckedLcs, LcsDefaults, LcsKeys, Strengths};
 use crate::wire::ScenarioWire;
+use armyant_core::Choice;
 use armyant_envs::animat::{self, AnimatMap, AnimatParams, BUILTIN_MAPS};
 use armyant_lcs::{
     CreditParams, DiscoveryParams, LcsParams, NoMatch, QConvention, RuleBase, Selection,

@@ -23,3 +23,11 @@ pub fn repo() -> &'static Path {
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
+
+/// Asserts that a command was refused as bad input: exit 2, and its
+/// stderr says `needle`.
+pub fn assert_refused(o: &Output, needle: &str) {
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(needle), "expected {needle:?} in: {err}");
+}
