@@ -587,13 +587,8 @@ impl Composition for BusDol {
         if self.error.is_some() {
             return 0;
         }
-        match self.try_act(input, explore) {
-            Ok(a) => a,
-            Err(e) => {
-                self.error = Some(e);
-                0
-            }
-        }
+        let acted = self.try_act(input, explore);
+        latch(&mut self.error, acted)
     }
     fn reward(&mut self, reward: Real) {
         self.mediator.reward(reward);
@@ -762,13 +757,8 @@ impl<T: Transport + 'static> Composition for ThreadedDol<T> {
         if self.error.is_some() {
             return 0;
         }
-        match self.try_act(input, explore) {
-            Ok(a) => a,
-            Err(e) => {
-                self.error = Some(e);
-                0
-            }
-        }
+        let acted = self.try_act(input, explore);
+        latch(&mut self.error, acted)
     }
     fn reward(&mut self, reward: Real) {
         self.mediator.reward(reward);
@@ -780,4 +770,13 @@ impl<T: Transport + 'static> Composition for ThreadedDol<T> {
             self.error = Some(e);
         }
     }
+}
+/// A `Learner` call has no error channel: the first error is kept in
+/// `error` (reported after the run) and the learner answers action 0 from
+/// then on.
+fn latch<E>(error: &mut Option<E>, acted: Result<usize, E>) -> usize {
+    acted.unwrap_or_else(|e| {
+        *error = Some(e);
+        0
+    })
 }

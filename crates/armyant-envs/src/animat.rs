@@ -97,6 +97,21 @@ pub struct AnimatSensorParams {
     pub obstacle_rays: usize,
 }
 
+impl AnimatSensorParams {
+    /// The four sector detectors these settings make: `[left goal, right
+    /// goal, left obstacle, right obstacle]` ([`sector_pair`]).
+    pub fn detectors(&self) -> [SectorDetector; 4] {
+        let [lg, rg] = sector_pair(self.goal_span_deg, self.overlap_deg, self.goal_range, 1);
+        let [lo, ro] = sector_pair(
+            self.obstacle_span_deg,
+            self.overlap_deg,
+            self.obstacle_range,
+            self.obstacle_rays,
+        );
+        [lg, rg, lo, ro]
+    }
+}
+
 impl Default for AnimatSensorParams {
     /// Goal detectors see the whole world ahead (2,000 units, 90° a side);
     /// obstacle detectors see 40 units (under three steps of 15) over 60° a
@@ -430,14 +445,7 @@ impl Animat {
                 return Err(AnimatError::BadPlacement { what, x, y });
             }
         }
-        let s = &params.sensors;
-        let [left_goal, right_goal] = sector_pair(s.goal_span_deg, s.overlap_deg, s.goal_range, 1);
-        let [left_obstacle, right_obstacle] = sector_pair(
-            s.obstacle_span_deg,
-            s.overlap_deg,
-            s.obstacle_range,
-            s.obstacle_rays,
-        );
+        let [left_goal, right_goal, left_obstacle, right_obstacle] = params.sensors.detectors();
         Ok(Animat {
             pose: map.start,
             params,

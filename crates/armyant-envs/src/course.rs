@@ -472,21 +472,22 @@ impl Course {
 
     /// BOB's forward camera image (glare and shadows drawn from `camera`).
     pub fn forward_image(&mut self, out: &mut BinaryImage) {
-        let (lane, hint, cam) = (&self.lane, self.hint, &self.fwd);
-        let seen = |x: Real, y: Real| lane.paint_within(x, y, hint, half_pixel(cam));
-        cam.render(
-            self.state.pose,
-            &seen,
-            &self.p.glare,
-            &mut self.cam_rng,
-            out,
-        );
+        self.grab(None, out);
     }
 
     /// The image of side camera `which` (0 = left, 1 = right): only the
     /// camera the video switch selects is grabbed.
     pub fn side_image(&mut self, which: usize, out: &mut BinaryImage) {
-        let (lane, hint, cam) = (&self.lane, self.hint, &self.sides[which.min(1)]);
+        self.grab(Some(which.min(1)), out);
+    }
+
+    /// Renders the forward camera (`None`) or side camera `Some(i)`.
+    fn grab(&mut self, side: Option<usize>, out: &mut BinaryImage) {
+        let cam = match side {
+            None => &self.fwd,
+            Some(i) => &self.sides[i],
+        };
+        let (lane, hint) = (&self.lane, self.hint);
         let seen = |x: Real, y: Real| lane.paint_within(x, y, hint, half_pixel(cam));
         cam.render(
             self.state.pose,

@@ -150,6 +150,24 @@ pub struct DockingCommand {
 }
 
 impl DockingCommand {
+    /// The command an action index stands for in `task`: the seek task's
+    /// 4-bit index ([`DockingCommand::from_index`]); the approach task's
+    /// translation code (no rotation); the locate task's rotation code (no
+    /// translation).
+    pub fn for_task(task: DockingTask, a: usize) -> DockingCommand {
+        match task {
+            DockingTask::Seek => DockingCommand::from_index(a),
+            DockingTask::Approach => DockingCommand {
+                rotation: Rotation::Hold,
+                translation: Translation::from_code(a),
+            },
+            DockingTask::Locate => DockingCommand {
+                rotation: Rotation::from_code(a),
+                translation: Translation::Stop,
+            },
+        }
+    }
+
     /// The command of a 4-bit action index: rotation in the high two bits,
     /// translation in the low two (the monolithic and combiner outputs).
     pub fn from_index(a: usize) -> DockingCommand {

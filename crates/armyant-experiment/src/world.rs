@@ -36,7 +36,7 @@
 use crate::family::RunResult;
 use crate::family::navigation::NavigationRecord;
 use armyant_core::Real;
-use armyant_envs::animat::{AnimatMap, AnimatParams, sector_pair};
+use armyant_envs::animat::{AnimatMap, AnimatParams};
 use armyant_scenario::family::navigation::{NavigationConfig, Task};
 use armyant_scenario::{EnvironmentConfig, Family, Scenario};
 use armyant_sim::Shape;
@@ -94,14 +94,7 @@ fn shapes(s: &[Shape]) -> Value {
 }
 
 fn animat_sensors(p: &AnimatParams) -> Value {
-    let s = &p.sensors;
-    let [lg, rg] = sector_pair(s.goal_span_deg, s.overlap_deg, s.goal_range, 1);
-    let [lo, ro] = sector_pair(
-        s.obstacle_span_deg,
-        s.overlap_deg,
-        s.obstacle_range,
-        s.obstacle_rays,
-    );
+    let [lg, rg, lo, ro] = p.sensors.detectors();
     let sector = |name: &str, bit: &str, d: &armyant_sim::SectorDetector, of: &str| {
         json!({
             "name": name, "kind": "sector", "bit": bit, "detects": of,

@@ -325,12 +325,7 @@ impl ClassifierSystem {
         }
 
         // 2. Match.
-        self.eligible.clear();
-        self.bids.clear();
-        self.actions.clear();
-        self.winners.clear();
-        self.winner_positions.clear();
-        self.suppliers.clear();
+        self.clear_cycle();
         self.match_board();
         if self.eligible.is_empty() {
             self.no_match_cycles += 1;
@@ -434,6 +429,16 @@ impl ClassifierSystem {
         }
         self.tick += 1;
         self.outputs.as_slice()
+    }
+
+    /// Empties the per-cycle buffers (matches, bids, winners, suppliers).
+    fn clear_cycle(&mut self) {
+        self.eligible.clear();
+        self.bids.clear();
+        self.actions.clear();
+        self.winners.clear();
+        self.winner_positions.clear();
+        self.suppliers.clear();
     }
 
     /// Step 2's matching: the eligible set and each eligible rule's action
@@ -644,12 +649,7 @@ impl ClassifierSystem {
         }
         self.board.clear();
         self.next_board.clear();
-        self.eligible.clear();
-        self.bids.clear();
-        self.actions.clear();
-        self.winners.clear();
-        self.winner_positions.clear();
-        self.suppliers.clear();
+        self.clear_cycle();
         self.outputs.clear();
         self.last_output = None;
         self.credit.end_trial();

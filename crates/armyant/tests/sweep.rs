@@ -242,13 +242,13 @@ metrics = ["baseline.success_rate"]
 "scenario.seeds" = 1
 "scenario.trials" = 1
 [vary]
-"environment.max_steps" = [400, 30]
+"environment.max_steps" = [2000, 30]
 "environment.start_jitter" = [0.0]
 "#,
     )
     .unwrap();
     let out = ok(&armyant(&["sweep", "oat.toml", "--local", "--out", "s"], t));
-    // base, max_steps=400 (the scenario's own value: the base's twin), max_steps=30, start_jitter=0.0
+    // base, max_steps=2000 (the scenario's own value: the base's twin), max_steps=30, start_jitter=0.0
     assert!(out.contains("4 cells × 2 seeds"), "{out}");
     assert!(
         out.contains("= 6 runs (1 cells equal an earlier one"),
@@ -269,7 +269,7 @@ metrics = ["baseline.success_rate"]
     );
     assert!(table[2].starts_with("| (base) |"), "{md}");
     assert!(
-        table[3].starts_with("| `environment.max_steps` | `400` (the base value) |"),
+        table[3].starts_with("| `environment.max_steps` | `2000` (the base value) |"),
         "{md}"
     );
     assert!(

@@ -5,9 +5,7 @@
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dol::distributed::Parts;
 use armyant_dol::{Composition, Dol, Mediator, Module, Shaping};
-use armyant_envs::docking::{
-    Docking, DockingCommand, DockingParams, DockingTask, Rotation, Translation,
-};
+use armyant_envs::docking::{Docking, DockingCommand, DockingParams, DockingTask};
 use armyant_lcs::{CreditParams, LcsLearner, Learner, QConvention, Selection};
 
 pub fn learner(inputs: usize, action_bits: usize) -> Box<dyn Learner> {
@@ -78,18 +76,7 @@ pub fn trial(
             DockingTask::Locate => s.beacon_bits().to_vec(),
         };
         let a = c.act(&bits, true);
-        let cmd = match task {
-            DockingTask::Seek => DockingCommand::from_index(a),
-            DockingTask::Approach => DockingCommand {
-                rotation: Rotation::Hold,
-                translation: Translation::from_code(a),
-            },
-            DockingTask::Locate => DockingCommand {
-                rotation: Rotation::from_code(a),
-                translation: Translation::Stop,
-            },
-        };
-        let out = env.step(&cmd, rng);
+        let out = env.step(&DockingCommand::for_task(task, a), rng);
         cost -= out.payoff;
         c.reward(out.payoff);
         if out.done() {

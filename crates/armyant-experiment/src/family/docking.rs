@@ -161,21 +161,6 @@ fn bits(task: DockingTask, s: &DockingSensors) -> Vec<bool> {
     }
 }
 
-/// The command an action index stands for in `task`.
-fn command(task: DockingTask, a: usize) -> DockingCommand {
-    match task {
-        DockingTask::Seek => DockingCommand::from_index(a),
-        DockingTask::Approach => DockingCommand {
-            rotation: Rotation::Hold,
-            translation: Translation::from_code(a),
-        },
-        DockingTask::Locate => DockingCommand {
-            rotation: Rotation::from_code(a),
-            translation: Translation::Stop,
-        },
-    }
-}
-
 /// Runs one trial of `task` (number `k`) with `c`.
 pub fn trial(
     c: &mut dyn Composition,
@@ -209,12 +194,12 @@ pub(crate) fn trial_traced(
     let mut cost = 0.0;
     loop {
         let a = c.act(&bits(task, &s), explore);
-        let out = env.step(&command(task, a), env_rng);
+        let out = env.step(&DockingCommand::for_task(task, a), env_rng);
         if let Some(t) = trace.as_deref_mut() {
             t.push(DockStep {
                 pose: env.pose(),
                 sensors: env.sense(),
-                command: Some(command(task, a)),
+                command: Some(DockingCommand::for_task(task, a)),
                 cost: Some(-out.payoff),
             });
         }
