@@ -136,6 +136,20 @@ impl Ctx<'_> {
             else Violation::AngleMustBeWithinHalfCircle { got: x };
     }
 
+    /// A checked count as the `u32` an engine stores: a count above
+    /// `u32::MAX` is refused (it used to wrap silently, e.g. 2³² → 0).
+    pub(crate) fn u32_count(&self, key: &str, n: usize) -> Result<u32, ScenarioError> {
+        u32::try_from(n).map_err(|_| {
+            self.invalid(
+                key,
+                Violation::MustFit {
+                    expected: format!("at most {}", u32::MAX),
+                    got: n.to_string(),
+                },
+            )
+        })
+    }
+
     /// A finite real that may be zero but not negative (`default` when absent).
     pub(crate) fn non_negative_real(
         &self,

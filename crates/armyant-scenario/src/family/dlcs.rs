@@ -332,8 +332,10 @@ impl FamilySpec for DlcsConfig {
         };
         let d = AnimatParams::default();
         let animat = AnimatParams {
-            max_steps: ctx.at_least_one(&key("max_steps"), w.max_steps, d.max_steps as usize)?
-                as u32,
+            max_steps: ctx.u32_count(
+                &key("max_steps"),
+                ctx.at_least_one(&key("max_steps"), w.max_steps, d.max_steps as usize)?,
+            )?,
             crash: classifier::crash(ctx, &key("crash"), w.crash.as_deref())?,
             start_jitter: ctx.non_negative_real(&key("start_jitter"), w.start_jitter, 40.0)?,
             random_heading: w.random_heading.unwrap_or(true),
@@ -406,8 +408,14 @@ impl FamilySpec for DlcsConfig {
         let faults = FaultModel {
             loss: prob("faults.loss", f.loss, loss)?,
             duplicate: prob("faults.duplicate", f.duplicate, dup)?,
-            delay: ctx.non_negative(&key("faults.delay"), f.delay, delay as usize)? as u32,
-            jitter: ctx.non_negative(&key("faults.jitter"), f.jitter, jitter as usize)? as u32,
+            delay: ctx.u32_count(
+                &key("faults.delay"),
+                ctx.non_negative(&key("faults.delay"), f.delay, delay as usize)?,
+            )?,
+            jitter: ctx.u32_count(
+                &key("faults.jitter"),
+                ctx.non_negative(&key("faults.jitter"), f.jitter, jitter as usize)?,
+            )?,
         };
         let swarm = ctx.name(&key("swarm"), w.swarm.as_deref().unwrap_or("dlcs"))?;
         if let Some(k) = &w.swarm_key

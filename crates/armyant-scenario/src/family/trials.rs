@@ -368,7 +368,7 @@ fn validate_environment(
         radius: ctx.positive(&k("radius"), e.radius, d.radius)?,
         half_track: ctx.positive(&k("half_track"), e.half_track, d.half_track)?,
         goal_radius: ctx.positive(&k("goal_radius"), e.goal_radius, d.goal_radius)?,
-        max_steps: u32::try_from(max_steps).unwrap_or(u32::MAX),
+        max_steps: ctx.u32_count(&k("max_steps"), max_steps)?,
         start_jitter: ctx.non_negative_real(&k("start_jitter"), e.start_jitter, d.start_jitter)?,
         random_heading: e.random_heading.unwrap_or(d.random_heading),
         crash: classifier::crash(ctx, &k("crash"), e.crash.as_deref())?,

@@ -415,3 +415,17 @@ fn several_overrides_into_one_table_are_read_together() {
     let err = load_with(text, &bad).unwrap_err().to_string();
     assert!(err.contains("crossover=\"half\""), "{err}");
 }
+
+/// Issue 21, defect 4: a count past `u32::MAX` is refused, not wrapped
+/// (`dlcs.max_steps = 2³²` used to become 0 and the resolved scenario no
+/// longer validated).
+#[test]
+fn a_count_past_u32_is_refused_not_wrapped() {
+    let text = include_str!("../../../../scenarios/dlcs-animat.toml");
+    let err = load_with(text, &["dlcs.max_steps=4294967296"]).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("dlcs.max_steps") && msg.contains("at most 4294967295"),
+        "{msg}"
+    );
+}
