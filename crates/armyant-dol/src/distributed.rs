@@ -584,11 +584,8 @@ impl Composition for BusDol {
         self.actions
     }
     fn act(&mut self, input: &[bool], explore: bool) -> usize {
-        if self.error.is_some() {
-            return 0;
-        }
-        let acted = self.try_act(input, explore);
-        latch(&mut self.error, acted)
+        let acted = self.error.is_none().then(|| self.try_act(input, explore));
+        acted.map_or(0, |acted| latch(&mut self.error, acted))
     }
     fn reward(&mut self, reward: Real) {
         self.mediator.reward(reward);
@@ -754,11 +751,8 @@ impl<T: Transport + 'static> Composition for ThreadedDol<T> {
         self.actions
     }
     fn act(&mut self, input: &[bool], explore: bool) -> usize {
-        if self.error.is_some() {
-            return 0;
-        }
-        let acted = self.try_act(input, explore);
-        latch(&mut self.error, acted)
+        let acted = self.error.is_none().then(|| self.try_act(input, explore));
+        acted.map_or(0, |acted| latch(&mut self.error, acted))
     }
     fn reward(&mut self, reward: Real) {
         self.mediator.reward(reward);
@@ -773,7 +767,7 @@ impl<T: Transport + 'static> Composition for ThreadedDol<T> {
 }
 /// A `Learner` call has no error channel: the first error is kept in
 /// `error` (reported after the run) and the learner answers action 0 from
-/// then on.
+/// then on (`act` no longer calls the network once `error` is set).
 fn latch<E>(error: &mut Option<E>, acted: Result<usize, E>) -> usize {
     acted.unwrap_or_else(|e| {
         *error = Some(e);

@@ -250,16 +250,7 @@ fn front(pose: Pose, wheelbase: Real) -> Pose {
 /// 1–5 m ahead across 5 m; CALVIN's two side cameras near the front, each
 /// seeing 0.3–2.3 m out across 2 m of ground.
 pub fn cameras(wheelbase: Real) -> (GroundCamera, [GroundCamera; 2]) {
-    let fwd = GroundCamera {
-        mount_x: 0.5 * wheelbase,
-        mount_y: 0.0,
-        yaw: 0.0,
-        near: 1.0,
-        far: 5.0,
-        breadth: 5.0,
-        width: 32,
-        height: 16,
-    };
+    let fwd = GroundCamera::ahead(0.5 * wheelbase, (1.0, 5.0), 5.0, (32, 16));
     let side = |sign: Real| GroundCamera {
         mount_x: wheelbase,
         mount_y: 0.5 * sign,

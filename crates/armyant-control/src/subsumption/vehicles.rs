@@ -635,16 +635,7 @@ mod tests {
     #[test]
     fn a_left_bumper_hit_backs_up_and_takes_control_over_everything() {
         let p = VehicleParams::default();
-        let cam = GroundCamera {
-            mount_x: 0.5,
-            mount_y: 0.0,
-            yaw: 0.0,
-            near: 1.0,
-            far: 5.0,
-            breadth: 5.0,
-            width: 32,
-            height: 16,
-        };
+        let cam = GroundCamera::ahead(0.5, (1.0, 5.0), 5.0, (32, 16));
         let mut n = bob(cam, p, true);
         let s = VehicleSenses {
             ranges: [0.5; 5],

@@ -33,13 +33,6 @@ fn the_sigma_clamp_must_not_be_reversed() {
 }
 
 #[test]
-fn an_unknown_sonar_model_is_rejected() {
-    let (v, key, _) = violation(&LABMATE.replace("\"ideal\"", "\"laser\""));
-    assert!(matches!(v, Violation::UnknownType { .. }), "{v:?}");
-    assert_eq!(key, "dcs.sonar");
-}
-
-#[test]
 fn the_trace_decay_must_be_a_probability() {
     let (v, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "lambda = 1.5"));
     assert_eq!(v, Violation::MustBeAProbability { got: 1.5 });
@@ -117,9 +110,10 @@ fn a_key_of_another_task_is_rejected_with_its_place() {
 }
 
 #[test]
-fn an_unknown_task_or_test_start_is_rejected() {
+fn an_unknown_task_sonar_model_or_test_start_is_rejected() {
     for (text, want) in [
         (RING.replace("\"ring\"", "\"mountain-car\""), "dcs.task"),
+        (LABMATE.replace("\"ideal\"", "\"laser\""), "dcs.sonar"),
         (
             LABMATE.replace("sonar = \"ideal\"", "test_starts = \"teleport\""),
             "dcs.test_starts",

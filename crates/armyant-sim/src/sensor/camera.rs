@@ -97,6 +97,27 @@ pub struct GroundCamera {
 }
 
 impl GroundCamera {
+    /// A camera on the vehicle's axis, `mount_x` ahead of the reference
+    /// point, looking straight ahead at the ground from `near` to `far`
+    /// across `breadth`, with a `width` × `height` image.
+    pub fn ahead(
+        mount_x: Real,
+        (near, far): (Real, Real),
+        breadth: Real,
+        (width, height): (usize, usize),
+    ) -> GroundCamera {
+        GroundCamera {
+            mount_x,
+            mount_y: 0.0,
+            yaw: 0.0,
+            near,
+            far,
+            breadth,
+            width,
+            height,
+        }
+    }
+
     /// The ground point (world frame) at the centre of pixel `(row, col)`.
     pub fn ground_point(&self, pose: Pose, row: usize, col: usize) -> (Real, Real) {
         let u = self.far - (row as Real + 0.5) / self.height as Real * (self.far - self.near);
