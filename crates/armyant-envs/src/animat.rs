@@ -167,6 +167,35 @@ impl armyant_core::Choice for CrashModel {
     }
 }
 
+impl CrashModel {
+    /// Where a move from `pose` to `next` ends for a round body of
+    /// `radius` in `world` under this model, and whether it crashed (the
+    /// body at `next` would overlap an obstacle). The animat and `armyant
+    /// sim-robot`'s animat both move by it.
+    pub fn resolve(self, world: &World, pose: Pose, next: Pose, radius: Real) -> (Pose, bool) {
+        if !world.disc_collides(next.x, next.y, radius) {
+            return (next, false);
+        }
+        let turned = Pose {
+            theta: next.theta,
+            ..pose
+        };
+        let end = match self {
+            // The tread slips against the obstacle: the robot keeps its
+            // place but its heading turns, so it can still turn away.
+            CrashModel::Block => turned,
+            CrashModel::Slide => {
+                let (x, y) =
+                    world.slide_disc(pose.x, pose.y, next.x - pose.x, next.y - pose.y, radius);
+                Pose { x, y, ..turned }
+            }
+            CrashModel::Pass if world.disc_inside_bounds(next.x, next.y, radius) => next,
+            CrashModel::Pass => turned,
+        };
+        (end, true)
+    }
+}
+
 /// Default trial length of the animat and the multi-animat, in steps (a
 /// reconstruction choice, issue 14). The seed gives no step limit: its
 /// trials end at the goal, and its figures (SPIE Figure 4 a–d, DLCS
@@ -568,36 +597,12 @@ impl Environment for Animat {
             self.params.half_track,
             1.0,
         );
-        let r = self.params.radius;
-        let crashed = self.world.disc_collides(next.x, next.y, r);
-        if crashed {
-            self.crashes += 1;
-            match self.params.crash {
-                // The tread slips against the obstacle: the robot keeps its
-                // place but its heading turns, so it can still turn away.
-                CrashModel::Block => self.pose.theta = next.theta,
-                CrashModel::Slide => {
-                    let (x, y) = self.world.slide_disc(
-                        self.pose.x,
-                        self.pose.y,
-                        next.x - self.pose.x,
-                        next.y - self.pose.y,
-                        r,
-                    );
-                    self.pose = Pose {
-                        x,
-                        y,
-                        theta: next.theta,
-                    };
-                }
-                CrashModel::Pass if self.world.disc_inside_bounds(next.x, next.y, r) => {
-                    self.pose = next;
-                }
-                CrashModel::Pass => self.pose.theta = next.theta,
-            }
-        } else {
-            self.pose = next;
-        }
+        let (pose, crashed) =
+            self.params
+                .crash
+                .resolve(&self.world, self.pose, next, self.params.radius);
+        self.pose = pose;
+        self.crashes += u32::from(crashed);
         self.steps += 1;
         let g = |flag: bool| if flag { 1.0 } else { -0.5 };
         let p = &self.params.payoff;

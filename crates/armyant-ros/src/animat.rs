@@ -15,13 +15,13 @@
 //!   kinematics.
 //! - [`AnimatSim`] is the simulator's side: ray-cast scans over the
 //!   scenario's world, odometry, and a body that obeys `Twist`s with the
-//!   same crash rule as the animat (a blocked move keeps the position but
-//!   turns the heading).
+//!   same crash model as the animat (`environment.crash`: `block`, `slide`
+//!   or `pass`, [`CrashModel::resolve`]).
 
 use crate::msg::{Header, LaserScan, Odometry, Time, Twist};
 use crate::sim::{SimBody, SimRobot};
 use armyant_core::Real;
-use armyant_envs::animat::{Animat, AnimatSensors, Wheels};
+use armyant_envs::animat::{Animat, AnimatSensors, CrashModel, Wheels};
 use armyant_sim::{Pose, SectorDetector, World, synchro_step, wrap_angle};
 use std::f64::consts::PI;
 
@@ -264,6 +264,7 @@ impl ScanGrid {
 pub struct AnimatSim {
     body: SimBody,
     radius: Real,
+    crash: CrashModel,
 }
 
 impl AnimatSim {
@@ -275,6 +276,7 @@ impl AnimatSim {
         Self {
             body: SimBody::new(env.world().clone(), start, grid, range_max, scale),
             radius: env.params().radius,
+            crash: env.params().crash,
         }
     }
 }
@@ -286,18 +288,18 @@ impl SimRobot for AnimatSim {
 
     /// Obeys `twist` for `dt` s: an exact arc at `linear.x` (m/s) and
     /// `angular.z` (rad/s); a move that would hit an obstacle keeps the
-    /// position but takes the heading (the animat's crash rule). Non-finite
+    /// moves as the scenario's crash model says (`block`, `slide`, `pass`,
+    /// as in-process). Non-finite
     /// commands are treated as zero. Returns true on a crash.
     fn apply(&mut self, twist: &Twist, dt: Real) -> bool {
         let (v, w) = self.body.obey(twist);
         let b = &mut self.body;
         let next = synchro_step(b.pose, v / b.scale, w, dt);
-        // The animat's crash rule: the heading is taken, the position kept.
-        let blocked = Pose {
-            theta: next.theta,
-            ..b.pose
-        };
-        b.move_unless_hit(next, self.radius, blocked)
+        // The animat's crash model (`environment.crash`), as in-process.
+        let (pose, hit) = self.crash.resolve(&b.world, b.pose, next, self.radius);
+        b.pose = pose;
+        b.crashes += u32::from(hit);
+        hit
     }
 }
 

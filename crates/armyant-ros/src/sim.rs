@@ -20,7 +20,7 @@ pub struct SimBody {
     /// Metres per world unit.
     pub(crate) scale: Real,
     twist: Twist,
-    crashes: u32,
+    pub(crate) crashes: u32,
 }
 
 impl SimBody {

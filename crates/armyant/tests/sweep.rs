@@ -465,3 +465,37 @@ fn a_csv_design_makes_one_cell_per_row() {
     assert_refused(&o, "design.csv:3");
     assert!(text(&o.stderr).contains("environment.max_steps"));
 }
+
+/// Every shipped sweep file (`sweeps/*.toml`: the sensitivity tables of the
+/// results pages) plans: each cell's overrides validate against its
+/// scenario. Nothing is run.
+#[test]
+fn every_shipped_sweep_file_plans() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../sweeps");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let out = tmp.path().join(path.file_stem().unwrap());
+            let o = armyant(
+                &[
+                    "sweep",
+                    path.to_str().unwrap(),
+                    "--out",
+                    out.to_str().unwrap(),
+                ],
+                tmp.path(),
+            );
+            assert!(
+                o.status.success(),
+                "{}: {}",
+                path.display(),
+                text(&o.stderr)
+            );
+            assert!(out.join("manifest.json").exists());
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "the shipped sweep files: {n}");
+}
