@@ -18,6 +18,9 @@ pub struct RunDir {
     pub resolved: String,
     /// `world.json`, when the family writes one.
     pub world: Option<Value>,
+    /// The run id when the folder is not yet at its final name (a run's
+    /// pages are written while it is staged); else the folder's name.
+    pub id: Option<String>,
 }
 
 fn read_json(path: &Path) -> Result<Value, ReplayError> {
@@ -54,6 +57,7 @@ impl RunDir {
             } else {
                 None
             },
+            id: None,
         })
     }
 
@@ -62,11 +66,13 @@ impl RunDir {
         self.meta["scenario"].as_str().unwrap_or("run").to_string()
     }
 
-    /// The run id: the folder's name.
+    /// The run id: [`RunDir::id`] when set, else the folder's name.
     pub fn id(&self) -> String {
-        self.path
-            .file_name()
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        self.id.clone().unwrap_or_else(|| {
+            self.path
+                .file_name()
+                .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+        })
     }
 
     /// The scenario's description (`[scenario] description` of the resolved file).

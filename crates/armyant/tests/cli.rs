@@ -252,3 +252,36 @@ fn a_broken_dcs_rule_set_or_a_device_is_refused() {
         }
     }
 }
+
+/// The replay page names the run by its id, not by the private staging
+/// folder it was written in (whose name holds a process id and a time), so
+/// the same run gives the same page.
+#[test]
+fn the_replay_page_of_a_run_is_the_same_bytes_every_time() {
+    let pages: Vec<Vec<u8>> = (0..2)
+        .map(|_| {
+            let tmp = tempfile::tempdir().unwrap();
+            let o = armyant(
+                &[
+                    "run",
+                    "animat",
+                    "--report",
+                    "--out",
+                    "run",
+                    "--set",
+                    "scenario.seeds=1",
+                    "--set",
+                    "scenario.trials=1",
+                    "--set",
+                    "environment.max_steps=40",
+                ],
+                tmp.path(),
+            );
+            assert!(o.status.success(), "{}", text(&o.stderr));
+            let page = std::fs::read(tmp.path().join("run/replay.html")).unwrap();
+            assert!(!text(&page).contains(".partial"), "the staging name leaked");
+            page
+        })
+        .collect();
+    assert!(pages[0] == pages[1], "two runs gave different replay pages");
+}

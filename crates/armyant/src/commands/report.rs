@@ -30,9 +30,11 @@ pub fn report(a: ReportArgs) -> Result<(), CliError> {
 }
 
 /// `armyant run --report`: `replay.html` (when the run has trajectories)
-/// and `report.html` in the run folder `dir` (still being written).
-pub fn write_run_pages(dir: &Path) -> Result<(), ReplayError> {
-    let run = RunDir::open(dir)?;
+/// and `report.html` in the run folder `dir` (still being written, under
+/// its staging name), titled with the run's id `id` (its final name).
+pub fn write_run_pages(dir: &Path, id: &str) -> Result<(), ReplayError> {
+    let mut run = RunDir::open(dir)?;
+    run.id = Some(id.to_string());
     match armyant_replay::build_replay(&run, &Selection::default()) {
         Ok(r) => armyant_replay::write_atomic(
             &dir.join("replay.html"),

@@ -84,6 +84,10 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         timing: record.recorded().timing(),
     };
     let report = a.report;
+    let run_id = claim
+        .destination()
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     let done = output::write_run_folder(
         scenario,
         &record,
@@ -92,7 +96,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         claim,
         |dir| {
             if report {
-                super::report::write_run_pages(dir)
+                super::report::write_run_pages(dir, &run_id)
                     .map_err(|e| format!("cannot write the report: {e}"))?;
             }
             Ok(())
