@@ -1,15 +1,21 @@
 //! The anchors benchmark scene, timed in CPU seconds.
 //!
 //! ```text
-//! cargo run --release -p armyant-sim --example anchors_scene -- N STEPS [SEED]
+//! cargo run --release -p armyant-sim --example anchors_scene -- N STEPS [SEED] [--shared-inputs]
 //! ```
+//!
+//! With `--shared-inputs` the wheel speeds and the sonar noise are the
+//! splitmix64 draws of [`AnchorsInputs::Shared`] and the motion is the
+//! baseline's Euler step, so `bench/diffdrive_inputs.py` (the numpy baseline
+//! driven by the same draws) does exactly the same work; both print a
+//! `checksum end:` line to compare.
 //!
 //! Prints the t = 0 noise-free sonar checksum (same text as
 //! `baselines/numpy_diffdrive.py`, to cross-check the scene) and the rate in
 //! agent-steps (robot-steps: kinematics + collision rejection + 8 noisy sonar
 //! rays) per CPU-second of this process, single-threaded.
 
-use armyant_sim::scenes::{AnchorsRun, SONAR_BEAMS};
+use armyant_sim::scenes::{AnchorsInputs, AnchorsRun, SONAR_BEAMS};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -27,16 +33,23 @@ fn cpu_seconds() -> f64 {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let shared = args.iter().any(|a| a == "--shared-inputs");
+    args.retain(|a| a != "--shared-inputs");
     let parse = |i: usize, default: u64| -> Option<u64> {
         args.get(i).map_or(Some(default), |s| s.parse().ok())
     };
     let (Some(n), Some(steps), Some(seed)) = (parse(0, 100), parse(1, 1000), parse(2, 0)) else {
-        eprintln!("usage: anchors_scene [N] [STEPS] [SEED]  (non-negative integers)");
+        eprintln!("usage: anchors_scene [N] [STEPS] [SEED] [--shared-inputs]  (non-negative integers)");
         return ExitCode::from(2);
     };
     let (n, steps) = (n as usize, steps as usize);
-    let mut run = AnchorsRun::new(n, seed);
+    let inputs = if shared {
+        AnchorsInputs::Shared
+    } else {
+        AnchorsInputs::Native
+    };
+    let mut run = AnchorsRun::with_inputs(n, seed, inputs);
     println!("checksum t=0: {}", run.checksum());
     run.step(); // warm-up, as the baseline does
     let (w0, c0) = (Instant::now(), cpu_seconds());
@@ -54,5 +67,6 @@ fn main() -> ExitCode {
         agent_steps * SONAR_BEAMS as f64 / cpu,
         cpu / wall,
     );
+    println!("checksum end: {}", run.end_checksum());
     ExitCode::SUCCESS
 }

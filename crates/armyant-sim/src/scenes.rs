@@ -149,6 +149,84 @@ impl fmt::Display for SonarChecksum {
     }
 }
 
+/// Where an [`AnchorsRun`] gets its wheel speeds and sonar noise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AnchorsInputs {
+    /// The run's own `"sim/anchors"` stream and the exact arc step: the
+    /// simulator as every other armyant scene uses it.
+    Native,
+    /// Inputs any program can recompute: every wheel speed and noise draw is
+    /// a [`shared_uniform`] of its index (Box–Muller for the noise), with the
+    /// baseline's heading-first Euler step
+    /// ([`Swarm::step_differential_euler`]). `bench/diffdrive_inputs.py`
+    /// drives the numpy baseline with the same inputs, so the two runs end
+    /// in the same state and their [`EndChecksum`]s can be compared.
+    Shared,
+}
+
+/// Slots of the [`shared_uniform`] index space per robot and step: two wheel
+/// speeds, then two uniforms (Box–Muller) per sonar beam.
+pub const SHARED_SLOTS: u64 = 32;
+
+/// The splitmix64 output function (Steele, Lea & Flood 2014) of `x`: a
+/// bijective 64-bit mix, the same in any language with wrapping integers.
+pub fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Uniform in `[0, 1)` for draw `slot` of robot `robot` at env-step `step`
+/// of a run of `n` robots: the top 53 bits of
+/// `splitmix64(seed·2⁴⁰ + (step·n + robot)·SHARED_SLOTS + slot)` (wrapping).
+pub fn shared_uniform(seed: u64, step: u64, n: u64, robot: u64, slot: u64) -> Real {
+    let key = seed
+        .wrapping_shl(40)
+        .wrapping_add(step.wrapping_mul(n).wrapping_add(robot).wrapping_mul(SHARED_SLOTS))
+        .wrapping_add(slot);
+    (splitmix64(key) >> 11) as Real * (1.0 / (1u64 << 53) as Real)
+}
+
+/// The state at the end of an [`AnchorsRun`], to check that two programs
+/// did the same work: it depends on every step's motion, collision
+/// decisions and readings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EndChecksum {
+    /// Env-steps taken (the warm-up included).
+    pub steps: u64,
+    /// Moves rejected over the whole run.
+    pub rejected: u64,
+    /// Σx over the robots.
+    pub sum_x: Real,
+    /// Σy.
+    pub sum_y: Real,
+    /// Σcos θ.
+    pub sum_cos: Real,
+    /// Σsin θ.
+    pub sum_sin: Real,
+    /// Σ of the last step's (noisy) readings.
+    pub sum_readings: Real,
+}
+
+impl fmt::Display for EndChecksum {
+    /// `steps=… rejected=… x=… y=… cos=… sin=… readings=…`, the line
+    /// `bench/diffdrive_inputs.py` prints.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "steps={} rejected={} x={:.9} y={:.9} cos={:.9} sin={:.9} readings={:.9}",
+            self.steps,
+            self.rejected,
+            self.sum_x,
+            self.sum_y,
+            self.sum_cos,
+            self.sum_sin,
+            self.sum_readings
+        )
+    }
+}
+
 /// One running copy of the anchors benchmark: the scene plus its random
 /// stream and buffers. Each [`AnchorsRun::step`] is one env-step of the
 /// baseline: random wheel speeds → kinematics → collision rejection → noisy
@@ -161,6 +239,10 @@ pub struct AnchorsRun {
     pub swarm: Swarm,
     /// The sonar ring every robot carries.
     pub sonar: SonarRing,
+    inputs: AnchorsInputs,
+    seed: u64,
+    steps: u64,
+    rejected: u64,
     rng: Rng,
     v_left: Vec<Real>,
     v_right: Vec<Real>,
@@ -171,11 +253,20 @@ impl AnchorsRun {
     /// `n` robots; `seed` seeds the scene layout ([`anchors_scene_n`]) and the
     /// `"sim/anchors"` stream that draws wheel speeds and sonar noise.
     pub fn new(n: usize, seed: u64) -> AnchorsRun {
+        AnchorsRun::with_inputs(n, seed, AnchorsInputs::Native)
+    }
+
+    /// As [`AnchorsRun::new`], drawing the inputs as `inputs` says.
+    pub fn with_inputs(n: usize, seed: u64, inputs: AnchorsInputs) -> AnchorsRun {
         let (world, swarm, sonar) = anchors_scene_n(n, seed);
         AnchorsRun {
             world,
             swarm,
             sonar,
+            inputs,
+            seed,
+            steps: 0,
+            rejected: 0,
             rng: SeedStreams::new(seed).stream("sim/anchors"),
             v_left: vec![0.0; n],
             v_right: vec![0.0; n],
@@ -197,8 +288,36 @@ impl AnchorsRun {
         SonarChecksum::of(&out, exact.beams(), exact.max_range)
     }
 
+    /// The end-of-run state (see [`EndChecksum`]).
+    pub fn end_checksum(&self) -> EndChecksum {
+        let (sum_cos, sum_sin) = self
+            .swarm
+            .thetas()
+            .iter()
+            .fold((0.0, 0.0), |(c, s), t| (c + t.cos(), s + t.sin()));
+        EndChecksum {
+            steps: self.steps,
+            rejected: self.rejected,
+            sum_x: self.swarm.xs().iter().sum(),
+            sum_y: self.swarm.ys().iter().sum(),
+            sum_cos,
+            sum_sin,
+            sum_readings: self.readings.iter().sum(),
+        }
+    }
+
     /// One env-step; returns how many moves were rejected.
     pub fn step(&mut self) -> usize {
+        let rejected = match self.inputs {
+            AnchorsInputs::Native => self.step_native(),
+            AnchorsInputs::Shared => self.step_shared(),
+        };
+        self.steps += 1;
+        self.rejected += rejected as u64;
+        rejected
+    }
+
+    fn step_native(&mut self) -> usize {
         for (l, r) in self.v_left.iter_mut().zip(self.v_right.iter_mut()) {
             *l = self.rng.random_range(-VMAX..VMAX);
             *r = self.rng.random_range(-VMAX..VMAX);
@@ -211,8 +330,94 @@ impl AnchorsRun {
         rejected
     }
 
+    fn step_shared(&mut self) -> usize {
+        let (seed, step, n) = (self.seed, self.steps + 1, self.swarm.len() as u64);
+        let u = |robot: usize, slot: u64| shared_uniform(seed, step, n, robot as u64, slot);
+        for (i, (l, r)) in self.v_left.iter_mut().zip(self.v_right.iter_mut()).enumerate() {
+            *l = -VMAX + 2.0 * VMAX * u(i, 0);
+            *r = -VMAX + 2.0 * VMAX * u(i, 1);
+        }
+        let rejected =
+            self.swarm
+                .step_differential_euler(&self.world, &self.v_left, &self.v_right, DT);
+        let exact = SonarRing {
+            noise: 0.0,
+            ..self.sonar.clone()
+        };
+        self.swarm
+            .sense(&self.world, &exact, &mut self.rng, &mut self.readings);
+        let beams = self.sonar.beams();
+        for (k, slot) in self.readings.iter_mut().enumerate() {
+            let (i, b) = (k / beams, (k % beams) as u64);
+            let (u1, u2) = (u(i, 2 + 2 * b), u(i, 3 + 2 * b));
+            let z = (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+            *slot = (*slot * (1.0 + self.sonar.noise * z)).max(0.0).min(self.sonar.max_range);
+        }
+        rejected
+    }
+
     /// The readings of the last [`AnchorsRun::step`] (robot-major).
     pub fn readings(&self) -> &[Real] {
         &self.readings
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splitmix64_is_the_published_function() {
+        // The first output of the splitmix64 generator seeded with 0 (its
+        // state advances by the golden gamma before mixing), as in the
+        // reference C code; bench/diffdrive_inputs.py checks the same value.
+        assert_eq!(splitmix64(0), 0xE220_A839_7B1D_CDAF);
+        assert_eq!(splitmix64(0x9E37_79B9_7F4A_7C15), 0x6E78_9E6A_A1B9_65F4);
+    }
+
+    #[test]
+    fn the_shared_index_space_holds_every_draw_of_a_robot() {
+        assert!(SHARED_SLOTS >= 2 + 2 * SONAR_BEAMS as u64);
+        let u = shared_uniform(3, 7, 100, 5, 1);
+        assert!((0.0..1.0).contains(&u));
+        assert_ne!(u, shared_uniform(3, 7, 100, 5, 2));
+        assert_ne!(u, shared_uniform(4, 7, 100, 5, 1));
+    }
+
+    #[test]
+    fn a_shared_inputs_step_is_the_baselines_euler_step() {
+        let mut run = AnchorsRun::with_inputs(50, 0, AnchorsInputs::Shared);
+        // Robot 1 starts in open floor (its disc clears every obstacle by a
+        // wide margin), so its move is not rejected.
+        let before = run.swarm.pose(1).unwrap();
+        assert!(run.world.nearest_distance(before.x, before.y) > 1.0);
+        run.step();
+        let (l, r) = (
+            -VMAX + 2.0 * VMAX * shared_uniform(0, 1, 50, 1, 0),
+            -VMAX + 2.0 * VMAX * shared_uniform(0, 1, 50, 1, 1),
+        );
+        let theta = before.theta + (r - l) / (2.0 * HALF_TRACK) * DT;
+        let v = 0.5 * (l + r);
+        let after = run.swarm.pose(1).unwrap();
+        assert_eq!(after.theta, theta);
+        assert_eq!(after.x, before.x + v * DT * theta.cos());
+        assert_eq!(after.y, before.y + v * DT * theta.sin());
+        let end = run.end_checksum();
+        assert_eq!(end.steps, 1);
+        assert!(end.sum_readings > 0.0 && end.sum_readings <= 50.0 * 8.0 * SONAR_RANGE);
+    }
+
+    #[test]
+    fn both_input_modes_are_deterministic_and_differ() {
+        let end = |inputs| {
+            let mut run = AnchorsRun::with_inputs(40, 2, inputs);
+            for _ in 0..30 {
+                run.step();
+            }
+            run.end_checksum()
+        };
+        assert_eq!(end(AnchorsInputs::Shared), end(AnchorsInputs::Shared));
+        assert_eq!(end(AnchorsInputs::Native), end(AnchorsInputs::Native));
+        assert_ne!(end(AnchorsInputs::Shared), end(AnchorsInputs::Native));
     }
 }

@@ -160,6 +160,44 @@ impl Swarm {
         rejected
     }
 
+    /// The numpy baseline's update, for benchmarks that must do exactly its
+    /// work: the heading turns first (`θ += ω·dt`), then the robot moves
+    /// `v·dt` straight along the new heading, with the same collision
+    /// rejection as [`Swarm::step_differential`]. A first-order (Euler) step,
+    /// less exact than the arc; [`crate::scenes::AnchorsRun`] uses it in its
+    /// [`crate::scenes::AnchorsInputs::Shared`] mode. Returns how many moves
+    /// were rejected.
+    ///
+    /// # Panics
+    /// If a speed slice's length differs from [`Swarm::len`] (a caller bug).
+    pub fn step_differential_euler(
+        &mut self,
+        world: &World,
+        v_left: &[Real],
+        v_right: &[Real],
+        dt: Real,
+    ) -> usize {
+        assert_eq!(v_left.len(), self.len(), "one left wheel speed per robot");
+        assert_eq!(v_right.len(), self.len(), "one right wheel speed per robot");
+        let mut rejected = 0;
+        for i in 0..self.len() {
+            let v = 0.5 * (v_right[i] + v_left[i]);
+            let omega = (v_right[i] - v_left[i]) / (2.0 * self.half_track[i]);
+            let theta = self.theta[i] + omega * dt;
+            let (s, c) = theta.sin_cos();
+            let (x, y) = (self.x[i] + v * dt * c, self.y[i] + v * dt * s);
+            self.theta[i] = theta;
+            self.heading[i] = (s, c);
+            if world.disc_collides(x, y, self.radius[i]) {
+                rejected += 1;
+            } else {
+                self.x[i] = x;
+                self.y[i] = y;
+            }
+        }
+        rejected
+    }
+
     /// Every robot's sonar readings into `out` (robot-major: robot `i`'s
     /// beam `b` at `out[i·beams + b]`); noise draws robot by robot, beam by
     /// beam, so a run is reproducible from the generator's seed.
