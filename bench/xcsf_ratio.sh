@@ -12,6 +12,12 @@
 # identical offspring, and the random streams differ (same seed numbers).
 # xcsf runs through ../shared/baselines/bench_xcsf_mux.py.
 #
+# What is timed is the same on both sides: the xcsf script draws each block's
+# problems with numpy before starting its clock, and mux_bench draws all of
+# its problems from its "env" stream before its clock (then replays them), so
+# both clocks cover action selection, reward, learning, the GA and the
+# prediction of exploit problems, not problem generation.
+#
 # Each seed runs until 1000 explore problems after its 1000-window first
 # reached 100 % (or the cap). Prints, per task, both throughputs in problem
 # pairs per CPU-second (process CPU time for xcsf, thread CPU time for

@@ -12,11 +12,19 @@
 //! One pair = one explore + one exploit problem. `pairs_per_cpu_s` counts
 //! all pairs run over the CPU time of the run; `first_100_w1000` is the
 //! explore count at which the last 1000 exploit problems were all right.
+//!
+//! What is timed matches the xcsf side (`bench_xcsf_mux.py`, which draws each
+//! block's problems with numpy before starting its clock): every problem is
+//! drawn from the `"env"` stream before the clock starts, in the order the
+//! run takes them, and the timed run replays them ([`Replay`]), so the clock
+//! covers action selection, reward, learning, the GA and the accuracy
+//! windows, not problem generation. The results are those of drawing the
+//! problems as the run goes.
 
 use armyant_core::SeedStreams;
 use armyant_envs::multiplexer::Multiplexer;
 use armyant_xcs::cpu::thread_cpu_seconds;
-use armyant_xcs::protocol::{SingleStepOptions, run_single_step};
+use armyant_xcs::protocol::{SingleStepOptions, SingleStepTask, run_single_step};
 use armyant_xcs::{Crossover, GaSelection, Xcs, XcsParams};
 use std::collections::HashSet;
 use std::process::ExitCode;
@@ -24,6 +32,48 @@ use std::process::ExitCode;
 #[path = "../tests/tasks/mod.rs"]
 mod tasks;
 use tasks::Mux;
+
+/// Problems drawn before the clock starts, handed out in order.
+struct Replay {
+    bits: usize,
+    words: usize,
+    inputs: Vec<u64>,
+    next: usize,
+    mux: Multiplexer,
+}
+
+impl Replay {
+    /// `count` problems of `task`, drawn from `env` as the run would draw them.
+    fn draw(mut task: Mux, env: &mut armyant_core::Rng, count: usize) -> Replay {
+        let bits = task.input_bits();
+        let words = bits.div_ceil(64);
+        let mut inputs = vec![0u64; words * count];
+        for chunk in inputs.chunks_exact_mut(words) {
+            task.sample(env, chunk);
+        }
+        Replay {
+            bits,
+            words,
+            inputs,
+            next: 0,
+            mux: task.0,
+        }
+    }
+}
+
+impl SingleStepTask for Replay {
+    fn input_bits(&self) -> usize {
+        self.bits
+    }
+    fn sample(&mut self, _: &mut armyant_core::Rng, out: &mut [u64]) {
+        let at = self.next * self.words;
+        out.copy_from_slice(&self.inputs[at..at + self.words]);
+        self.next += 1;
+    }
+    fn answer(&self, input: &[u64]) -> usize {
+        self.mux.answer(input)
+    }
+}
 
 struct Args {
     bits: usize,
@@ -144,7 +194,6 @@ fn main() -> ExitCode {
             }
         };
         let optimal = mux.optimal_set();
-        let mut task = Mux(mux);
         let mut xcs = match Xcs::new(params.clone(), a.bits, 2) {
             Ok(x) => x,
             Err(e) => {
@@ -161,6 +210,8 @@ fn main() -> ExitCode {
             sample_every: 1000,
             stop_after_100: a.stop_after,
         };
+        // Two problems (explore, exploit) per pair, drawn before the clock.
+        let mut task = Replay::draw(Mux(mux), &mut env, 2 * a.problems);
         let c0 = thread_cpu_seconds().unwrap_or(f64::NAN);
         let run = match run_single_step(&mut xcs, &mut task, &opts, &mut env, &mut rng) {
             Ok(r) => r,
