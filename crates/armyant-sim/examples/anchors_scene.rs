@@ -40,7 +40,9 @@ fn main() -> ExitCode {
         args.get(i).map_or(Some(default), |s| s.parse().ok())
     };
     let (Some(n), Some(steps), Some(seed)) = (parse(0, 100), parse(1, 1000), parse(2, 0)) else {
-        eprintln!("usage: anchors_scene [N] [STEPS] [SEED] [--shared-inputs]  (non-negative integers)");
+        eprintln!(
+            "usage: anchors_scene [N] [STEPS] [SEED] [--shared-inputs]  (non-negative integers)"
+        );
         return ExitCode::from(2);
     };
     let (n, steps) = (n as usize, steps as usize);

@@ -183,7 +183,11 @@ pub fn splitmix64(x: u64) -> u64 {
 pub fn shared_uniform(seed: u64, step: u64, n: u64, robot: u64, slot: u64) -> Real {
     let key = seed
         .wrapping_shl(40)
-        .wrapping_add(step.wrapping_mul(n).wrapping_add(robot).wrapping_mul(SHARED_SLOTS))
+        .wrapping_add(
+            step.wrapping_mul(n)
+                .wrapping_add(robot)
+                .wrapping_mul(SHARED_SLOTS),
+        )
         .wrapping_add(slot);
     (splitmix64(key) >> 11) as Real * (1.0 / (1u64 << 53) as Real)
 }
@@ -333,7 +337,12 @@ impl AnchorsRun {
     fn step_shared(&mut self) -> usize {
         let (seed, step, n) = (self.seed, self.steps + 1, self.swarm.len() as u64);
         let u = |robot: usize, slot: u64| shared_uniform(seed, step, n, robot as u64, slot);
-        for (i, (l, r)) in self.v_left.iter_mut().zip(self.v_right.iter_mut()).enumerate() {
+        for (i, (l, r)) in self
+            .v_left
+            .iter_mut()
+            .zip(self.v_right.iter_mut())
+            .enumerate()
+        {
             *l = -VMAX + 2.0 * VMAX * u(i, 0);
             *r = -VMAX + 2.0 * VMAX * u(i, 1);
         }
@@ -351,7 +360,9 @@ impl AnchorsRun {
             let (i, b) = (k / beams, (k % beams) as u64);
             let (u1, u2) = (u(i, 2 + 2 * b), u(i, 3 + 2 * b));
             let z = (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
-            *slot = (*slot * (1.0 + self.sonar.noise * z)).max(0.0).min(self.sonar.max_range);
+            *slot = (*slot * (1.0 + self.sonar.noise * z))
+                .max(0.0)
+                .min(self.sonar.max_range);
         }
         rejected
     }

@@ -499,3 +499,205 @@ fn every_shipped_sweep_file_plans() {
     }
     assert!(n >= 4, "the shipped sweep files: {n}");
 }
+
+/// A one-node Slurm cluster of Debian's daemons (munged, slurmctld, slurmd)
+/// with a private key, config, state folders and ports under `dir`, stopped
+/// by their PIDs when dropped.
+struct SlurmCluster {
+    conf: PathBuf,
+    daemons: Vec<std::process::Child>,
+}
+
+impl SlurmCluster {
+    /// `None` (the test is skipped) when the daemons are not installed or
+    /// this is not root, unless `ARMYANT_REQUIRE_SLURM` is set (as
+    /// `scripts/test-all.sh` does after installing them): then it panics.
+    fn start(dir: &Path) -> Option<SlurmCluster> {
+        let tools = ["munged", "munge", "slurmctld", "slurmd", "sbatch", "sinfo"];
+        let missing: Vec<&str> = tools
+            .iter()
+            .copied()
+            .filter(|t| {
+                !Command::new("sh")
+                    .args(["-c", &format!("command -v {t}")])
+                    .output()
+                    .is_ok_and(|o| o.status.success())
+            })
+            .collect();
+        let root = text(&Command::new("id").arg("-u").output().unwrap().stdout).trim() == "0";
+        if !missing.is_empty() || !root {
+            let why = format!("missing {missing:?}, root: {root}");
+            assert!(
+                std::env::var_os("ARMYANT_REQUIRE_SLURM").is_none(),
+                "ARMYANT_REQUIRE_SLURM is set but Slurm cannot run here: {why}"
+            );
+            eprintln!("skipped: the Slurm daemons cannot run here ({why})");
+            return None;
+        }
+        let mut cluster = SlurmCluster {
+            conf: dir.join("slurm.conf"),
+            daemons: Vec::new(),
+        };
+        let munge = dir.join("munge");
+        for d in ["munge", "state", "spool", "log"] {
+            std::fs::create_dir_all(dir.join(d)).unwrap();
+        }
+        // A fresh random key for this cluster only.
+        let mut key = vec![0u8; 1024];
+        std::io::Read::read_exact(&mut std::fs::File::open("/dev/urandom").unwrap(), &mut key)
+            .unwrap();
+        std::fs::write(munge.join("munge.key"), key).unwrap();
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(
+            munge.join("munge.key"),
+            std::fs::Permissions::from_mode(0o600),
+        )
+        .unwrap();
+        std::fs::set_permissions(&munge, std::fs::Permissions::from_mode(0o700)).unwrap();
+        let socket = munge.join("socket");
+        cluster.spawn(
+            Command::new("munged")
+                .arg("--foreground")
+                .arg("--force")
+                .arg(format!("--socket={}", socket.display()))
+                .arg(format!("--key-file={}", munge.join("munge.key").display()))
+                .arg(format!("--pid-file={}", munge.join("munged.pid").display()))
+                .arg(format!("--seed-file={}", munge.join("seed").display()))
+                .arg(format!(
+                    "--log-file={}",
+                    dir.join("log/munged.log").display()
+                )),
+            dir.join("log/munged.out"),
+        );
+        wait_for(|| socket.exists(), "munged's socket");
+        let port = || {
+            std::net::TcpListener::bind("127.0.0.1:0")
+                .unwrap()
+                .local_addr()
+                .unwrap()
+                .port()
+        };
+        let host = text(&Command::new("hostname").arg("-s").output().unwrap().stdout)
+            .trim()
+            .to_string();
+        let d = dir.display();
+        let conf = format!(
+            "ClusterName=armyanttest\nSlurmctldHost={host}(127.0.0.1)\n\
+             SlurmctldPort={}\nSlurmdPort={}\nSlurmUser=root\nSlurmdUser=root\n\
+             AuthType=auth/munge\nAuthInfo=socket={}\nCredType=cred/munge\n\
+             StateSaveLocation={d}/state\nSlurmdSpoolDir={d}/spool\n\
+             SlurmctldPidFile={d}/slurmctld.pid\nSlurmdPidFile={d}/slurmd.pid\n\
+             SlurmctldLogFile={d}/log/slurmctld.log\nSlurmdLogFile={d}/log/slurmd.log\n\
+             ProctrackType=proctrack/pgid\nTaskPlugin=task/none\n\
+             SchedulerType=sched/backfill\nSelectType=select/cons_tres\nSelectTypeParameters=CR_Core\n\
+             ReturnToService=2\nMpiDefault=none\nJobAcctGatherType=jobacct_gather/none\n\
+             AccountingStorageType=accounting_storage/none\nSwitchType=switch/none\n\
+             NodeName={host} NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN\n\
+             PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP\n",
+            port(),
+            port(),
+            socket.display(),
+        );
+        std::fs::write(&cluster.conf, conf).unwrap();
+        let c = cluster.conf.clone();
+        cluster.spawn(
+            Command::new("slurmctld").args(["-D", "-i", "-f"]).arg(&c),
+            dir.join("log/slurmctld.out"),
+        );
+        cluster.spawn(
+            Command::new("slurmd").args(["-D", "-f"]).arg(&c),
+            dir.join("log/slurmd.out"),
+        );
+        wait_for(
+            || {
+                cluster
+                    .command("sinfo")
+                    .args(["-h", "-o", "%T"])
+                    .output()
+                    .is_ok_and(|o| text(&o.stdout).trim() == "idle")
+            },
+            "the node to be idle in sinfo",
+        );
+        Some(cluster)
+    }
+
+    fn spawn(&mut self, cmd: &mut Command, log: PathBuf) {
+        let out = std::fs::File::create(log).unwrap();
+        let child = cmd
+            .env("SLURM_CONF", &self.conf)
+            .stdout(out.try_clone().unwrap())
+            .stderr(out)
+            .spawn()
+            .unwrap();
+        self.daemons.push(child);
+    }
+
+    /// A Slurm client command pointed at this cluster.
+    fn command(&self, program: &str) -> Command {
+        let mut c = Command::new(program);
+        c.env("SLURM_CONF", &self.conf);
+        c
+    }
+}
+
+impl Drop for SlurmCluster {
+    fn drop(&mut self) {
+        for d in self.daemons.iter_mut().rev() {
+            let _ = d.kill();
+            let _ = d.wait();
+        }
+    }
+}
+
+/// Polls `ready` every 200 ms for up to 60 s.
+fn wait_for(ready: impl Fn() -> bool, what: &str) {
+    let t0 = std::time::Instant::now();
+    while !ready() {
+        assert!(t0.elapsed().as_secs() < 60, "timed out waiting for {what}");
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
+}
+
+#[test]
+fn a_sweep_submitted_to_a_real_slurm_as_a_job_array_collects_the_same_as_local() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let Some(cluster) = SlurmCluster::start(&t.join("slurm")) else {
+        return;
+    };
+    std::fs::write(t.join("grid.toml"), GRID).unwrap();
+    ok(&armyant(
+        &["sweep", "grid.toml", "--slurm", "--out", "g"],
+        t,
+    ));
+    let o = cluster
+        .command("sbatch")
+        .args(["--wait", "g/sweep.sbatch"])
+        .env("ARMYANT", env!("CARGO_BIN_EXE_armyant"))
+        .current_dir(t)
+        .output()
+        .unwrap();
+    let out = ok(&o);
+    assert!(out.contains("Submitted batch job"), "{out}");
+    // Every array task wrote its log and finished its cell.
+    let logs = std::fs::read_dir(t.join("g/slurm")).unwrap().count();
+    assert_eq!(logs, 4, "one log per array task");
+    ok(&armyant(&["sweep", "collect", "g"], t));
+    ok(&armyant(
+        &["sweep", "grid.toml", "--local", "--out", "l"],
+        t,
+    ));
+    ok(&armyant(&["sweep", "collect", "l"], t));
+    let csv = |d: &str| std::fs::read_to_string(t.join(d).join("sweep.csv")).unwrap();
+    assert_eq!(csv("g").lines().count(), 1 + 4 * 2, "{}", csv("g"));
+    assert_eq!(csv("g"), csv("l"));
+    for cell in 0..4 {
+        for seed in [7, 8] {
+            let s = |d: &str| {
+                std::fs::read(t.join(format!("{d}/cells/cell-{cell:03}/seed-{seed}/summary.json")))
+                    .unwrap()
+            };
+            assert_eq!(s("g"), s("l"), "cell {cell} seed {seed}");
+        }
+    }
+}
