@@ -35,6 +35,11 @@
 //!                connect: vec!["tcp/ROUTER_HOST:7447".into()], .. }
 //! ```
 //!
+//! Across several machines, one router per host linked to the world's
+//! ([`ZenohRouter::linked`], `armyant router --listen … --connect …`): each
+//! host's agents are clients of their own router, and only the routers
+//! cross between hosts.
+//!
 //! The swarm key (HMAC in [`crate::wire`]) still authenticates every
 //! message end to end, whatever the routing; Zenoh's own TLS transport can
 //! be added for confidentiality.
@@ -147,12 +152,26 @@ impl ZenohRouter {
     /// Starts a router listening on `listen` (e.g. `tcp/127.0.0.1:7447`),
     /// multicast scouting off.
     pub fn start(listen: &[String]) -> Result<ZenohRouter, TransportError> {
+        ZenohRouter::linked(listen, &[])
+    }
+
+    /// A router listening on `listen` that also connects to the routers at
+    /// `connect`: one router per host, linked to the swarm's rendezvous
+    /// router, so a host's agents (its clients) reach every other host
+    /// through the routers, one connection per agent and one per link
+    /// instead of a peer mesh's N².
+    pub fn linked(listen: &[String], connect: &[String]) -> Result<ZenohRouter, TransportError> {
         let opts = ZenohOptions {
             mode: ZenohMode::Router,
-            ..ZenohOptions::peer("router", listen, &[])
+            ..ZenohOptions::peer("router", listen, connect)
         };
         let session = zenoh::open(opts.config()?).wait().map_err(engine)?;
         Ok(ZenohRouter { session })
+    }
+
+    /// Routers this one is connected to.
+    pub fn routers(&self) -> usize {
+        self.session.info().routers_zid().wait().count()
     }
 
     /// Sessions connected to the router.

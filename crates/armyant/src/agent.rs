@@ -394,3 +394,35 @@ fn run_rep(
     }
     Ok(out)
 }
+
+/// `armyant router`: one host's Zenoh router in a swarm across machines.
+#[derive(Debug, clap::Args)]
+pub struct RouterArgs {
+    /// Endpoint this host's agents connect to, e.g. tcp/192.168.1.12:7447.
+    #[arg(long, required = true)]
+    pub listen: Vec<String>,
+    /// The world's endpoint (its router), or another host's router; repeatable.
+    #[arg(long)]
+    pub connect: Vec<String>,
+}
+
+/// `armyant router`: routes until it is stopped (SIGINT/SIGTERM), printing a
+/// line whenever the number of linked routers or connected sessions changes
+/// (`routers R sessions S`).
+pub fn router(a: RouterArgs) -> Result<(), CliError> {
+    let router = zenoh::ZenohRouter::linked(&a.listen, &a.connect)
+        .map_err(|e| CliError::BadInput(anyhow!(e).context("cannot start the router")))?;
+    let mut out = std::io::stdout();
+    writeln!(out, "router listening on {}", a.listen.join(", "))?;
+    out.flush()?;
+    let mut last = None;
+    loop {
+        let now = (router.routers(), router.connected());
+        if last != Some(now) {
+            writeln!(out, "routers {} sessions {}", now.0, now.1)?;
+            out.flush()?;
+            last = Some(now);
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+}

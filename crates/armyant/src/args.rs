@@ -38,6 +38,8 @@ pub enum Command {
     Agent(crate::agent::AgentArgs),
     /// Serve the multi-agent animat to DLCS agent processes over Zenoh; `--spawn` starts them too.
     World(crate::agent::WorldArgs),
+    /// A Zenoh router for a host of a multi-host swarm: this host's agents connect to it, it connects to the world's.
+    Router(crate::agent::RouterArgs),
     /// Drive a ROS 2 robot over Zenoh (rmw_zenoh, or the DDS bridge) with a scenario's controller.
     Robot(crate::commands::robot::RobotArgs),
     /// Serve a scenario's simulated robot as a ROS 2 robot over Zenoh (LaserScan, Odometry, cmd_vel).

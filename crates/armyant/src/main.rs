@@ -49,6 +49,7 @@ fn main() -> ExitCode {
         args::Command::Dcs(args::DcsCommand::Rules(a)) => commands::dcs::rules(a),
         args::Command::Agent(a) => agent::agent(a),
         args::Command::World(a) => agent::world(a),
+        args::Command::Router(a) => agent::router(a),
         args::Command::Robot(a) => commands::robot::robot(a),
         args::Command::SimRobot(a) => commands::sim_robot::sim_robot(a),
         args::Command::Ros(c) => commands::ros::ros(c),

@@ -1,6 +1,9 @@
 //! The DLCS animat as separate processes over Zenoh on 127.0.0.1: a world
 //! and four agents reproduce the in-process run exactly; a killed agent
-//! lets the others go on and a restarted one rejoins.
+//! lets the others go on and a restarted one rejoins. Across stand-in hosts
+//! (loopback addresses 127.0.0.2–4, a router on each, agents reaching the
+//! world only through their host's router) the run is the same, and a
+//! host whose router stops loses its agents while the others finish.
 
 use std::ffi::OsString;
 use std::io::{BufRead, BufReader};
@@ -74,11 +77,15 @@ fn wait_for(rx: &mpsc::Receiver<String>, secs: u64, want: impl Fn(&str) -> bool)
 }
 
 fn agent(file: &Path, id: u32, port: u16) -> Child {
+    agent_at(file, id, &format!("tcp/127.0.0.1:{port}"))
+}
+
+fn agent_at(file: &Path, id: u32, endpoint: &str) -> Child {
     Command::new(EXE)
         .arg("agent")
         .arg(file)
         .args(["--id", &id.to_string()])
-        .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
+        .args(["--connect", endpoint])
         .args(["--idle-timeout-ms", "20000"])
         .stdout(Stdio::null())
         .spawn()
@@ -86,10 +93,14 @@ fn agent(file: &Path, id: u32, port: u16) -> Child {
 }
 
 fn world(file: &Path, port: u16, extra: &[&str]) -> Child {
+    world_at(file, &format!("tcp/127.0.0.1:{port}"), extra)
+}
+
+fn world_at(file: &Path, endpoint: &str, extra: &[&str]) -> Child {
     Command::new(EXE)
         .arg("world")
         .arg(file)
-        .args(["--listen", &format!("tcp/127.0.0.1:{port}")])
+        .args(["--listen", endpoint])
         .args(["--join-timeout-ms", "20000"])
         .args(extra)
         .stdout(Stdio::piped())
@@ -128,8 +139,20 @@ fn a_world_and_four_agent_processes_reproduce_the_in_process_run() {
     }
     let last = wait_for(&rx, 60, |l| l.starts_with('{'));
     let net = results(&last);
+    let (local, replaced) = in_process(&file);
+    assert_eq!(net.len(), 8);
+    assert_eq!(
+        net, local,
+        "processes over Zenoh differ from the in-process run"
+    );
+    // Classifier passing really happened in-process (so it did over the network too).
+    assert!(replaced > 0);
+}
 
-    let loaded = armyant_scenario::load_file(&file, &[]).unwrap();
+/// The DLCS rows of `file` run in this process, as [`results`] reads them
+/// off the world, and how many rules classifier passing replaced.
+fn in_process(file: &Path) -> (Vec<(u64, u64, bool, u64, u64, f64)>, u64) {
+    let loaded = armyant_scenario::load_file(file, &[]).unwrap();
     let armyant_scenario::Family::Dlcs(cfg) = &loaded.scenario.family else {
         panic!("not a dlcs scenario")
     };
@@ -151,13 +174,80 @@ fn a_world_and_four_agent_processes_reproduce_the_in_process_run() {
             )
         })
         .collect();
+    (local, rec.stats["dlcs"].replaced_rules as u64)
+}
+
+/// `armyant router` on `listen`, linked to `connect`, once it reports the
+/// link.
+fn router(listen: &str, connect: &str) -> Child {
+    let mut child = Command::new(EXE)
+        .args(["router", "--listen", listen, "--connect", connect])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let rx = lines(&mut child);
+    wait_for(&rx, 20, |l| l.starts_with("routers 1 "));
+    // Keep draining its status lines so the router never blocks on stdout.
+    std::thread::spawn(move || while rx.recv().is_ok() {});
+    child
+}
+
+/// A world on host 127.0.0.2 and two more hosts, 127.0.0.3 and 127.0.0.4,
+/// each with its router linked to the world's and two agents that connect
+/// only to their own host's router. Returns the processes (world first,
+/// then the two routers, then agents 0–3; agents 0 and 1 on 127.0.0.4) and
+/// the world's stdout.
+fn three_hosts(file: &Path, world_extra: &[&str]) -> (Procs, mpsc::Receiver<String>) {
+    let world_ep = format!("tcp/127.0.0.2:{}", free_port());
+    let mut procs = Procs(vec![world_at(file, &world_ep, world_extra)]);
+    let rx = lines(&mut procs.0[0]);
+    let (b, c) = (
+        format!("tcp/127.0.0.3:{}", free_port()),
+        format!("tcp/127.0.0.4:{}", free_port()),
+    );
+    procs.0.push(router(&b, &world_ep));
+    procs.0.push(router(&c, &world_ep));
+    for id in 0..4 {
+        procs
+            .0
+            .push(agent_at(file, id, if id < 2 { &c } else { &b }));
+    }
+    (procs, rx)
+}
+
+#[test]
+fn agents_on_other_hosts_reach_the_world_through_routers_and_reproduce_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = scenario(dir.path(), 60, 2);
+    let (_procs, rx) = three_hosts(&file, &[]);
+    let net = results(&wait_for(&rx, 60, |l| l.starts_with('{')));
+    let (local, replaced) = in_process(&file);
     assert_eq!(net.len(), 8);
     assert_eq!(
         net, local,
-        "processes over Zenoh differ from the in-process run"
+        "the run through routers differs from in-process"
     );
-    // Classifier passing really happened in-process (so it did over the network too).
-    assert!(rec.stats["dlcs"].replaced_rules > 0);
+    assert!(replaced > 0);
+}
+
+#[test]
+fn a_host_whose_router_stops_loses_its_agents_and_the_others_finish() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = scenario(dir.path(), 400, 1);
+    let (mut procs, rx) = three_hosts(&file, &["--agent-timeout-ms", "300", "--min-tick-ms", "5"]);
+    wait_for(&rx, 30, |l| l == "tick 20");
+    // Host 127.0.0.4's router (agents 0 and 1) goes.
+    procs.0[2].kill().unwrap();
+    procs.0[2].wait().unwrap();
+    wait_for(&rx, 10, |l| l == "agent 0 gone" || l == "agent 1 gone");
+    let res = results(&wait_for(&rx, 60, |l| l.starts_with('{')));
+    // Agents 2 and 3, behind the other router, ran their whole trial.
+    let survivors: Vec<_> = res.iter().filter(|r| r.1 >= 2).collect();
+    assert_eq!(survivors.len(), 2, "{res:?}");
+    for r in survivors {
+        assert!(r.2 || r.3 == 400, "agent {} stopped early: {r:?}", r.1);
+    }
+    assert!(procs.0[0].wait().unwrap().success());
 }
 
 #[test]
