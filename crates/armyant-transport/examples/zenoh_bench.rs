@@ -10,7 +10,12 @@
 //! zenoh_bench codec x x COUNT               # the wire format alone, in process
 //! zenoh_bench pong raw|dlcs ENDPOINT COUNT  # listens, echoes
 //! zenoh_bench ping raw|dlcs ENDPOINT COUNT  # connects, prints the median round trip
+//! zenoh_bench router LISTEN CONNECT|-        # a ZenohRouter (as `armyant router`), until killed
 //! ```
+//!
+//! With `ZENOH_BENCH_CLIENT=1` every side is a Zenoh *client* that connects
+//! to ENDPOINT, a router: `bench/zenoh_routers.sh` runs the same pairs
+//! through one and two routers against the direct peer link.
 //!
 //! `dlcs-bN` sends up to N classifier messages of one sender in one
 //! authenticated frame (a `Vec` body: one header, one HMAC, one Zenoh put
@@ -22,7 +27,7 @@
 //! seen, so no message is sent before the route exists.
 
 use armyant_core::AgentId;
-use armyant_transport::zenoh::{ZenohOptions, ZenohTransport};
+use armyant_transport::zenoh::{ZenohMode, ZenohOptions, ZenohRouter, ZenohTransport};
 use armyant_transport::{SecureChannel, SwarmKey, swarm_id};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
@@ -61,6 +66,40 @@ fn config(listen: Option<&str>, connect: Option<&str>) -> zenoh::Config {
     c
 }
 
+/// Whether every side is a client of a router (`ZENOH_BENCH_CLIENT=1`).
+fn via_router() -> bool {
+    std::env::var("ZENOH_BENCH_CLIENT").is_ok_and(|v| v == "1")
+}
+
+/// The raw session of the side that listens (`listen`) or connects: a
+/// client of the router at `ep` when [`via_router`].
+fn side_config(listen: bool, ep: &str) -> zenoh::Config {
+    if via_router() {
+        let mut c = config(None, Some(ep));
+        c.insert_json5("mode", "\"client\"").unwrap();
+        c
+    } else if listen {
+        config(Some(ep), None)
+    } else {
+        config(None, Some(ep))
+    }
+}
+
+/// [`side_config`] for a `ZenohTransport`.
+fn side_opts(swarm: &str, listen: bool, ep: &str) -> ZenohOptions {
+    let ep = [ep.to_string()];
+    if via_router() {
+        ZenohOptions {
+            mode: ZenohMode::Client,
+            ..ZenohOptions::peer(swarm, &[], &ep)
+        }
+    } else if listen {
+        ZenohOptions::peer(swarm, &ep, &[])
+    } else {
+        ZenohOptions::peer(swarm, &[], &ep)
+    }
+}
+
 fn report(kind: &str, lat: &mut [u64], first: Instant, last: Instant, n: u64) {
     lat.sort_unstable();
     let secs = (last - first).as_secs_f64().max(1e-9);
@@ -73,6 +112,16 @@ fn report(kind: &str, lat: &mut [u64], first: Instant, last: Instant, n: u64) {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.len() == 4 && args[1] == "router" {
+        let connect: Vec<String> = match args[3].as_str() {
+            "-" => vec![],
+            c => vec![c.to_string()],
+        };
+        let _router = ZenohRouter::linked(&[args[2].clone()], &connect).unwrap();
+        loop {
+            std::thread::sleep(Duration::from_secs(3600));
+        }
+    }
     if args.len() != 5 {
         eprintln!("usage: zenoh_bench sub|pub raw|dlcs ENDPOINT COUNT");
         std::process::exit(2);
@@ -120,7 +169,7 @@ fn main() {
     }
     match (role, kind) {
         ("sub", "raw") => {
-            let s = zenoh::open(config(Some(ep), None)).wait().unwrap();
+            let s = zenoh::open(side_config(true, ep)).wait().unwrap();
             let sub = s
                 .declare_subscriber("bench/raw")
                 .with(zenoh::handlers::FifoChannel::new(16 * 1024))
@@ -143,7 +192,7 @@ fn main() {
             report("raw", &mut lat, first.unwrap_or(last), last, n);
         }
         ("pub", "raw") => {
-            let s = zenoh::open(config(None, Some(ep))).wait().unwrap();
+            let s = zenoh::open(side_config(false, ep)).wait().unwrap();
             let p = s
                 .declare_publisher("bench/raw")
                 .congestion_control(CongestionControl::Block)
@@ -162,7 +211,7 @@ fn main() {
         ("sub", k) if k.starts_with("dlcs-b") => {
             // Batched: each frame carries a Vec of classifier messages;
             // every message is counted (and its latency taken).
-            let o = ZenohOptions::peer("bench", &[ep.to_string()], &[]);
+            let o = side_opts("bench", true, ep);
             let t = ZenohTransport::open(AgentId(1), &o).unwrap();
             let mut ch = SecureChannel::new(t, &key, swarm, 1);
             let mut lat = Vec::with_capacity(count as usize);
@@ -189,7 +238,7 @@ fn main() {
         }
         ("pub", k) if k.starts_with("dlcs-b") => {
             let batch: u64 = k["dlcs-b".len()..].parse().expect("dlcs-bN");
-            let o = ZenohOptions::peer("bench", &[], &[ep.to_string()]);
+            let o = side_opts("bench", false, ep);
             let t = ZenohTransport::open(AgentId(0), &o).unwrap();
             assert!(t.wait_for_peers(1, Duration::from_secs(10)));
             std::thread::sleep(Duration::from_millis(500));
@@ -218,9 +267,9 @@ fn main() {
         ("pong", "raw") | ("ping", "raw") => {
             let pong = role == "pong";
             let c = if pong {
-                config(Some(ep), None)
+                side_config(true, ep)
             } else {
-                config(None, Some(ep))
+                side_config(false, ep)
             };
             let s = zenoh::open(c).wait().unwrap();
             let (out_key, in_key) = if pong {
@@ -269,9 +318,9 @@ fn main() {
             let pong = role == "pong";
             let (me, other) = if pong { (1, 0) } else { (0, 1) };
             let o = if pong {
-                ZenohOptions::peer("benchpp", &[ep.to_string()], &[])
+                side_opts("benchpp", true, ep)
             } else {
-                ZenohOptions::peer("benchpp", &[], &[ep.to_string()])
+                side_opts("benchpp", false, ep)
             };
             let t = ZenohTransport::open(AgentId(me), &o).unwrap();
             assert!(t.wait_for_peers(1, Duration::from_secs(10)));
