@@ -24,7 +24,9 @@
 //!   [`Channel`] (delay / phase shift, gain, noise, dropouts).
 //! * [`run::measure`] steps a network and returns a [`run::Measurement`]:
 //!   ω per agent from interpolated upward zero crossings over a window
-//!   ([`entrain`]), the amplitude, and whether it diverged.
+//!   ([`entrain`]), the amplitude, and whether it diverged; beside peak
+//!   |x| the amplitudes of the other circuit nodes ([`nodes`]: x', |x|/ω,
+//!   the summing junction's output and its coupling input).
 //! * [`speed::SpeedConverter`] turns an entrained frequency into a speed
 //!   command with a trip point just above the highest free frequency.
 //! * [`load`] maps force sensors to feedback gains and computes the error
@@ -68,6 +70,7 @@ pub mod channel;
 pub mod entrain;
 pub mod load;
 mod network;
+pub mod nodes;
 pub mod reference;
 pub mod run;
 pub mod speed;

@@ -117,6 +117,9 @@ pub struct Network {
     topology: Topology,
     form: CouplingForm,
     channel: Option<ChannelState>,
+    /// What each agent heard over the last step through the channel (the
+    /// sampled, held broadcasts); `None` without a channel.
+    held: Option<Vec<Real>>,
     t: Real,
     // scratch
     xs: Vec<Real>,
@@ -277,6 +280,7 @@ impl Network {
             topology: params.topology,
             form: params.form,
             channel: None,
+            held: None,
             t: 0.0,
             xs: vec![0.0; n],
             vs: vec![0.0; n],
@@ -394,6 +398,35 @@ impl Network {
         seed_rng: Option<armyant_core::Rng>,
     ) {
         self.channel = channel.map(|c| ChannelState::new(c, self.n, dt, seed_rng));
+        self.held = None;
+    }
+
+    /// The summing junction of every agent at the current state:
+    /// `(coupling, junction)`. `coupling[i]` is its coupling input
+    /// `κ_i C_i` (the received heartbeats, weighted and summed; through a
+    /// channel, what it heard over the last step); `junction[i]` is the
+    /// junction's output, the input of the first integrator:
+    /// `x_i'' = μ_i (1 − x_i²) x_i' − ω_i² x_i + κ_i C_i` (0 for an
+    /// inactive agent).
+    pub fn junction(&self) -> (Vec<Real>, Vec<Real>) {
+        let n = self.n;
+        let y: Vec<Real> = (0..n).map(|i| self.broadcast(i)).collect();
+        let mut c = vec![0.0; n];
+        match (&self.held, &self.channel) {
+            (Some(r), Some(_)) => self.coupling_into(r, &y, &mut c),
+            _ => self.coupling_into(&y, &y, &mut c),
+        }
+        let coupling: Vec<Real> = (0..n)
+            .map(|i| self.active[i] * self.listen[i] * c[i])
+            .collect();
+        let junction = (0..n)
+            .map(|i| {
+                let (x, v) = (self.x[i], self.v[i]);
+                self.active[i] * (self.mu[i] * (1.0 - x * x) * v - self.omega2[i] * x)
+                    + coupling[i]
+            })
+            .collect();
+        (coupling, junction)
     }
 
     /// Recomputes the per-agent factors of the fast path.
@@ -685,5 +718,8 @@ impl Network {
             }
         }
         self.heard = c;
+        if held.is_some() {
+            self.held = held;
+        }
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::entrain::{Crossings, locked};
 use crate::network::Network;
+use crate::nodes::{NodeAmplitudes, NodePeaks};
 use armyant_core::Real;
 
 /// |x| or |x'| beyond which a run counts as diverged: a van der Pol limit
@@ -33,12 +34,25 @@ pub struct Measurement {
     pub crossings: Vec<Vec<Real>>,
     /// Peak |x| per agent within the window.
     pub peaks: Vec<Real>,
+    /// Peaks of every circuit node per agent within the window
+    /// ([`crate::nodes`]).
+    pub nodes: NodePeaks,
 }
 
 impl Measurement {
     /// Mean ω over the agents.
     pub fn mean_omega(&self) -> Real {
         self.omegas.iter().sum::<Real>() / self.omegas.len().max(1) as Real
+    }
+
+    /// Node amplitudes, means over the agents `agents` (all when empty);
+    /// NaN when the run diverged.
+    pub fn node_amplitudes(&self, agents: &[usize]) -> NodeAmplitudes {
+        if self.diverged {
+            NodeAmplitudes::nan()
+        } else {
+            self.nodes.amplitudes(agents, &self.omegas)
+        }
     }
 
     /// Whether every ω agrees to `rel_tol` (and nothing diverged).
@@ -58,6 +72,7 @@ pub fn measure(
 ) -> Measurement {
     let n = net.len();
     let mut cr = Crossings::new(n, window);
+    let mut nodes = NodePeaks::new(n, window);
     let steps = ((t_end - net.time()) / dt).round().max(0.0) as usize;
     let mut before = net.x().to_vec();
     let mut diverged = false;
@@ -66,6 +81,7 @@ pub fn measure(
         net.step(dt);
         cr.observe(t, dt, &before, net.x());
         before.copy_from_slice(net.x());
+        nodes.observe(net);
         each(net);
         if !net.is_bounded(DIVERGED) {
             diverged = true;
@@ -88,5 +104,6 @@ pub fn measure(
         diverged,
         peaks: cr.peak,
         crossings: cr.times,
+        nodes,
     }
 }

@@ -65,9 +65,14 @@ pub struct CatchParams {
     /// Lag the tracking line assumes between reality and a result (the
     /// jitter-free model's steady-state mean: 151 ms for the seed).
     pub assumed_lag: f64,
-    /// Delay added to every result that the tracking line does not know of
-    /// (0 in the seed; a sweep axis).
+    /// Delay added to every result that the tracking line does not know of:
+    /// the lag's unknown bias, true minus assumed (0 in the seed's model;
+    /// either sign; a sweep axis).
     pub extra_lag: f64,
+    /// Standard deviation of a per-image lag variation the tracking line
+    /// does not know of (normal, drawn per image; 0 in the seed's model,
+    /// which takes its lag terms as constants).
+    pub lag_sd: f64,
     /// Tracking period `q`.
     pub q: f64,
     /// Robot controller limits (`c`, `d`, median `f`).
@@ -176,6 +181,15 @@ pub fn catch_run<R: Rng>(p: &CatchParams, rng: &mut R) -> CatchOutcome {
     };
     let object = Object::new(p, horizon + 2000.0, rng);
     let phase = rng.random_range(0.0..p.q);
+    // The lag's unknown per-image variation (drawn only when asked for, so
+    // runs without it keep their random sequence).
+    let lag_noise: Vec<f64> = if p.lag_sd > 0.0 {
+        (0..timeline.images.len())
+            .map(|_| p.lag_sd * normal(rng))
+            .collect()
+    } else {
+        vec![0.0; timeline.images.len()]
+    };
     let r = p.kalman_r.max(1e-9);
     let mut kf: Option<ConstantVelocity> = None;
     let mut t_img = 0.0;
@@ -201,7 +215,8 @@ pub fn catch_run<R: Rng>(p: &CatchParams, rng: &mut R) -> CatchOutcome {
     loop {
         // New results available by this tick.
         while let Some(im) = timeline.images.get(used) {
-            let available = im.available + p.extra_lag;
+            // A result is never available before its image was sensed.
+            let available = (im.available + p.extra_lag + lag_noise[used]).max(im.sensed);
             if available > tick {
                 break;
             }
@@ -285,6 +300,7 @@ pub fn seed_catch(speed: f64, q: f64, assumed_lag: f64) -> CatchParams {
         timing: TimingParams::seed_workcell(),
         assumed_lag,
         extra_lag: 0.0,
+        lag_sd: 0.0,
         q,
         controller: Controller {
             c: 4.0,
@@ -358,6 +374,25 @@ mod tests {
         assert!(!out.caught);
         // 100 ms unseen at 0.2 mm/ms: about 20 mm short.
         assert!((out.error_x + 20.0).abs() < 3.0, "{}", out.error_x);
+    }
+
+    #[test]
+    fn a_lag_bias_beyond_the_boundary_fails_either_way_and_a_small_one_does_not() {
+        // The tracking line assumes 151 ms; the true lag is 151 + bias.
+        let catches = |bias: f64, sd: f64| {
+            let mut p = exact(0.2);
+            p.extra_lag = bias;
+            p.lag_sd = sd;
+            let mut rng = armyant_core::Rng::seed_from_u64(11);
+            (0..10).filter(|_| catch_run(&p, &mut rng).caught).count()
+        };
+        assert_eq!(catches(5.0, 0.0), 10);
+        assert_eq!(catches(-5.0, 0.0), 10);
+        // 80 ms at 0.2 mm/ms is 16 mm, beyond the 10 mm tolerance.
+        assert_eq!(catches(80.0, 0.0), 0);
+        assert_eq!(catches(-80.0, 0.0), 0);
+        // A per-image variation alone, at a size the filter averages out.
+        assert_eq!(catches(0.0, 10.0), 10);
     }
 
     #[test]

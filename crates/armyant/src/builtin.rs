@@ -68,6 +68,10 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         "catch-sweep",
         include_str!("../../../scenarios/catch-sweep.toml"),
     ),
+    (
+        "catch-margin",
+        include_str!("../../../scenarios/catch-margin.toml"),
+    ),
     // dcs (SPEC §8)
     (
         "labmate-ideal",

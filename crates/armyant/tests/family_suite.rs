@@ -89,12 +89,21 @@ const DLCS: &[&str] = &[
 ];
 const ENTRAINMENT: &[&str] = &[
     "metrics.csv",
+    "nodes.csv",
     "waveforms.csv",
     "waveforms_end.csv",
     "plots/waveforms",
     "plots/waveforms_end",
 ];
-const SWEEP: &[&str] = &["metrics.csv", "plots/omega_ratio", "plots/amplitude"];
+const SWEEP: &[&str] = &[
+    "metrics.csv",
+    "plots/omega_ratio",
+    "plots/amplitude",
+    "plots/amplitude_v",
+    "plots/amplitude_x_over_omega",
+    "plots/amplitude_junction",
+    "plots/amplitude_coupling",
+];
 const LABMATE: &[&str] = &[
     "metrics.csv",
     "labmate_steps.csv",
@@ -189,7 +198,8 @@ family_suite! {
     heartbeat_load: "heartbeat-load",
         sets SHORT_ENTRAINMENT,
         files &["metrics.csv", "errors_ring.csv", "errors_full.csv",
-               "plots/errors_ring", "plots/errors_full"];
+               "margins.csv", "detectors_vs_margin.csv",
+               "plots/errors_ring", "plots/errors_full", "plots/detectors_vs_margin"];
     heartbeat_pallet: "heartbeat-pallet",
         sets &["heartbeat.duration=60.0"],
         files &["metrics.csv", "pallet_speed.csv", "pallet_progress.csv",
@@ -215,6 +225,14 @@ family_suite! {
               "tracking.sweep.q_ms=[20.0, 320.0]",
               "tracking.sweep.velocity_sd_mm_s=[0.0, 160.0]"],
         files &["metrics.csv", "catches.csv", "timeline.csv", "plots/sweep_*",
+               "plots/timeline", "plots/lags", "plots/motion_lag"];
+    catch_margin: "catch-margin",
+        sets &["scenario.seeds=2", "tracking.q_ms=[40.0]",
+              "tracking.margin.lag_bias_ms=[-100.0, 0.0, 100.0]",
+              "tracking.margin.lag_sd_ms=[0.0]",
+              "tracking.margin.speed_mm_s=[200.0]"],
+        files &["metrics.csv", "catches.csv", "timeline.csv", "margin.csv",
+               "plots/margin_q*", "plots/margin_rate_q*",
                "plots/timeline", "plots/lags", "plots/motion_lag"];
     // dcs
     labmate_ideal: "labmate-ideal",

@@ -23,6 +23,7 @@ mod speed;
 mod sweep;
 
 use armyant_core::{Real, SeedStreams};
+use armyant_heartbeat::nodes::NodeAmplitudes;
 use armyant_heartbeat::run::{Measurement, measure};
 use armyant_heartbeat::speed::SpeedConverter;
 use armyant_heartbeat::{CouplingForm, Network, NetworkParams, Topology, entrain, load};
@@ -65,7 +66,9 @@ pub struct Wave {
     pub title: String,
     /// Y-axis label.
     pub y_label: String,
-    /// Sample times.
+    /// X-axis label ("time" when empty).
+    pub x_label: String,
+    /// Sample times (or the x values of `x_label`).
     pub t: Vec<Real>,
     /// `(label, values)` per line.
     pub lines: Vec<(String, Vec<Real>)>,
@@ -194,6 +197,7 @@ impl Recorder {
             name: name.into(),
             title,
             y_label: y_label.into(),
+            x_label: String::new(),
             t: self.t,
             lines: labels.into_iter().zip(self.lines).collect(),
         }
@@ -264,6 +268,10 @@ network.amplitude | mean over oscillators of the peak |x| in the window
 network.natural_omega | mean natural (uncoupled) ω
 network.active | oscillators still broadcasting at the end
 network.phase_1_2 | phase of oscillator 2 behind oscillator 1, in cycles
+segment.<k>.from | start of the k-th measuring span: the second half of the time between two events (start, coupling on, leader, leaving, rejoining, end)
+segment.<k>.to | end of that span (the next event)
+segment.<k>.omega | mean ω over the agents oscillating in that span
+segment.<k>.<node> | mean node amplitude over those agents (node: x peak |x|, v peak |x'|, x_over_omega |x|/ω, junction peak |x''|, coupling peak |κC|); per agent in nodes.csv
 leader.omega | the leader's ω over the window
 leader.natural_omega | the leader's natural ω
 sweep.locked_fraction | fraction of sweep couplings that lock (start x0, the scenario's form)
@@ -273,6 +281,10 @@ sweep.ratio_linearity_r2 | r² of that fit (1 = exactly linear)
 sweep.ratio_at_lowest_lock | ω ratio at the smallest locking coupling
 sweep.ratio_at_highest_lock | ω ratio at the largest locking coupling
 sweep.max_branches | most distinct locked frequencies at one coupling over all starts (2+ = multistable)
+amplitude.<form>.branch_from | smallest coupling of the longest run of neighbouring locked points on one branch from x0 (the span the node trends are taken over)
+amplitude.<form>.branch_to | largest coupling of that run
+amplitude.<form>.<node>.change | node amplitude at branch_to over that at branch_from, minus 1 (node: x peak |x|, v peak |x'|, x_over_omega |x|/ω, junction peak |x''|, coupling peak |κC|)
+amplitude.<form>.<node>.slope | least-squares slope of the node amplitude against coupling over that run
 speed.before | mean speed command before coupling switches on (0 = do nothing)
 speed.after | mean speed command once coupled (last quarter before the slow-down)
 speed.slowed | mean speed command after one agent lowered its coupling
@@ -284,6 +296,10 @@ ring.time_to_lock | time from which every agent's cycle period agrees to lock_to
 full.time_to_lock | the same, full coupling
 ring.error | mean over agents of the peak |e| in the window, faulty run (ring)
 full.error | the same, full coupling
+ring.max_margin_two | largest of the scenario's margins at which at least two agents detect the fault, ring (NaN: none)
+full.max_margin_two | the same, full coupling
+ring.margin_limit_two | the margin above which fewer than two agents detect: (second-largest faulty peak |e| − fault-free peak |e|) / fault-free amplitude, ring
+full.margin_limit_two | the same, full coupling
 ring.threshold | warning threshold: fault-free peak |e| + margin × heartbeat amplitude
 full.threshold | the same, full coupling
 pallet.start_time | first time a robot moves (its heartbeat passed the trip point)
@@ -334,7 +350,11 @@ impl Recorded for HeartbeatRecord {
         for w in &self.waves {
             let fig = LearningCurve {
                 title: w.title.clone(),
-                x_label: "time".into(),
+                x_label: if w.x_label.is_empty() {
+                    "time".into()
+                } else {
+                    w.x_label.clone()
+                },
                 y_label: w.y_label.clone(),
                 series: w
                     .lines
@@ -410,6 +430,21 @@ impl Recorded for HeartbeatRecord {
                 series: series(&|r| r.measurement.amplitude),
             };
             out.extend(learning_curve(&amp, dir, "amplitude")?);
+            let nodes: [(&str, &str, &dyn Fn(&NodeAmplitudes) -> Real); 4] = [
+                ("v", "peak |x'|", &|a| a.v),
+                ("x_over_omega", "peak |x| / ω", &|a| a.x_over_omega),
+                ("junction", "peak |x''| (summing-junction output)", &|a| a.junction),
+                ("coupling", "peak |κ C| (coupling input)", &|a| a.coupling),
+            ];
+            for (node, label, get) in nodes {
+                let fig = LearningCurve {
+                    title: format!("Node amplitude against coupling: {label} (locked points)"),
+                    x_label: "coupling λ".into(),
+                    y_label: label.into(),
+                    series: series(&|r| get(&r.measurement.node_amplitudes(&[]))),
+                };
+                out.extend(learning_curve(&fig, dir, &format!("amplitude_{node}"))?);
+            }
         }
         Ok(out)
     }

@@ -44,6 +44,8 @@ pub struct CatchRow {
     pub q: f64,
     /// Conveyor speed (mm/s).
     pub speed: f64,
+    /// The lag's unknown per-image variation (ms, standard deviation).
+    pub lag_sd: f64,
     /// Run number.
     pub run: usize,
     /// What happened.
@@ -67,6 +69,8 @@ pub struct TrackingRecord {
     pub motion_lags: Vec<f64>,
     /// Catch runs (catch and sweep).
     pub catches: Vec<CatchRow>,
+    /// The catch tolerance, (bowl − object)/2 (mm).
+    pub tolerance: f64,
 }
 
 fn jitter_free(t: &TimingParams) -> TimingParams {
@@ -85,7 +89,8 @@ fn catch_params(cfg: &TrackingConfig, assumed_lag: f64, q: f64, speed: f64) -> C
     CatchParams {
         timing: cfg.timing.clone(),
         assumed_lag,
-        extra_lag: cfg.extra_lag_ms,
+        extra_lag: cfg.extra_lag_ms + cfg.lag_bias_ms,
+        lag_sd: cfg.lag_sd_ms,
         q,
         controller: cfg.controller,
         completion: cfg.completion,
@@ -151,7 +156,7 @@ pub fn run(ctx: &RunCtx<'_>, config: &TrackingConfig) -> Result<TrackingRecord, 
     // Catch jobs: (group, value, q, speed, params, stream child).
     let mut jobs: Vec<(String, f64, f64, f64, CatchParams, String)> = Vec::new();
     match config.experiment {
-        Experiment::Timeline => {}
+        Experiment::Timeline | Experiment::CatchMargin => {}
         Experiment::Catch => {
             for &q in &config.q_ms {
                 for &v in &config.speeds_mm_s {
@@ -208,6 +213,28 @@ pub fn run(ctx: &RunCtx<'_>, config: &TrackingConfig) -> Result<TrackingRecord, 
             }
         }
     }
+    if config.experiment == Experiment::CatchMargin {
+        let g = &config.margin;
+        for &q in &config.q_ms {
+            for &v in &g.speed_mm_s {
+                for &sd in &g.lag_sd_ms {
+                    for &bias in &g.lag_bias_ms {
+                        let mut p = catch_params(config, assumed_lag, q, v);
+                        p.extra_lag = config.extra_lag_ms + bias;
+                        p.lag_sd = sd;
+                        jobs.push((
+                            format!("margin/sd{}", num(sd)),
+                            bias,
+                            q,
+                            v,
+                            p,
+                            format!("margin/q{}/v{}/sd{}/b{}", num(q), num(v), num(sd), num(bias)),
+                        ));
+                    }
+                }
+            }
+        }
+    }
     let runs = scenario.seeds;
     let tasks: Vec<(usize, usize)> = (0..jobs.len())
         .flat_map(|j| (0..runs).map(move |r| (j, r)))
@@ -221,6 +248,7 @@ pub fn run(ctx: &RunCtx<'_>, config: &TrackingConfig) -> Result<TrackingRecord, 
             value: *value,
             q: *q,
             speed: *speed,
+            lag_sd: p.lag_sd,
             run: r,
             outcome,
         })
@@ -236,6 +264,7 @@ pub fn run(ctx: &RunCtx<'_>, config: &TrackingConfig) -> Result<TrackingRecord, 
         other_reading,
         motion_lags,
         catches,
+        tolerance: 0.5 * (config.bowl_mm - config.object_mm),
     })
 }
 
@@ -261,6 +290,95 @@ fn rate(rows: &[&CatchRow]) -> f64 {
     rows.iter().filter(|r| r.outcome.caught).count() as f64 / rows.len().max(1) as f64
 }
 
+/// Where catching fails on either side of the assumed lag, for one
+/// (q, speed, lag variation) of a `catch-margin` grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boundary {
+    /// Tracking period (ms).
+    pub q: f64,
+    /// Conveyor speed (mm/s).
+    pub speed: f64,
+    /// The lag's per-image variation (ms).
+    pub lag_sd: f64,
+    /// Catch rate at the swept bias nearest zero.
+    pub rate_at_zero: f64,
+    /// The negative bias (ms) at which the rate falls through 0.9,
+    /// interpolated; −∞ when it never does in the swept range, NaN when the
+    /// rate is already below 0.9 nearest zero.
+    pub low: f64,
+    /// The positive one, +∞ beyond the range.
+    pub high: f64,
+}
+
+impl Boundary {
+    /// Distance from zero bias to the nearer boundary (ms): 0 when it
+    /// already fails there, ∞ when neither side fails in the range.
+    pub fn room(&self) -> f64 {
+        if self.low.is_nan() || self.high.is_nan() {
+            0.0
+        } else {
+            (-self.low).min(self.high).max(0.0)
+        }
+    }
+}
+
+/// The failure boundaries of every cell of a `catch-margin` run.
+pub fn boundaries(rows: &[CatchRow]) -> Vec<Boundary> {
+    let mut keys: Vec<(f64, f64, f64)> = Vec::new();
+    for r in rows.iter().filter(|r| r.group.starts_with("margin/")) {
+        let k = (r.q, r.speed, r.lag_sd);
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    keys.into_iter()
+        .map(|(q, speed, lag_sd)| {
+            let mut pts: Vec<(f64, f64)> = Vec::new();
+            for r in rows.iter().filter(|r| {
+                r.group.starts_with("margin/") && r.q == q && r.speed == speed && r.lag_sd == lag_sd
+            }) {
+                if !pts.iter().any(|p| p.0 == r.value) {
+                    let same: Vec<&CatchRow> = rows
+                        .iter()
+                        .filter(|o| {
+                            o.group == r.group && o.q == q && o.speed == speed && o.value == r.value
+                        })
+                        .collect();
+                    pts.push((r.value, rate(&same)));
+                }
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let j0 = (0..pts.len())
+                .min_by(|&a, &b| pts[a].0.abs().total_cmp(&pts[b].0.abs()))
+                .unwrap_or(0);
+            let rate_at_zero = pts.get(j0).map_or(f64::NAN, |p| p.1);
+            let cross = |a: (f64, f64), b: (f64, f64)| {
+                a.0 + (a.1 - BREAK_RATE) / (a.1 - b.1) * (b.0 - a.0)
+            };
+            let (low, high) = if rate_at_zero < BREAK_RATE {
+                (f64::NAN, f64::NAN)
+            } else {
+                let high = (j0 + 1..pts.len())
+                    .find(|&j| pts[j].1 < BREAK_RATE)
+                    .map_or(f64::INFINITY, |j| cross(pts[j - 1], pts[j]));
+                let low = (0..j0)
+                    .rev()
+                    .find(|&j| pts[j].1 < BREAK_RATE)
+                    .map_or(f64::NEG_INFINITY, |j| cross(pts[j + 1], pts[j]));
+                (low, high)
+            };
+            Boundary {
+                q,
+                speed,
+                lag_sd,
+                rate_at_zero,
+                low,
+                high,
+            }
+        })
+        .collect()
+}
+
 /// What each metric of a [`TrackingRecord`] means: `metric | meaning`, one a line.
 const TRACKING_RECORD_DOCS: &str = r#"
 timing.lag_ms | mean lag λ, reality → estimate available, over whole steady-state cycles (ms)
@@ -278,6 +396,12 @@ catch.rate_q | catch rate at tracking period q (ms), e.g. catch.rate_q40
 catch.error_mm | mean bowl − object distance at impact (mm)
 catch.motion_lag_ms | mean motion lag of the lunge, decision → completion, a·c + f (ms)
 sweep. | <axis>.breaks_at: first swept value with catch rate below 0.9; rate: all sweep runs
+margin.<q>.<v>.<sd>.bias_low_ms | catch-margin, at tracking period q<ms>, speed v<mm/s>, lag variation sd<ms>: the negative lag bias (true − assumed lag, ms) at which the catch rate falls through 0.9 (interpolated; absent when it never does in the swept range)
+margin.<q>.<v>.<sd>.bias_high_ms | the positive one
+margin.<q>.<v>.<sd>.room_ms | distance from zero bias to the nearer of the two (0: already below 0.9 at the bias nearest zero; absent: neither side fails in the range)
+margin.<q>.<v>.<sd>.rate_at_zero | catch rate at the swept bias nearest zero
+margin.room_ms | smallest room_ms over the grid (cells where a side fails)
+margin.rate | catch rate over every run of the grid
 "#;
 
 impl Recorded for TrackingRecord {
@@ -340,6 +464,22 @@ impl Recorded for TrackingRecord {
                 let e = mean(errs.filter(|e| e.is_finite()));
                 if e.is_finite() {
                     m.insert("catch.error_mm".into(), e);
+                }
+            } else if self.experiment == Experiment::CatchMargin {
+                m.insert("margin.rate".into(), rate(&all));
+                let mut room = f64::INFINITY;
+                for b in boundaries(&self.catches) {
+                    let key = format!("margin.q{}.v{}.sd{}", num(b.q), num(b.speed), num(b.lag_sd));
+                    m.insert(format!("{key}.rate_at_zero"), b.rate_at_zero);
+                    for (name, v) in [("bias_low_ms", b.low), ("bias_high_ms", b.high), ("room_ms", b.room())] {
+                        if v.is_finite() {
+                            m.insert(format!("{key}.{name}"), v);
+                        }
+                    }
+                    room = room.min(b.room());
+                }
+                if room.is_finite() {
+                    m.insert("margin.room_ms".into(), room);
                 }
             } else {
                 for ((axis, value, ..), rows) in cells(&self.catches) {
@@ -449,6 +589,26 @@ impl Recorded for TrackingRecord {
                 );
             }
             files.push(("metrics.csv".to_string(), t.into_bytes()));
+            if self.experiment == Experiment::CatchMargin {
+                let mut b = String::from(
+                    "q_ms,speed_mm_s,lag_sd_ms,rate_at_zero,bias_low_ms,bias_high_ms,room_ms,tolerance_over_speed_ms\n",
+                );
+                for x in boundaries(&self.catches) {
+                    let _ = writeln!(
+                        b,
+                        "{},{},{},{},{},{},{},{}",
+                        x.q,
+                        x.speed,
+                        x.lag_sd,
+                        x.rate_at_zero,
+                        x.low,
+                        x.high,
+                        x.room(),
+                        self.tolerance / (x.speed / 1000.0)
+                    );
+                }
+                files.push(("margin.csv".to_string(), b.into_bytes()));
+            }
         }
         files
     }
@@ -510,6 +670,9 @@ impl Recorded for TrackingRecord {
                 series,
             };
             out.extend(armyant_plot::learning_curve(&fig, dir, "catch_rate")?);
+        }
+        if self.experiment == Experiment::CatchMargin {
+            out.extend(margin_plots(self, scenario, dir)?);
         }
         if self.experiment == Experiment::CatchSweep {
             let mut axes: Vec<String> = groups.iter().map(|(k, _)| k.0.clone()).collect();
@@ -614,6 +777,104 @@ fn motion_lag_plot(lags: &[f64]) -> LearningCurve {
             sd: None,
         }],
     }
+}
+
+/// `catch-margin` figures: per q, the failure boundary against speed (one
+/// pair of lines per lag variation, beside ± tolerance / speed, the bias at
+/// which a perfect tracker would miss), and the catch rate against bias.
+fn margin_plots(
+    r: &TrackingRecord,
+    scenario: &Scenario,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let mut out = Vec::new();
+    let bs = boundaries(&r.catches);
+    let mut qs: Vec<f64> = bs.iter().map(|b| b.q).collect();
+    qs.dedup();
+    let mut sds: Vec<f64> = bs.iter().map(|b| b.lag_sd).collect();
+    sds.sort_by(f64::total_cmp);
+    sds.dedup();
+    let fin = |x: f64| if x.is_finite() { x } else { f64::NAN };
+    for &q in &qs {
+        let mut series = Vec::new();
+        for &sd in &sds {
+            let cell: Vec<&Boundary> = bs.iter().filter(|b| b.q == q && b.lag_sd == sd).collect();
+            let x: Vec<f64> = cell.iter().map(|b| b.speed).collect();
+            series.push(Series {
+                name: format!("lag sd {} ms: upper", num(sd)),
+                x: x.clone(),
+                mean: cell.iter().map(|b| fin(b.high)).collect(),
+                sd: None,
+            });
+            series.push(Series {
+                name: format!("lag sd {} ms: lower", num(sd)),
+                x,
+                mean: cell.iter().map(|b| fin(b.low)).collect(),
+                sd: None,
+            });
+        }
+        let speeds: Vec<f64> = bs.iter().filter(|b| b.q == q && b.lag_sd == sds[0]).map(|b| b.speed).collect();
+        for sign in [1.0, -1.0] {
+            series.push(Series {
+                name: format!("{}tolerance / speed", if sign > 0.0 { "+" } else { "−" }),
+                x: speeds.clone(),
+                mean: speeds.iter().map(|v| sign * r.tolerance / (v / 1000.0)).collect(),
+                sd: None,
+            });
+        }
+        let fig = LearningCurve {
+            title: format!(
+                "Lag bias at which catching falls below 90%, q = {} ms ({} runs per point)",
+                num(q),
+                scenario.seeds
+            ),
+            x_label: "conveyor speed (mm/s)".into(),
+            y_label: "lag bias, true − assumed (ms)".into(),
+            series,
+        };
+        out.extend(armyant_plot::learning_curve(&fig, dir, &format!("margin_q{}", num(q)))?);
+        for &sd in &sds {
+            let group = format!("margin/sd{}", num(sd));
+            let mut speeds: Vec<f64> = Vec::new();
+            for c in r.catches.iter().filter(|c| c.q == q && c.group == group) {
+                if !speeds.contains(&c.speed) {
+                    speeds.push(c.speed);
+                }
+            }
+            let series = speeds
+                .iter()
+                .map(|&v| {
+                    let pts: Vec<(f64, f64)> = cells(&r.catches)
+                        .iter()
+                        .filter(|(k, _)| k.0 == group && k.2 == q && k.3 == v)
+                        .map(|(k, rows)| (k.1, rate(rows)))
+                        .collect();
+                    Series {
+                        name: format!("{} mm/s", num(v)),
+                        x: pts.iter().map(|p| p.0).collect(),
+                        mean: pts.iter().map(|p| p.1).collect(),
+                        sd: None,
+                    }
+                })
+                .collect();
+            let fig = LearningCurve {
+                title: format!(
+                    "Catch rate against lag bias, q = {} ms, lag sd {} ms",
+                    num(q),
+                    num(sd)
+                ),
+                x_label: "lag bias, true − assumed (ms)".into(),
+                y_label: "catch rate".into(),
+                series,
+            };
+            out.extend(armyant_plot::learning_curve(
+                &fig,
+                dir,
+                &format!("margin_rate_q{}_sd{}", num(q), num(sd)),
+            )?);
+        }
+    }
+    Ok(out)
 }
 
 fn axis_label(axis: &str) -> &str {

@@ -173,6 +173,9 @@ pub struct HeartbeatWire {
     /// `load-error`: warning margin over the fault-free error (0.05 of the amplitude).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub margin: Option<f64>,
+    /// `load-error`: more margins to count detectors at (`margins.csv`; none by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margins: Option<Vec<f64>>,
     /// `pallet`: distance (m) from the robots' start to the obstacle (default 40).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacle_distance: Option<f64>,
@@ -306,6 +309,8 @@ pub struct HeartbeatConfig {
     pub full_coupling: f64,
     /// Warning margin.
     pub margin: f64,
+    /// More margins the detector count is reported at (ascending as given).
+    pub margins: Vec<f64>,
     /// Pallet: distance to the obstacle (m).
     pub obstacle_distance: f64,
     /// Pallet: forward sight of the front robots (m).
@@ -331,7 +336,7 @@ fn pick<T: Copy>(
 /// `duration`, `window`, `channel`) applies to all. A key given for an
 /// experiment that ignores it is an error, and the resolved form writes
 /// only the keys that apply.
-const EXPERIMENT_KEYS: [(&str, &[Experiment]); 27] = {
+const EXPERIMENT_KEYS: [(&str, &[Experiment]); 28] = {
     use Experiment::*;
     [
         (
@@ -365,6 +370,7 @@ const EXPERIMENT_KEYS: [(&str, &[Experiment]); 27] = {
         ("ring_coupling", &[LoadError]),
         ("full_coupling", &[LoadError]),
         ("margin", &[LoadError]),
+        ("margins", &[LoadError]),
         ("obstacle_distance", &[Pallet]),
         ("sight", &[Pallet]),
     ]
@@ -678,6 +684,13 @@ impl FamilySpec for HeartbeatConfig {
                 DEFAULT_FULL_COUPLING,
             )?,
             margin: ctx.positive("heartbeat.margin", w.margin, DEFAULT_MARGIN)?,
+            margins: {
+                let ms = w.margins.clone().unwrap_or_default();
+                for (i, &m) in ms.iter().enumerate() {
+                    ctx.positive(&format!("heartbeat.margins[{i}]"), Some(m), 1.0)?;
+                }
+                ms
+            },
             obstacle_distance: ctx.positive(
                 "heartbeat.obstacle_distance",
                 w.obstacle_distance,
@@ -739,6 +752,7 @@ impl FamilySpec for HeartbeatConfig {
             ring_coupling: Some(c.ring_coupling),
             full_coupling: Some(c.full_coupling),
             margin: Some(c.margin),
+            margins: Some(c.margins.clone()),
             obstacle_distance: Some(c.obstacle_distance),
             sight: Some(c.sight),
         };

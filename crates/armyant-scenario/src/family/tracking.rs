@@ -73,6 +73,12 @@ pub struct TrackingWire {
     /// Delay the tracking line does not know of, added to every result.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub extra_lag_ms: Option<f64>,
+    /// The lag's unknown bias, true minus assumed (either sign).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lag_bias_ms: Option<f64>,
+    /// Standard deviation of the lag's unknown per-image variation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lag_sd_ms: Option<f64>,
     /// Bowl height above the object while following.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub height_mm: Option<f64>,
@@ -94,6 +100,35 @@ pub struct TrackingWire {
     /// Sweep axes (`catch-sweep`): each varied alone, the rest at the values above.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepWire>,
+    /// The grid of `catch-margin`: lag bias × lag variation × speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margin: Option<MarginWire>,
+}
+
+/// `[tracking.margin]` as written.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarginWire {
+    /// Lag biases (ms, either sign), ascending.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lag_bias_ms: Option<Vec<f64>>,
+    /// Lag variations (ms, standard deviation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lag_sd_ms: Option<Vec<f64>>,
+    /// Conveyor speeds (mm/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_mm_s: Option<Vec<f64>>,
+}
+
+/// The validated `catch-margin` grid (empty outside `catch-margin`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MarginGrid {
+    /// Lag biases (ms), ascending.
+    pub lag_bias_ms: Vec<f64>,
+    /// Lag variations (ms).
+    pub lag_sd_ms: Vec<f64>,
+    /// Conveyor speeds (mm/s).
+    pub speed_mm_s: Vec<f64>,
 }
 
 /// `[tracking.sweep]` as written.
@@ -126,6 +161,9 @@ pub enum Experiment {
     Catch,
     /// Catch rate as one setting at a time is varied.
     CatchSweep,
+    /// Catch rate over a grid of lag bias × lag variation × speed, and the
+    /// distance to the failure boundary (issue 15).
+    CatchMargin,
 }
 
 impl Experiment {
@@ -134,6 +172,7 @@ impl Experiment {
             Experiment::Timeline => "timeline",
             Experiment::Catch => "catch",
             Experiment::CatchSweep => "catch-sweep",
+            Experiment::CatchMargin => "catch-margin",
         }
     }
 }
@@ -176,6 +215,10 @@ pub struct TrackingConfig {
     pub measurement_sd_mm: f64,
     /// Unmodelled extra lag (ms).
     pub extra_lag_ms: f64,
+    /// The lag's unknown bias (ms, either sign): true minus assumed.
+    pub lag_bias_ms: f64,
+    /// The lag's unknown per-image variation (ms, standard deviation).
+    pub lag_sd_ms: f64,
     /// Bowl height while following (mm).
     pub height_mm: f64,
     /// Bowl diameter (mm).
@@ -190,6 +233,8 @@ pub struct TrackingConfig {
     pub kalman_r_mm: f64,
     /// Sweep axes.
     pub sweep: SweepAxes,
+    /// The `catch-margin` grid.
+    pub margin: MarginGrid,
 }
 
 /// Frames on the time line: 60 frames (2 s) is 15 of the seed's 3-image
@@ -277,6 +322,7 @@ impl FamilySpec for TrackingConfig {
                 ("timeline", Experiment::Timeline),
                 ("catch", Experiment::Catch),
                 ("catch-sweep", Experiment::CatchSweep),
+                ("catch-margin", Experiment::CatchMargin),
             ],
         )?;
         let buffering = choice(
@@ -345,6 +391,43 @@ impl FamilySpec for TrackingConfig {
                 true,
             )?,
         };
+        let lag_sd_ms = non_neg(ctx, "lag_sd_ms", w.lag_sd_ms, 0.0)?;
+        let mw = w.margin.clone().unwrap_or_default();
+        let mut margin = MarginGrid::default();
+        if experiment == Experiment::CatchMargin {
+            let biases = mw.lag_bias_ms.clone().unwrap_or_default();
+            if biases.is_empty() {
+                return Err(ctx.invalid(
+                    "tracking.margin.lag_bias_ms",
+                    Violation::MustBeAtLeastOne { got: 0 },
+                ));
+            }
+            for (i, &b) in biases.iter().enumerate() {
+                ctx.finite(&format!("tracking.margin.lag_bias_ms[{i}]"), Some(b), 0.0)?;
+                if i > 0 && b <= biases[i - 1] {
+                    return Err(ctx.invalid(
+                        &format!("tracking.margin.lag_bias_ms[{i}]"),
+                        Violation::MustFit {
+                            expected: "ascending lag biases".into(),
+                            got: format!("{b} after {}", biases[i - 1]),
+                        },
+                    ));
+                }
+            }
+            margin = MarginGrid {
+                lag_bias_ms: biases,
+                lag_sd_ms: list(ctx, "margin.lag_sd_ms", &mw.lag_sd_ms, &[lag_sd_ms], true)?,
+                speed_mm_s: list(ctx, "margin.speed_mm_s", &mw.speed_mm_s, &speeds_mm_s, false)?,
+            };
+        } else if w.margin.is_some() {
+            return Err(ctx.invalid(
+                "tracking.margin",
+                Violation::MustFit {
+                    expected: "no [tracking.margin] unless experiment = \"catch-margin\"".into(),
+                    got: format!("experiment = \"{}\"", experiment.name()),
+                },
+            ));
+        }
         // The seed's constraint (equation 5), checked for the fastest planned
         // speed. Sweep speeds are exempt: showing where catching breaks is
         // their point.
@@ -384,6 +467,8 @@ impl FamilySpec for TrackingConfig {
                 DEFAULT_MEASUREMENT_SD_MM,
             )?,
             extra_lag_ms: non_neg(ctx, "extra_lag_ms", w.extra_lag_ms, 0.0)?,
+            lag_bias_ms: ctx.finite("tracking.lag_bias_ms", w.lag_bias_ms, 0.0)?,
+            lag_sd_ms,
             // §III-A: "approximately 300 mm above the object", a 70 mm object
             // and a 90 mm bowl.
             height_mm: pos(ctx, "height_mm", w.height_mm, 300.0)?,
@@ -393,6 +478,7 @@ impl FamilySpec for TrackingConfig {
             kalman_q: pos(ctx, "kalman_q", w.kalman_q, DEFAULT_KALMAN_Q)?,
             kalman_r_mm: pos(ctx, "kalman_r_mm", w.kalman_r_mm, DEFAULT_KALMAN_R_MM)?,
             sweep,
+            margin,
         })
     }
 
@@ -432,6 +518,8 @@ impl FamilySpec for TrackingConfig {
             velocity_sd_mm_s: Some(c.velocity_sd_mm_s),
             measurement_sd_mm: Some(c.measurement_sd_mm),
             extra_lag_ms: Some(c.extra_lag_ms),
+            lag_bias_ms: Some(c.lag_bias_ms),
+            lag_sd_ms: Some(c.lag_sd_ms),
             height_mm: Some(c.height_mm),
             bowl_mm: Some(c.bowl_mm),
             object_mm: Some(c.object_mm),
@@ -444,6 +532,11 @@ impl FamilySpec for TrackingConfig {
                 u_jitter_ms: opt(&c.sweep.u_jitter_ms),
                 q_ms: opt(&c.sweep.q_ms),
                 velocity_sd_mm_s: opt(&c.sweep.velocity_sd_mm_s),
+            }),
+            margin: (c.experiment == Experiment::CatchMargin).then(|| MarginWire {
+                lag_bias_ms: Some(c.margin.lag_bias_ms.clone()),
+                lag_sd_ms: Some(c.margin.lag_sd_ms.clone()),
+                speed_mm_s: Some(c.margin.speed_mm_s.clone()),
             }),
         }
     }

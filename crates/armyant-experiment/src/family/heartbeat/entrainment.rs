@@ -3,6 +3,7 @@
 //! leaving and rejoining agents).
 
 use super::*;
+use armyant_heartbeat::nodes::{NODE_NAMES, NodePeaks};
 
 pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let n = c.omega2.len();
@@ -28,8 +29,42 @@ pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
         lines: vec![Vec::new(); n],
     };
     let half = 0.5 * c.dt;
+    // Node amplitudes between events (coupling on, a leader, leaving,
+    // rejoining), each over the second half of its span (issue 15: the
+    // seed's Fig. 3 notes "the change in amplitude due to decoupling").
+    let mut events: Vec<Real> = vec![0.0, c.duration];
+    if c.couple_at > 0.0 {
+        events.push(c.couple_at);
+    }
+    if c.leader.is_some() && c.leader_at > 0.0 {
+        events.push(c.leader_at);
+    }
+    if c.leave_agent.is_some() {
+        events.push(c.leave_at);
+        events.extend(c.join_at);
+    }
+    events.retain(|&e| (0.0..=c.duration).contains(&e));
+    events.sort_by(Real::total_cmp);
+    events.dedup();
+    let spans: Vec<(Real, Real)> = events
+        .windows(2)
+        .map(|w| (0.5 * (w[0] + w[1]), w[1]))
+        .collect();
+    let mut seg_cross: Vec<entrain::Crossings> = spans
+        .iter()
+        .map(|&w| entrain::Crossings::new(n, w))
+        .collect();
+    let mut seg_nodes: Vec<NodePeaks> = spans.iter().map(|&w| NodePeaks::new(n, w)).collect();
+    let mut seg_prev = net.x().to_vec();
     let m = measure(&mut net, c.dt, c.duration, c.window, &mut |net| {
         let t = net.time();
+        for (cr, nodes) in seg_cross.iter_mut().zip(seg_nodes.iter_mut()) {
+            if nodes.covers(t) || nodes.covers(t - c.dt) {
+                cr.observe(t - c.dt, c.dt, &seg_prev, net.x());
+                nodes.observe(net);
+            }
+        }
+        seg_prev.copy_from_slice(net.x());
         if t > c.duration - ZOOM - half {
             zoom.push(t, net.x().to_vec());
         }
@@ -93,6 +128,52 @@ pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     {
         metrics.insert("network.phase_1_2".into(), p);
     }
+    let mut node_rows = Vec::new();
+    for (k, ((span, cr), nodes)) in spans.iter().zip(&seg_cross).zip(&seg_nodes).enumerate() {
+        let omegas = cr.omegas();
+        // Agents oscillating in the span (a failed heartbeat rests).
+        let agents: Vec<usize> = (0..n).filter(|&i| omegas[i].is_finite()).collect();
+        if agents.is_empty() {
+            continue;
+        }
+        let a = nodes.amplitudes(&agents, &omegas);
+        metrics.insert(format!("segment.{k}.from"), span.0);
+        metrics.insert(format!("segment.{k}.to"), span.1);
+        metrics.insert(
+            format!("segment.{k}.omega"),
+            mean(agents.iter().map(|&i| omegas[i])),
+        );
+        for (node, v) in NODE_NAMES.iter().zip(a.values()) {
+            metrics.insert(format!("segment.{k}.{node}"), v);
+        }
+        for i in (0..n).map(Some).chain([None]) {
+            let (label, vals, w) = match i {
+                Some(i) if agents.contains(&i) => (
+                    (i + 1).to_string(),
+                    nodes.amplitudes(&[i], &omegas).values(),
+                    omegas[i],
+                ),
+                Some(_) => continue,
+                None => (
+                    "mean".to_string(),
+                    a.values(),
+                    mean(agents.iter().map(|&i| omegas[i])),
+                ),
+            };
+            let vals: Vec<String> = vals.iter().map(|v| v.to_string()).collect();
+            node_rows.push(format!(
+                "{k},{},{},{label},{w},{}",
+                span.0,
+                span.1,
+                vals.join(",")
+            ));
+        }
+    }
+    let nodes_csv = format!(
+        "segment,from,to,agent,omega,{}\n{}",
+        NODE_NAMES.join(","),
+        node_rows.iter().map(|r| format!("{r}\n")).collect::<String>()
+    );
     let rows = (0..n)
         .map(|i| {
             let w = live
@@ -122,7 +203,7 @@ pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
         }
     }
     Ok(HeartbeatRecord {
-        extra_files: Vec::new(),
+        extra_files: vec![("nodes.csv".into(), nodes_csv.into_bytes())],
         metrics,
         table: ("agent,omega,natural_omega,network_amplitude".into(), rows),
         waves: vec![

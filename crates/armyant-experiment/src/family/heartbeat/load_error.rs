@@ -7,6 +7,10 @@ use super::*;
 struct LoadRun {
     detectors: usize,
     threshold: Real,
+    /// Largest fault-free peak |e| (the threshold at margin 0).
+    base_error: Real,
+    /// Fault-free peak |A x| (the scale of the margin).
+    base_amplitude: Real,
     error: Real,
     time_to_lock: Real,
     peaks: Vec<Real>,
@@ -56,7 +60,8 @@ fn load_run(
     let (_, base_e, base_y) = go(false, None)?;
     let mut rec = Recorder::new(c, n);
     let (m, peaks, _) = go(true, Some(&mut rec))?;
-    let threshold = base_e.iter().copied().fold(0.0, Real::max) + c.margin * base_y;
+    let base_error = base_e.iter().copied().fold(0.0, Real::max);
+    let threshold = base_error + c.margin * base_y;
     let detectors = peaks.iter().filter(|&&p| p > threshold).count();
     let time_to_lock = entrain::time_to_lock(&m.crossings, c.lock_tolerance).unwrap_or(Real::NAN);
     let title = format!(
@@ -67,6 +72,8 @@ fn load_run(
     Ok(LoadRun {
         detectors,
         threshold,
+        base_error,
+        base_amplitude: base_y,
         error: mean(peaks.iter().copied()),
         time_to_lock,
         wave: rec.wave(
@@ -98,11 +105,65 @@ pub(super) fn load_error(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
             ));
         }
     }
+    // The detector count over a range of margins (issue 15: the count at
+    // one margin says little when the seed gives no threshold).
+    let mut extra_files = Vec::new();
+    let mut waves = vec![ring.wave.clone(), full.wave.clone()];
+    if !c.margins.is_empty() {
+        let count = |r: &LoadRun, m: Real| {
+            let th = r.base_error + m * r.base_amplitude;
+            (th, r.peaks.iter().filter(|&&p| p > th).count())
+        };
+        let mut csv = String::from("margin,ring_threshold,ring_detectors,full_threshold,full_detectors\n");
+        let mut lines = vec![Vec::new(), Vec::new()];
+        for &m in &c.margins {
+            let (rt, rd) = count(&ring, m);
+            let (ft, fd) = count(&full, m);
+            let _ = writeln!(csv, "{m},{rt},{rd},{ft},{fd}");
+            lines[0].push(rd as Real);
+            lines[1].push(fd as Real);
+        }
+        for (name, r) in [("ring", &ring), ("full", &full)] {
+            let two = c
+                .margins
+                .iter()
+                .copied()
+                .filter(|&m| count(r, m).1 >= 2)
+                .fold(Real::NAN, Real::max);
+            metrics.insert(format!("{name}.max_margin_two"), two);
+            // The margin at which fewer than two agents first detect: the
+            // fault's peak error over the fault-free level, as a fraction of
+            // the amplitude (second-largest peak among the agents).
+            let mut p = r.peaks.clone();
+            p.sort_by(|a, b| b.total_cmp(a));
+            let second = p.get(1).copied().unwrap_or(Real::NAN);
+            metrics.insert(
+                format!("{name}.margin_limit_two"),
+                (second - r.base_error) / r.base_amplitude,
+            );
+        }
+        extra_files.push(("margins.csv".to_string(), csv.into_bytes()));
+        waves.push(Wave {
+            name: "detectors_vs_margin".into(),
+            title: format!(
+                "Agents flagging agent {}'s gain {:.2}, against the warning margin",
+                c.fault_agent + 1,
+                load::gain_from_force(c.fault_force)
+            ),
+            y_label: "detectors".into(),
+            x_label: "warning margin (fraction of the amplitude)".into(),
+            t: c.margins.clone(),
+            lines: vec![
+                (format!("ring λ = {}", c.ring_coupling), lines.remove(0)),
+                (format!("full λ = {}", c.full_coupling), lines.remove(0)),
+            ],
+        });
+    }
     Ok(HeartbeatRecord {
-        extra_files: Vec::new(),
+        extra_files,
         metrics,
         table: ("topology,agent,peak_error,threshold,flagged".into(), rows),
-        waves: vec![ring.wave, full.wave],
+        waves,
         sweep: Vec::new(),
         natural_mean: Real::NAN,
         info: serde_json::json!({ "experiment": "load-error" }),

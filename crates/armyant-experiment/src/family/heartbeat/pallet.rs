@@ -332,6 +332,7 @@ impl<'a> Carry<'a> {
             name: "pallet_progress".into(),
             title: "Pallet: distance travelled by each robot".into(),
             y_label: "x − x_start (m)".into(),
+            x_label: String::new(),
             t: wave.t.clone(),
             lines: progress_lines,
         };

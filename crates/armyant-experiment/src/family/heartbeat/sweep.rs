@@ -3,6 +3,7 @@
 //! forms (the seed's Figs. 5–8 and the multistability).
 
 use super::*;
+use armyant_heartbeat::nodes::NODE_NAMES;
 
 /// Span of a random sweep start: positions drawn uniformly in [−2, 2], the
 /// range of the μ = 1 limit cycle.
@@ -65,8 +66,9 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let mut table = Vec::new();
     for r in &rows {
         let w = r.measurement.mean_omega();
+        let a = r.measurement.node_amplitudes(&[]);
         table.push(format!(
-            "{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
             form_name(r.form),
             r.start,
             r.coupling,
@@ -74,8 +76,42 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
             u8::from(r.measurement.diverged),
             w,
             w / natural_mean,
-            r.measurement.amplitude
+            r.measurement.amplitude,
+            a.v,
+            a.x_over_omega,
+            a.junction,
+            a.coupling
         ));
+    }
+    // Node amplitude trends per form, from x0, over the longest run of
+    // neighbouring locked couplings on one branch.
+    for &form in &c.forms {
+        let from_x0: Vec<&SweepRow> = rows
+            .iter()
+            .filter(|r| r.form == form && r.start == "x0")
+            .collect();
+        let branch = longest_branch(&from_x0);
+        if branch.len() < 2 {
+            continue;
+        }
+        let name = form_name(form);
+        let (lo, hi) = (branch[0], branch[branch.len() - 1]);
+        metrics.insert(format!("amplitude.{name}.branch_from"), lo.coupling);
+        metrics.insert(format!("amplitude.{name}.branch_to"), hi.coupling);
+        let amps: Vec<[Real; 5]> = branch
+            .iter()
+            .map(|r| r.measurement.node_amplitudes(&[]).values())
+            .collect();
+        for (k, node) in NODE_NAMES.iter().enumerate() {
+            let (a0, a1) = (amps[0][k], amps[amps.len() - 1][k]);
+            metrics.insert(format!("amplitude.{name}.{node}.change"), a1 / a0 - 1.0);
+            let pts: Vec<(Real, Real)> = branch
+                .iter()
+                .zip(&amps)
+                .map(|(r, a)| (r.coupling, a[k]))
+                .collect();
+            metrics.insert(format!("amplitude.{name}.{node}.slope"), slope(&pts));
+        }
     }
     // The headline: the first start (x0) with the scenario's form.
     let first: Vec<&SweepRow> = rows
@@ -134,7 +170,7 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
         extra_files: Vec::new(),
         metrics,
         table: (
-            "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude".into(),
+            "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude,amp_v,amp_x_over_omega,amp_junction,amp_coupling".into(),
             table,
         ),
         waves: Vec::new(),
@@ -146,4 +182,43 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
             "starts": starts.iter().map(|s| serde_json::json!({"name": s.0, "x0": s.1})).collect::<Vec<_>>(),
         }),
     })
+}
+
+/// The longest run of neighbouring locked points of one start on one
+/// branch (no ω jump above [`BRANCH_JUMP`]); the first of equal length.
+fn longest_branch<'a>(rows: &[&'a SweepRow]) -> Vec<&'a SweepRow> {
+    let mut best: Vec<&SweepRow> = Vec::new();
+    let mut cur: Vec<&SweepRow> = Vec::new();
+    for &r in rows {
+        let w = r.measurement.mean_omega();
+        let joins = r.locked
+            && cur
+                .last()
+                .is_none_or(|p| (w - p.measurement.mean_omega()).abs() <= BRANCH_JUMP * w.abs());
+        if !joins {
+            if cur.len() > best.len() {
+                best = std::mem::take(&mut cur);
+            }
+            cur.clear();
+        }
+        if r.locked {
+            cur.push(r);
+        }
+    }
+    if cur.len() > best.len() {
+        best = cur;
+    }
+    best
+}
+
+/// Least-squares slope of `y` against `x`.
+fn slope(pts: &[(Real, Real)]) -> Real {
+    let k = pts.len() as Real;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<Real>() / k,
+        pts.iter().map(|p| p.1).sum::<Real>() / k,
+    );
+    let sxy: Real = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: Real = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
 }
