@@ -158,4 +158,25 @@ mod tests {
         let a = peaks.amplitudes(&[1], &[0.9, 1.9]);
         assert!((a.x_over_omega - peaks.x[1] / 1.9).abs() < 1e-12);
     }
+
+    #[test]
+    fn the_junction_output_is_the_right_hand_side() {
+        let p = NetworkParams::new(
+            vec![1.2, 1.3, 1.4],
+            Topology::Ring { lambda: 0.3 },
+            CouplingForm::Diffusive,
+        );
+        let mut net = Network::new(p, &[1.0, 0.0, -0.5]).unwrap();
+        for _ in 0..137 {
+            net.step(0.01);
+        }
+        let (x, v) = (net.x().to_vec(), net.v().to_vec());
+        let (mut dx, mut dv) = (vec![0.0; 3], vec![0.0; 3]);
+        net.derivatives(&x, &v, &mut dx, &mut dv);
+        let (coupling, junction) = net.junction();
+        for i in 0..3 {
+            assert!((junction[i] - dv[i]).abs() < 1e-12, "{junction:?} {dv:?}");
+        }
+        assert!(coupling.iter().all(|c| c.abs() > 1e-6), "{coupling:?}");
+    }
 }

@@ -283,7 +283,7 @@ sweep.ratio_at_highest_lock | ω ratio at the largest locking coupling
 sweep.max_branches | most distinct locked frequencies at one coupling over all starts (2+ = multistable)
 amplitude.<form>.branch_from | smallest coupling of the longest run of neighbouring locked points on one branch from x0 (the span the node trends are taken over)
 amplitude.<form>.branch_to | largest coupling of that run
-amplitude.<form>.<node>.change | node amplitude at branch_to over that at branch_from, minus 1 (node: x peak |x|, v peak |x'|, x_over_omega |x|/ω, junction peak |x''|, coupling peak |κC|)
+amplitude.<form>.<node>.change | node amplitude at branch_to over that at branch_from, minus 1 (node: x peak |x|, v peak |x'|, x_over_omega |x|/ω, junction peak |x''|, coupling peak |κC|, means over the oscillators; x_osc1 oscillator 1's peak |x|)
 amplitude.<form>.<node>.slope | least-squares slope of the node amplitude against coupling over that run
 speed.before | mean speed command before coupling switches on (0 = do nothing)
 speed.after | mean speed command once coupled (last quarter before the slow-down)
@@ -492,6 +492,77 @@ mod tests {
         let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
         assert_eq!(r.metrics["network.active"], 2.0, "{:?}", r.metrics);
         assert_eq!(r.metrics["network.locked"], 1.0, "{:?}", r.metrics);
+    }
+
+    #[test]
+    fn frequency_dependent_nodes_trend_with_coupling_while_peak_x_stays_flat() {
+        let (s, mut h) = scenario(
+            "experiment = \"coupling-sweep\"\nform = \"diffusive\"\nsweep = [0.3, 0.5, 0.7]\nrandom_starts = 0",
+        );
+        h.duration = 200.0;
+        h.window = (100.0, 200.0);
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
+        let m = &r.metrics;
+        let ch = |node: &str| m[&format!("amplitude.diffusive.{node}.change")];
+        assert!(ch("x").abs() < 0.01, "{m:?}");
+        assert!(ch("v") > 0.1, "{m:?}");
+        assert!(ch("junction") > 0.1, "{m:?}");
+        assert!(ch("x_over_omega") < -0.1, "{m:?}");
+        // The columns are finite and differ from node to node.
+        let (header, rows) = &r.table;
+        let cols: Vec<&str> = header.split(',').collect();
+        let at = |name: &str| cols.iter().position(|c| *c == name).unwrap();
+        let row: Vec<Real> = rows[1].split(',').map(|v| v.parse().unwrap_or(Real::NAN)).collect();
+        let nodes = ["amplitude", "amp_v", "amp_x_over_omega", "amp_junction", "amp_coupling"];
+        let vals: Vec<Real> = nodes.iter().map(|n| row[at(n)]).collect();
+        assert!(vals.iter().all(|v| v.is_finite()), "{vals:?}");
+        for i in 0..vals.len() {
+            for j in i + 1..vals.len() {
+                assert!((vals[i] - vals[j]).abs() > 0.05, "{nodes:?} {vals:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_leaving_heartbeat_lowers_the_frequency_dependent_node_amplitudes() {
+        let (s, mut h) = scenario(
+            "experiment = \"entrainment\"\nform = \"diffusive\"\ncoupling = 0.3\nleave_agent = 3\nleave_at = 150.0",
+        );
+        h.duration = 300.0;
+        h.window = (200.0, 300.0);
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
+        let m = &r.metrics;
+        assert_eq!(m["segment.0.to"], 150.0, "{m:?}");
+        assert!(m["segment.1.omega"] < m["segment.0.omega"], "{m:?}");
+        assert!(m["segment.1.v"] < m["segment.0.v"] - 0.05, "{m:?}");
+        assert!((m["segment.1.x"] - m["segment.0.x"]).abs() < 0.05, "{m:?}");
+        let nodes = &r.extra_files.iter().find(|f| f.0 == "nodes.csv").unwrap().1;
+        let text = String::from_utf8_lossy(nodes);
+        // Segment 1 has agents 1 and 2 and the mean; agent 3 is silent.
+        assert!(!text.lines().any(|l| l.starts_with("1,") && l.split(',').nth(3) == Some("3")), "{text}");
+    }
+
+    #[test]
+    fn fewer_agents_flag_a_fault_as_the_warning_margin_grows() {
+        let (s, mut h) = scenario(
+            "experiment = \"load-error\"\nform = \"literal\"\nomega2 = [1.0, 1.0, 1.0, 1.0, 1.0]\nx0 = [1.0, 0.5, -0.3, 0.8, -1.0]\nforces = [0.5, 0.5, 0.5, 0.5, 0.5]\nfault_agent = 3\nfault_force = 1.0\nmargins = [0.02, 0.4]",
+        );
+        h.duration = 300.0;
+        h.window = (200.0, 300.0);
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
+        let csv = &r.extra_files.iter().find(|f| f.0 == "margins.csv").unwrap().1;
+        let rows: Vec<Vec<Real>> = String::from_utf8_lossy(csv)
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 2);
+        for col in [2, 4] {
+            assert!(rows[0][col] > rows[1][col], "{rows:?}");
+        }
+        let m = &r.metrics;
+        assert!(m["full.max_margin_two"] == 0.02, "{m:?}");
+        assert!(m["full.margin_limit_two"] > 0.02 && m["full.margin_limit_two"] < 0.4, "{m:?}");
     }
 
     #[test]

@@ -1006,4 +1006,21 @@ mod tests {
         assert!((m["timing.wait_grabber_ms"] - 16.0).abs() < 1e-9);
         assert_eq!(m["timing.warmup_images"], 4.0);
     }
+
+    #[test]
+    fn the_margin_run_finds_a_boundary_on_both_sides_of_the_assumed_lag() {
+        let (s, t) = scenario(
+            "[scenario]\nname = \"t\"\nseeds = 4\n[tracking]\nexperiment = \"catch-margin\"\nq_ms = [40.0]\n[tracking.margin]\nlag_bias_ms = [-120.0, -20.0, 0.0, 20.0, 120.0]\nlag_sd_ms = [0.0]\nspeed_mm_s = [200.0]\n",
+        );
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &t).unwrap();
+        let b = boundaries(&r.catches);
+        assert_eq!(b.len(), 1);
+        let b = &b[0];
+        assert_eq!(b.rate_at_zero, 1.0, "{b:?}");
+        // 10 mm at 0.2 mm/ms is 50 ms: both boundaries lie inside ±120 ms.
+        assert!(b.high > 20.0 && b.high < 120.0, "{b:?}");
+        assert!(b.low < -20.0 && b.low > -120.0, "{b:?}");
+        let m = r.summary();
+        assert!((m["margin.room_ms"] - b.room()).abs() < 1e-12, "{m:?}");
+    }
 }

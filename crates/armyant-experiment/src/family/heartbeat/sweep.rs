@@ -67,8 +67,9 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     for r in &rows {
         let w = r.measurement.mean_omega();
         let a = r.measurement.node_amplitudes(&[]);
+        let per_agent: Vec<String> = r.measurement.peaks.iter().map(|p| p.to_string()).collect();
         table.push(format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             form_name(r.form),
             r.start,
             r.coupling,
@@ -80,7 +81,8 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
             a.v,
             a.x_over_omega,
             a.junction,
-            a.coupling
+            a.coupling,
+            per_agent.join(",")
         ));
     }
     // Node amplitude trends per form, from x0, over the longest run of
@@ -98,11 +100,16 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
         let (lo, hi) = (branch[0], branch[branch.len() - 1]);
         metrics.insert(format!("amplitude.{name}.branch_from"), lo.coupling);
         metrics.insert(format!("amplitude.{name}.branch_to"), hi.coupling);
-        let amps: Vec<[Real; 5]> = branch
+        // The five nodes (means over agents), then oscillator 1's peak |x|
+        // alone (the seed's Figs. 5–8 plot oscillator 1).
+        let amps: Vec<[Real; 6]> = branch
             .iter()
-            .map(|r| r.measurement.node_amplitudes(&[]).values())
+            .map(|r| {
+                let v = r.measurement.node_amplitudes(&[]).values();
+                [v[0], v[1], v[2], v[3], v[4], r.measurement.peaks[0]]
+            })
             .collect();
-        for (k, node) in NODE_NAMES.iter().enumerate() {
+        for (k, node) in NODE_NAMES.iter().chain(&["x_osc1"]).enumerate() {
             let (a0, a1) = (amps[0][k], amps[amps.len() - 1][k]);
             metrics.insert(format!("amplitude.{name}.{node}.change"), a1 / a0 - 1.0);
             let pts: Vec<(Real, Real)> = branch
@@ -170,7 +177,10 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
         extra_files: Vec::new(),
         metrics,
         table: (
-            "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude,amp_v,amp_x_over_omega,amp_junction,amp_coupling".into(),
+            format!(
+                "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude,amp_v,amp_x_over_omega,amp_junction,amp_coupling,{}",
+                (1..=n).map(|i| format!("peak_x_{i}")).collect::<Vec<_>>().join(",")
+            ),
             table,
         ),
         waves: Vec::new(),
