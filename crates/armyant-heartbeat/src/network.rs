@@ -422,8 +422,7 @@ impl Network {
         let junction = (0..n)
             .map(|i| {
                 let (x, v) = (self.x[i], self.v[i]);
-                self.active[i] * (self.mu[i] * (1.0 - x * x) * v - self.omega2[i] * x)
-                    + coupling[i]
+                self.active[i] * (self.mu[i] * (1.0 - x * x) * v - self.omega2[i] * x) + coupling[i]
             })
             .collect();
         (coupling, junction)

@@ -258,6 +258,9 @@ fn wave_csv(w: &Wave) -> String {
     s
 }
 
+/// Reads one node's amplitude.
+type NodeOf = dyn Fn(&NodeAmplitudes) -> Real;
+
 /// What each metric of a [`HeartbeatRecord`] means: `metric | meaning`, one a line.
 const HEARTBEAT_RECORD_DOCS: &str = r#"
 network.locked | 1 if every oscillator's ω over the window agrees to lock_tolerance
@@ -430,10 +433,12 @@ impl Recorded for HeartbeatRecord {
                 series: series(&|r| r.measurement.amplitude),
             };
             out.extend(learning_curve(&amp, dir, "amplitude")?);
-            let nodes: [(&str, &str, &dyn Fn(&NodeAmplitudes) -> Real); 4] = [
+            let nodes: [(&str, &str, &NodeOf); 4] = [
                 ("v", "peak |x'|", &|a| a.v),
                 ("x_over_omega", "peak |x| / ω", &|a| a.x_over_omega),
-                ("junction", "peak |x''| (summing-junction output)", &|a| a.junction),
+                ("junction", "peak |x''| (summing-junction output)", &|a| {
+                    a.junction
+                }),
                 ("coupling", "peak |κ C| (coupling input)", &|a| a.coupling),
             ];
             for (node, label, get) in nodes {
@@ -512,8 +517,17 @@ mod tests {
         let (header, rows) = &r.table;
         let cols: Vec<&str> = header.split(',').collect();
         let at = |name: &str| cols.iter().position(|c| *c == name).unwrap();
-        let row: Vec<Real> = rows[1].split(',').map(|v| v.parse().unwrap_or(Real::NAN)).collect();
-        let nodes = ["amplitude", "amp_v", "amp_x_over_omega", "amp_junction", "amp_coupling"];
+        let row: Vec<Real> = rows[1]
+            .split(',')
+            .map(|v| v.parse().unwrap_or(Real::NAN))
+            .collect();
+        let nodes = [
+            "amplitude",
+            "amp_v",
+            "amp_x_over_omega",
+            "amp_junction",
+            "amp_coupling",
+        ];
         let vals: Vec<Real> = nodes.iter().map(|n| row[at(n)]).collect();
         assert!(vals.iter().all(|v| v.is_finite()), "{vals:?}");
         for i in 0..vals.len() {
@@ -539,7 +553,12 @@ mod tests {
         let nodes = &r.extra_files.iter().find(|f| f.0 == "nodes.csv").unwrap().1;
         let text = String::from_utf8_lossy(nodes);
         // Segment 1 has agents 1 and 2 and the mean; agent 3 is silent.
-        assert!(!text.lines().any(|l| l.starts_with("1,") && l.split(',').nth(3) == Some("3")), "{text}");
+        assert!(
+            !text
+                .lines()
+                .any(|l| l.starts_with("1,") && l.split(',').nth(3) == Some("3")),
+            "{text}"
+        );
     }
 
     #[test]
@@ -550,7 +569,12 @@ mod tests {
         h.duration = 300.0;
         h.window = (200.0, 300.0);
         let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
-        let csv = &r.extra_files.iter().find(|f| f.0 == "margins.csv").unwrap().1;
+        let csv = &r
+            .extra_files
+            .iter()
+            .find(|f| f.0 == "margins.csv")
+            .unwrap()
+            .1;
         let rows: Vec<Vec<Real>> = String::from_utf8_lossy(csv)
             .lines()
             .skip(1)
@@ -562,7 +586,10 @@ mod tests {
         }
         let m = &r.metrics;
         assert!(m["full.max_margin_two"] == 0.02, "{m:?}");
-        assert!(m["full.margin_limit_two"] > 0.02 && m["full.margin_limit_two"] < 0.4, "{m:?}");
+        assert!(
+            m["full.margin_limit_two"] > 0.02 && m["full.margin_limit_two"] < 0.4,
+            "{m:?}"
+        );
     }
 
     #[test]

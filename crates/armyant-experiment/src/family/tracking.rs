@@ -228,7 +228,13 @@ pub fn run(ctx: &RunCtx<'_>, config: &TrackingConfig) -> Result<TrackingRecord, 
                             q,
                             v,
                             p,
-                            format!("margin/q{}/v{}/sd{}/b{}", num(q), num(v), num(sd), num(bias)),
+                            format!(
+                                "margin/q{}/v{}/sd{}/b{}",
+                                num(q),
+                                num(v),
+                                num(sd),
+                                num(bias)
+                            ),
                         ));
                     }
                 }
@@ -352,9 +358,8 @@ pub fn boundaries(rows: &[CatchRow]) -> Vec<Boundary> {
                 .min_by(|&a, &b| pts[a].0.abs().total_cmp(&pts[b].0.abs()))
                 .unwrap_or(0);
             let rate_at_zero = pts.get(j0).map_or(f64::NAN, |p| p.1);
-            let cross = |a: (f64, f64), b: (f64, f64)| {
-                a.0 + (a.1 - BREAK_RATE) / (a.1 - b.1) * (b.0 - a.0)
-            };
+            let cross =
+                |a: (f64, f64), b: (f64, f64)| a.0 + (a.1 - BREAK_RATE) / (a.1 - b.1) * (b.0 - a.0);
             let (low, high) = if rate_at_zero < BREAK_RATE {
                 (f64::NAN, f64::NAN)
             } else {
@@ -471,7 +476,11 @@ impl Recorded for TrackingRecord {
                 for b in boundaries(&self.catches) {
                     let key = format!("margin.q{}.v{}.sd{}", num(b.q), num(b.speed), num(b.lag_sd));
                     m.insert(format!("{key}.rate_at_zero"), b.rate_at_zero);
-                    for (name, v) in [("bias_low_ms", b.low), ("bias_high_ms", b.high), ("room_ms", b.room())] {
+                    for (name, v) in [
+                        ("bias_low_ms", b.low),
+                        ("bias_high_ms", b.high),
+                        ("room_ms", b.room()),
+                    ] {
                         if v.is_finite() {
                             m.insert(format!("{key}.{name}"), v);
                         }
@@ -813,12 +822,19 @@ fn margin_plots(
                 sd: None,
             });
         }
-        let speeds: Vec<f64> = bs.iter().filter(|b| b.q == q && b.lag_sd == sds[0]).map(|b| b.speed).collect();
+        let speeds: Vec<f64> = bs
+            .iter()
+            .filter(|b| b.q == q && b.lag_sd == sds[0])
+            .map(|b| b.speed)
+            .collect();
         for sign in [1.0, -1.0] {
             series.push(Series {
                 name: format!("{}tolerance / speed", if sign > 0.0 { "+" } else { "−" }),
                 x: speeds.clone(),
-                mean: speeds.iter().map(|v| sign * r.tolerance / (v / 1000.0)).collect(),
+                mean: speeds
+                    .iter()
+                    .map(|v| sign * r.tolerance / (v / 1000.0))
+                    .collect(),
                 sd: None,
             });
         }
@@ -832,7 +848,11 @@ fn margin_plots(
             y_label: "lag bias, true − assumed (ms)".into(),
             series,
         };
-        out.extend(armyant_plot::learning_curve(&fig, dir, &format!("margin_q{}", num(q)))?);
+        out.extend(armyant_plot::learning_curve(
+            &fig,
+            dir,
+            &format!("margin_q{}", num(q)),
+        )?);
         for &sd in &sds {
             let group = format!("margin/sd{}", num(sd));
             let mut speeds: Vec<f64> = Vec::new();

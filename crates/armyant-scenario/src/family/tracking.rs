@@ -417,7 +417,13 @@ impl FamilySpec for TrackingConfig {
             margin = MarginGrid {
                 lag_bias_ms: biases,
                 lag_sd_ms: list(ctx, "margin.lag_sd_ms", &mw.lag_sd_ms, &[lag_sd_ms], true)?,
-                speed_mm_s: list(ctx, "margin.speed_mm_s", &mw.speed_mm_s, &speeds_mm_s, false)?,
+                speed_mm_s: list(
+                    ctx,
+                    "margin.speed_mm_s",
+                    &mw.speed_mm_s,
+                    &speeds_mm_s,
+                    false,
+                )?,
             };
         } else if w.margin.is_some() {
             return Err(ctx.invalid(

@@ -172,7 +172,10 @@ pub(super) fn entrainment(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let nodes_csv = format!(
         "segment,from,to,agent,omega,{}\n{}",
         NODE_NAMES.join(","),
-        node_rows.iter().map(|r| format!("{r}\n")).collect::<String>()
+        node_rows
+            .iter()
+            .map(|r| format!("{r}\n"))
+            .collect::<String>()
     );
     let rows = (0..n)
         .map(|i| {

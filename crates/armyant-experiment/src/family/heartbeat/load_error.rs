@@ -114,7 +114,8 @@ pub(super) fn load_error(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
             let th = r.base_error + m * r.base_amplitude;
             (th, r.peaks.iter().filter(|&&p| p > th).count())
         };
-        let mut csv = String::from("margin,ring_threshold,ring_detectors,full_threshold,full_detectors\n");
+        let mut csv =
+            String::from("margin,ring_threshold,ring_detectors,full_threshold,full_detectors\n");
         let mut lines = vec![Vec::new(), Vec::new()];
         for &m in &c.margins {
             let (rt, rd) = count(&ring, m);

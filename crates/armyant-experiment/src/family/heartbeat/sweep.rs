@@ -179,7 +179,10 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
         table: (
             format!(
                 "form,start,coupling,locked,diverged,omega,omega_ratio,amplitude,amp_v,amp_x_over_omega,amp_junction,amp_coupling,{}",
-                (1..=n).map(|i| format!("peak_x_{i}")).collect::<Vec<_>>().join(",")
+                (1..=n)
+                    .map(|i| format!("peak_x_{i}"))
+                    .collect::<Vec<_>>()
+                    .join(",")
             ),
             table,
         ),
