@@ -1,5 +1,6 @@
 //! The `[tracking]` family (SPEC §9): the vision timing model, the catch
-//! experiment and the sweep showing where catching breaks down.
+//! experiment, the sweep showing where catching breaks down and the
+//! catch margin over an unknown lag bias and variation (`catch-margin`).
 //!
 //! Times are in milliseconds (`*_ms`), lengths in millimetres (`*_mm`),
 //! speeds in mm/s. Every key has a default taken from the seed's workcell
@@ -16,7 +17,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrackingWire {
-    /// `"timeline"`, `"catch"` or `"catch-sweep"`.
+    /// `"timeline"`, `"catch"`, `"catch-sweep"` or `"catch-margin"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub experiment: Option<String>,
     /// Sensing interval `s`.

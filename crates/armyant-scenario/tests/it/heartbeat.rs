@@ -94,3 +94,27 @@ fn a_key_the_experiment_ignores_is_rejected_and_the_resolved_form_omits_it() {
         load(&entrain).unwrap().scenario
     );
 }
+
+#[test]
+fn load_error_margins_must_be_positive_and_apply_to_load_error_only() {
+    let load_text = "[scenario]\nname = \"l\"\nseeds = 1\n\n[heartbeat]\nexperiment = \"load-error\"\nomega2 = [1.0, 1.0, 1.0]\nx0 = [1.0, 0.0, 0.0]\nmargins = [0.02, 0.4]\n";
+    let s = load(load_text).unwrap();
+    assert!(
+        s.resolved_toml.contains("margins = [0.02, 0.4]"),
+        "{}",
+        s.resolved_toml
+    );
+    let err = load(&load_text.replace("0.4]", "-0.1]")).unwrap_err();
+    assert_eq!(
+        err.violation(),
+        Some(&Violation::MustBePositive { got: -0.1 }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("heartbeat.margins[1]"), "{err}");
+    let err = load(&SWEEP.replace(
+        "form = \"diffusive\"",
+        "form = \"diffusive\"\nmargins = [0.1]",
+    ))
+    .unwrap_err();
+    assert!(err.to_string().contains("heartbeat.margins"), "{err}");
+}

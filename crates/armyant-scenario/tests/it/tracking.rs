@@ -60,3 +60,38 @@ fn an_unknown_buffering_is_rejected_with_the_known_ones() {
     }
     assert_eq!(key, "tracking.buffering");
 }
+
+const MARGIN: &str = r#"[scenario]
+name = "m"
+seeds = 2
+
+[tracking]
+experiment = "catch-margin"
+lag_sd_ms = 5.0
+
+[tracking.margin]
+lag_bias_ms = [-20.0, 0.0, 20.0]
+"#;
+
+#[test]
+fn a_margin_grid_takes_the_scenario_s_variation_and_speeds_by_default() {
+    let t = family_of!(MARGIN, Tracking);
+    assert_eq!(t.experiment, Experiment::CatchMargin);
+    assert_eq!(t.margin.lag_bias_ms, vec![-20.0, 0.0, 20.0]);
+    assert_eq!(t.margin.lag_sd_ms, vec![5.0]);
+    assert_eq!(t.margin.speed_mm_s, vec![50.0, 100.0, 200.0]);
+    assert_eq!(t.lag_bias_ms, 0.0);
+}
+
+#[test]
+fn margin_biases_must_ascend_and_the_grid_belongs_to_catch_margin() {
+    let (v, key, _) = violation(&MARGIN.replace("[-20.0, 0.0, 20.0]", "[0.0, -20.0]"));
+    assert!(matches!(v, Violation::MustFit { .. }), "{v:?}");
+    assert_eq!(key, "tracking.margin.lag_bias_ms[1]");
+    let (v, key, _) = violation(&MARGIN.replace("\"catch-margin\"", "\"catch\""));
+    assert!(matches!(v, Violation::MustFit { .. }), "{v:?}");
+    assert_eq!(key, "tracking.margin");
+    let (v, key, _) = violation(&MARGIN.replace("lag_sd_ms = 5.0", "lag_sd_ms = -1.0"));
+    assert_eq!(v, Violation::MustNotBeNegative { got: -1.0 });
+    assert_eq!(key, "tracking.lag_sd_ms");
+}
