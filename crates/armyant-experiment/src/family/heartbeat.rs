@@ -23,6 +23,7 @@ mod speed;
 mod sweep;
 
 use armyant_core::{Real, SeedStreams};
+use armyant_heartbeat::nodes::NodeAmplitudes;
 use armyant_heartbeat::run::{Measurement, measure};
 use armyant_heartbeat::speed::SpeedConverter;
 use armyant_heartbeat::{CouplingForm, Network, NetworkParams, Topology, entrain, load};
@@ -65,7 +66,9 @@ pub struct Wave {
     pub title: String,
     /// Y-axis label.
     pub y_label: String,
-    /// Sample times.
+    /// X-axis label ("time" when empty).
+    pub x_label: String,
+    /// Sample times (or the x values of `x_label`).
     pub t: Vec<Real>,
     /// `(label, values)` per line.
     pub lines: Vec<(String, Vec<Real>)>,
@@ -194,6 +197,7 @@ impl Recorder {
             name: name.into(),
             title,
             y_label: y_label.into(),
+            x_label: String::new(),
             t: self.t,
             lines: labels.into_iter().zip(self.lines).collect(),
         }
@@ -254,6 +258,9 @@ fn wave_csv(w: &Wave) -> String {
     s
 }
 
+/// Reads one node's amplitude.
+type NodeOf = dyn Fn(&NodeAmplitudes) -> Real;
+
 /// What each metric of a [`HeartbeatRecord`] means: `metric | meaning`, one a line.
 const HEARTBEAT_RECORD_DOCS: &str = r#"
 network.locked | 1 if every oscillator's ω over the window agrees to lock_tolerance
@@ -264,6 +271,10 @@ network.amplitude | mean over oscillators of the peak |x| in the window
 network.natural_omega | mean natural (uncoupled) ω
 network.active | oscillators still broadcasting at the end
 network.phase_1_2 | phase of oscillator 2 behind oscillator 1, in cycles
+segment.<k>.from | start of the k-th measuring span: the second half of the time between two events (start, coupling on, leader, leaving, rejoining, end)
+segment.<k>.to | end of that span (the next event)
+segment.<k>.omega | mean ω over the agents oscillating in that span
+segment.<k>.<node> | mean node amplitude over those agents (node: x peak |x|, v peak |x'|, x_over_omega |x|/ω, junction peak |x''|, coupling peak |κC|); per agent in nodes.csv
 leader.omega | the leader's ω over the window
 leader.natural_omega | the leader's natural ω
 sweep.locked_fraction | fraction of sweep couplings that lock (start x0, the scenario's form)
@@ -273,6 +284,10 @@ sweep.ratio_linearity_r2 | r² of that fit (1 = exactly linear)
 sweep.ratio_at_lowest_lock | ω ratio at the smallest locking coupling
 sweep.ratio_at_highest_lock | ω ratio at the largest locking coupling
 sweep.max_branches | most distinct locked frequencies at one coupling over all starts (2+ = multistable)
+amplitude.<form>.branch_from | smallest coupling of the longest run of neighbouring locked points on one branch from x0 (the span the node trends are taken over)
+amplitude.<form>.branch_to | largest coupling of that run
+amplitude.<form>.<node>.change | node amplitude at branch_to over that at branch_from, minus 1 (node: x peak |x|, v peak |x'|, x_over_omega |x|/ω, junction peak |x''|, coupling peak |κC|, means over the oscillators; x_osc1 oscillator 1's peak |x|)
+amplitude.<form>.<node>.slope | least-squares slope of the node amplitude against coupling over that run
 speed.before | mean speed command before coupling switches on (0 = do nothing)
 speed.after | mean speed command once coupled (last quarter before the slow-down)
 speed.slowed | mean speed command after one agent lowered its coupling
@@ -284,6 +299,10 @@ ring.time_to_lock | time from which every agent's cycle period agrees to lock_to
 full.time_to_lock | the same, full coupling
 ring.error | mean over agents of the peak |e| in the window, faulty run (ring)
 full.error | the same, full coupling
+ring.max_margin_two | largest of the scenario's margins at which at least two agents detect the fault, ring (NaN: none)
+full.max_margin_two | the same, full coupling
+ring.margin_limit_two | the margin above which fewer than two agents detect: (second-largest faulty peak |e| − fault-free peak |e|) / fault-free amplitude, ring
+full.margin_limit_two | the same, full coupling
 ring.threshold | warning threshold: fault-free peak |e| + margin × heartbeat amplitude
 full.threshold | the same, full coupling
 pallet.start_time | first time a robot moves (its heartbeat passed the trip point)
@@ -334,7 +353,11 @@ impl Recorded for HeartbeatRecord {
         for w in &self.waves {
             let fig = LearningCurve {
                 title: w.title.clone(),
-                x_label: "time".into(),
+                x_label: if w.x_label.is_empty() {
+                    "time".into()
+                } else {
+                    w.x_label.clone()
+                },
                 y_label: w.y_label.clone(),
                 series: w
                     .lines
@@ -410,6 +433,23 @@ impl Recorded for HeartbeatRecord {
                 series: series(&|r| r.measurement.amplitude),
             };
             out.extend(learning_curve(&amp, dir, "amplitude")?);
+            let nodes: [(&str, &str, &NodeOf); 4] = [
+                ("v", "peak |x'|", &|a| a.v),
+                ("x_over_omega", "peak |x| / ω", &|a| a.x_over_omega),
+                ("junction", "peak |x''| (summing-junction output)", &|a| {
+                    a.junction
+                }),
+                ("coupling", "peak |κ C| (coupling input)", &|a| a.coupling),
+            ];
+            for (node, label, get) in nodes {
+                let fig = LearningCurve {
+                    title: format!("Node amplitude against coupling: {label} (locked points)"),
+                    x_label: "coupling λ".into(),
+                    y_label: label.into(),
+                    series: series(&|r| get(&r.measurement.node_amplitudes(&[]))),
+                };
+                out.extend(learning_curve(&fig, dir, &format!("amplitude_{node}"))?);
+            }
         }
         Ok(out)
     }
@@ -457,6 +497,99 @@ mod tests {
         let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
         assert_eq!(r.metrics["network.active"], 2.0, "{:?}", r.metrics);
         assert_eq!(r.metrics["network.locked"], 1.0, "{:?}", r.metrics);
+    }
+
+    #[test]
+    fn frequency_dependent_nodes_trend_with_coupling_while_peak_x_stays_flat() {
+        let (s, mut h) = scenario(
+            "experiment = \"coupling-sweep\"\nform = \"diffusive\"\nsweep = [0.3, 0.5, 0.7]\nrandom_starts = 0",
+        );
+        h.duration = 200.0;
+        h.window = (100.0, 200.0);
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
+        let m = &r.metrics;
+        let ch = |node: &str| m[&format!("amplitude.diffusive.{node}.change")];
+        assert!(ch("x").abs() < 0.01, "{m:?}");
+        assert!(ch("v") > 0.1, "{m:?}");
+        assert!(ch("junction") > 0.1, "{m:?}");
+        assert!(ch("x_over_omega") < -0.1, "{m:?}");
+        // The columns are finite and differ from node to node.
+        let (header, rows) = &r.table;
+        let cols: Vec<&str> = header.split(',').collect();
+        let at = |name: &str| cols.iter().position(|c| *c == name).unwrap();
+        let row: Vec<Real> = rows[1]
+            .split(',')
+            .map(|v| v.parse().unwrap_or(Real::NAN))
+            .collect();
+        let nodes = [
+            "amplitude",
+            "amp_v",
+            "amp_x_over_omega",
+            "amp_junction",
+            "amp_coupling",
+        ];
+        let vals: Vec<Real> = nodes.iter().map(|n| row[at(n)]).collect();
+        assert!(vals.iter().all(|v| v.is_finite()), "{vals:?}");
+        for i in 0..vals.len() {
+            for j in i + 1..vals.len() {
+                assert!((vals[i] - vals[j]).abs() > 0.05, "{nodes:?} {vals:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_leaving_heartbeat_lowers_the_frequency_dependent_node_amplitudes() {
+        let (s, mut h) = scenario(
+            "experiment = \"entrainment\"\nform = \"diffusive\"\ncoupling = 0.3\nleave_agent = 3\nleave_at = 150.0",
+        );
+        h.duration = 300.0;
+        h.window = (200.0, 300.0);
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
+        let m = &r.metrics;
+        assert_eq!(m["segment.0.to"], 150.0, "{m:?}");
+        assert!(m["segment.1.omega"] < m["segment.0.omega"], "{m:?}");
+        assert!(m["segment.1.v"] < m["segment.0.v"] - 0.05, "{m:?}");
+        assert!((m["segment.1.x"] - m["segment.0.x"]).abs() < 0.05, "{m:?}");
+        let nodes = &r.extra_files.iter().find(|f| f.0 == "nodes.csv").unwrap().1;
+        let text = String::from_utf8_lossy(nodes);
+        // Segment 1 has agents 1 and 2 and the mean; agent 3 is silent.
+        assert!(
+            !text
+                .lines()
+                .any(|l| l.starts_with("1,") && l.split(',').nth(3) == Some("3")),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn fewer_agents_flag_a_fault_as_the_warning_margin_grows() {
+        let (s, mut h) = scenario(
+            "experiment = \"load-error\"\nform = \"literal\"\nomega2 = [1.0, 1.0, 1.0, 1.0, 1.0]\nx0 = [1.0, 0.5, -0.3, 0.8, -1.0]\nforces = [0.5, 0.5, 0.5, 0.5, 0.5]\nfault_agent = 3\nfault_force = 1.0\nmargins = [0.02, 0.4]",
+        );
+        h.duration = 300.0;
+        h.window = (200.0, 300.0);
+        let r = run(&RunCtx::new(&s, &RunOptions::default(), &|_, _| {}), &h).unwrap();
+        let csv = &r
+            .extra_files
+            .iter()
+            .find(|f| f.0 == "margins.csv")
+            .unwrap()
+            .1;
+        let rows: Vec<Vec<Real>> = String::from_utf8_lossy(csv)
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 2);
+        for col in [2, 4] {
+            assert!(rows[0][col] > rows[1][col], "{rows:?}");
+        }
+        let m = &r.metrics;
+        assert!(m["full.max_margin_two"] == 0.02, "{m:?}");
+        assert!(
+            m["full.margin_limit_two"] > 0.02 && m["full.margin_limit_two"] < 0.4,
+            "{m:?}"
+        );
     }
 
     #[test]
