@@ -5,7 +5,7 @@
 //! drive them live in `armyant-control`, the run loops in the navigation
 //! family of `armyant-experiment`.
 
-use armyant_core::{Real, SeedStreams};
+use armyant_core::{Choice, Real, SeedStreams};
 use armyant_sim::sensor::SonarRing;
 use armyant_sim::{Pose, Shape, World};
 use rand::Rng as _;
@@ -25,8 +25,11 @@ pub struct CaveParams {
     pub rocks: usize,
     /// Relative range noise (standard deviation as a fraction of the range).
     pub range_noise: Real,
-    /// Relative range bias (0.1 = readings 10% long).
+    /// Relative range bias (0.1 = readings 10% long); with
+    /// [`RangeBiasModel::PerCave`] the largest bias a cave may draw.
     pub range_bias: Real,
+    /// Whether the bias is the same in every cave or drawn per cave.
+    pub bias_model: RangeBiasModel,
     /// Bearing noise, standard deviation (degrees).
     pub bearing_noise_deg: Real,
     /// Acoustic cut-off range (m).
@@ -48,12 +51,40 @@ impl Default for CaveParams {
             rocks: 14,
             range_noise: 0.1,
             range_bias: 0.0,
+            bias_model: RangeBiasModel::Fixed,
             bearing_noise_deg: 10.0,
             max_range: 3.0,
             speed: 0.5,
             turn_rate: 1.5,
             radius: 0.3,
             time_limit: 300.0,
+        }
+    }
+}
+
+/// How the acoustic range bias varies (a declared reconstruction choice,
+/// `navigation.range_bias_model`). The seed says only that "the
+/// performance of acoustic sensors is degraded in underground
+/// environments" and that readings are "anticipated to be imprecise"; it
+/// gives no bias, nor how it varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum RangeBiasModel {
+    /// Every cave's readings carry `range_bias`.
+    #[default]
+    Fixed,
+    /// Each cave draws its own bias, uniform in `[−|range_bias|,
+    /// |range_bias|]` (from `streams.stream("bias")`): the ground and the
+    /// air differ from cave to cave, so membership functions fitted to one
+    /// cave do not fit the next — where self-tuning should matter.
+    PerCave,
+}
+
+impl Choice for RangeBiasModel {
+    const ALL: &'static [Self] = &[RangeBiasModel::Fixed, RangeBiasModel::PerCave];
+    fn name(self) -> &'static str {
+        match self {
+            RangeBiasModel::Fixed => "fixed",
+            RangeBiasModel::PerCave => "per-cave",
         }
     }
 }
@@ -73,6 +104,8 @@ pub struct CaveScore {
     pub rocks: Vec<Shape>,
     /// Start and goal.
     pub start_goal: ((Real, Real), (Real, Real)),
+    /// The range bias this cave's readings carried.
+    pub bias: Real,
 }
 
 /// What the robot hears and knows on one cave step (all but the goal noisy).
@@ -217,9 +250,11 @@ pub fn cave_map(
 /// The protocol of one step ([`CAVE_DT`]): [`sense`](Cave::sense) returns
 /// the reading, or `None` once the goal is reached or the time is up; then
 /// [`apply`](Cave::apply) a command. Randomness: `streams.stream("cave")`
-/// draws the map, `streams.stream("acoustic")` the range and bearing noise.
+/// draws the map, `streams.stream("acoustic")` the range and bearing noise,
+/// `streams.stream("bias")` the cave's bias ([`RangeBiasModel::PerCave`]).
 pub struct Cave {
     p: CaveParams,
+    bias: Real,
     world: World,
     noise: armyant_core::Rng,
     sonar: SonarRing,
@@ -235,8 +270,16 @@ impl Cave {
     pub fn new(p: &CaveParams, streams: &SeedStreams) -> Cave {
         let (world, rocks, start, goal) = cave_map(p, &mut streams.stream("cave"));
         let sonar = cave_sonar(p);
+        let bias = match p.bias_model {
+            RangeBiasModel::Fixed => p.range_bias,
+            RangeBiasModel::PerCave => {
+                let b = p.range_bias.abs();
+                b * (2.0 * streams.stream("bias").random::<Real>() - 1.0)
+            }
+        };
         Cave {
             p: *p,
+            bias,
             world,
             noise: streams.stream("acoustic"),
             sonar,
@@ -251,6 +294,7 @@ impl Cave {
                 path: Vec::new(),
                 rocks,
                 start_goal: (start, goal),
+                bias,
             },
         }
     }
@@ -291,7 +335,7 @@ impl Cave {
                 let z1: Real = StandardNormal.sample(&mut self.noise);
                 let z2: Real = StandardNormal.sample(&mut self.noise);
                 (
-                    (rim * (1.0 + self.p.range_bias) * (1.0 + self.p.range_noise * z1)).max(0.0),
+                    (rim * (1.0 + self.bias) * (1.0 + self.p.range_noise * z1)).max(0.0),
                     self.sonar.angles[k] + self.p.bearing_noise_deg.to_radians() * z2,
                 )
             }
@@ -392,5 +436,25 @@ mod tests {
         };
         let (a, b) = (near_wall(0.0), near_wall(0.2));
         assert!(a.is_finite() && (b / a - 1.2).abs() < 1e-9, "{a} {b}");
+    }
+
+    #[test]
+    fn a_per_cave_bias_differs_between_caves_and_stays_within_the_bound() {
+        let p = CaveParams {
+            rocks: 0,
+            range_bias: 0.4,
+            bias_model: RangeBiasModel::PerCave,
+            ..CaveParams::default()
+        };
+        let biases: Vec<Real> = (0..8)
+            .map(|k| Cave::new(&p, &SeedStreams::new(k)).score().bias)
+            .collect();
+        assert!(biases.iter().all(|b| b.abs() <= 0.4), "{biases:?}");
+        assert!(biases.iter().any(|&b| (b - biases[0]).abs() > 0.05), "{biases:?}");
+        let fixed = CaveParams {
+            bias_model: RangeBiasModel::Fixed,
+            ..p
+        };
+        assert_eq!(Cave::new(&fixed, &SeedStreams::new(3)).score().bias, 0.4);
     }
 }

@@ -26,7 +26,7 @@
 //! assert!(course.score().distance > 0.0);
 //! ```
 
-use armyant_core::{Real, SeedStreams};
+use armyant_core::{Choice, Real, SeedStreams};
 use armyant_sim::sensor::{BinaryImage, Bumper, Glare, GroundCamera, LineDetector, SonarRing};
 use armyant_sim::{AckermannCart, CartState, Pose, Shape, World};
 use rand::Rng as _;
@@ -73,9 +73,116 @@ pub struct CourseParams {
     /// The cruise speed the time limit is reckoned from (m/s); 0.894 m/s =
     /// 3.22 km/h, the CALVIN paper's running speed.
     pub cruise_speed: Real,
-    /// Wheelbase of the cart (m); 1.5, like the golf-cart chassis CALVIN
-    /// was built on.
+    /// The vehicle's body: wheelbase, width, where its sensors sit.
+    pub body: Body,
+    /// How glare falls on the images.
+    pub glare_model: GlareModel,
+}
+
+/// How glare falls on the camera images (a declared reconstruction choice,
+/// `navigation.glare_model`). The seed names only the cause: "The biggest
+/// problems encountered in performance trials were presented by shadows and
+/// glare from the sun".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum GlareModel {
+    /// Each image has glare with `glare_probability`, independently of the
+    /// last one, its blobs anywhere.
+    #[default]
+    Independent,
+    /// Glare from the sun: each attempt draws a sun azimuth; an image has
+    /// glare when its camera looks within `π · glare_probability` of the sun
+    /// (so the same fraction of all headings as `independent`), its blobs
+    /// in the same place on every such image of the attempt. Glare is then
+    /// correlated along the course (stretches where a camera faces the sun)
+    /// and differs between cameras looking different ways. Shadows stay
+    /// independent from frame to frame.
+    Sun,
+}
+
+impl Choice for GlareModel {
+    const ALL: &'static [Self] = &[GlareModel::Independent, GlareModel::Sun];
+    fn name(self) -> &'static str {
+        match self {
+            GlareModel::Independent => "independent",
+            GlareModel::Sun => "sun",
+        }
+    }
+}
+
+/// Whether each vehicle has its own body (a declared reconstruction choice,
+/// `navigation.bodies`). The seed: "Figure 4.1 provides an overhead view of
+/// the two vehicles, showing their relative sizes and the positions of the
+/// cameras and ultrasonic sensors".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum BodyModel {
+    /// CALVIN the golf cart ([`Body::CALVIN`]), BOB its own width and
+    /// wheelbase, each with its sensors placed by its size.
+    #[default]
+    Own,
+    /// Both vehicles on CALVIN's golf-cart body (armyant before issue 15).
+    Shared,
+}
+
+impl Choice for BodyModel {
+    const ALL: &'static [Self] = &[BodyModel::Own, BodyModel::Shared];
+    fn name(self) -> &'static str {
+        match self {
+            BodyModel::Own => "own",
+            BodyModel::Shared => "shared",
+        }
+    }
+}
+
+/// A vehicle's body on the course: a cart of two discs (rear axle and
+/// front, radius half the width), its five ultrasonic sensors spread across
+/// the front bumper, fanned, its cameras and line detectors placed by its
+/// size.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Rear axle to front axle (m).
     pub wheelbase: Real,
+    /// Width (m).
+    pub width: Real,
+}
+
+impl Body {
+    /// CALVIN: a three-wheel golf cart ("CALVIN is based on the chassis of a
+    /// three-wheel golf cart"; "larger than the ideal vehicle"). The paper
+    /// gives no dimensions ("came with no factory dimensions"): 1.5 m
+    /// wheelbase and 1.1 m width are a golf cart's, inside the rules' "less
+    /// than 1.5 meters wide".
+    pub const CALVIN: Body = Body {
+        wheelbase: 1.5,
+        width: 1.1,
+    };
+
+    /// Radius of the two body discs (m).
+    pub fn radius(&self) -> Real {
+        0.5 * self.width
+    }
+
+    /// The five ultrasonic sensors `(ahead of the rear axle, left, beam
+    /// angle)`, leftmost first: on the front bumper line (the front disc's
+    /// centre), spread over 80 % of the width, fanned ±0.6 rad. The seed:
+    /// "The positions of the ultrasonic sensors were different for each
+    /// vehicle due to the different vehicle widths and the different
+    /// bumpers on each vehicle".
+    pub fn sonar_mounts(&self) -> [(Real, Real, Real); 5] {
+        let h = 0.4 * self.width;
+        let mut out = [(0.0, 0.0, 0.0); 5];
+        for (k, o) in out.iter_mut().enumerate() {
+            let f = 1.0 - 0.5 * k as Real;
+            *o = (self.wheelbase, f * h, SONAR_ANGLES[k]);
+        }
+        out
+    }
+}
+
+impl Default for Body {
+    fn default() -> Self {
+        Body::CALVIN
+    }
 }
 
 impl Default for CourseParams {
@@ -89,7 +196,8 @@ impl Default for CourseParams {
             sonar_noise: 0.02,
             time_factor: 3.0,
             cruise_speed: 0.894,
-            wheelbase: 1.5,
+            body: Body::CALVIN,
+            glare_model: GlareModel::Independent,
         }
     }
 }
@@ -222,14 +330,15 @@ pub struct CourseScore {
 /// The cart: 0.5 rad steering limit at 1 rad/s (a linear actuator).
 fn cart(p: &CourseParams) -> AckermannCart {
     AckermannCart {
-        wheelbase: p.wheelbase,
+        wheelbase: p.body.wheelbase,
         max_steer: 0.5,
         max_steer_rate: 1.0,
         max_speed: p.speed_limit_kmh / 3.6,
     }
 }
 
-/// Body: two discs of 0.55 m radius (rear axle and front), a 1.1 m wide cart.
+/// CALVIN's body discs: 0.55 m radius (rear axle and front), a 1.1 m wide
+/// cart ([`Body::CALVIN`]).
 pub const BODY_RADIUS: Real = 0.55;
 
 /// The course cart's five sonar beams (rad from the heading, + = left, leftmost first).
@@ -246,22 +355,33 @@ fn front(pose: Pose, wheelbase: Real) -> Pose {
     )
 }
 
-/// The cameras: BOB's forward camera near the middle of the vehicle, seeing
-/// 1–5 m ahead across 5 m; CALVIN's two side cameras near the front, each
-/// seeing 0.3–2.3 m out across 2 m of ground.
-pub fn cameras(wheelbase: Real) -> (GroundCamera, [GroundCamera; 2]) {
+/// The cameras of a body: BOB's forward camera "positioned near the middle
+/// of the vehicle and directed forward", seeing 1–5 m ahead across 5 m;
+/// CALVIN's two side cameras "positioned near the front", "each looking
+/// directly out to opposite sides", each on "a view of the course directly
+/// adjacent to the vehicle": from its side out to 2 m, across 2 m of ground.
+pub fn cameras(body: &Body) -> (GroundCamera, [GroundCamera; 2]) {
+    let wheelbase = body.wheelbase;
     let fwd = GroundCamera::ahead(0.5 * wheelbase, (1.0, 5.0), 5.0, (32, 16));
     let side = |sign: Real| GroundCamera {
         mount_x: wheelbase,
-        mount_y: 0.5 * sign,
+        mount_y: sign * body.radius(),
         yaw: sign * FRAC_PI_2,
-        near: 0.3,
-        far: 2.3,
+        near: 0.0,
+        far: 2.0,
         breadth: 2.0,
         width: 16,
         height: 16,
     };
     (fwd, [side(1.0), side(-1.0)])
+}
+
+/// Whether a camera looking along world yaw `yaw` faces the sun at
+/// `azimuth` closely enough for glare: within `π · glare_probability`, the
+/// same fraction of all headings as independent glare has of all images.
+pub fn sun_glare(yaw: Real, azimuth: Real, g: &Glare) -> bool {
+    let off = armyant_sim::wrap_angle(yaw - azimuth).abs();
+    off < std::f64::consts::PI * g.glare_probability
 }
 
 /// How far a scraped bale is dragged aside per kinematic sub-step (m).
@@ -324,9 +444,15 @@ pub fn place_bales(lane: &Lane, n: usize, rng: &mut armyant_core::Rng) -> Vec<Sh
 ///
 /// Randomness: `streams.stream("course")` places the bales (the same for
 /// every driver on a seed), `streams.stream("camera")` draws glare and
-/// `streams.stream("sonar")` the ultrasonic noise.
+/// `streams.stream("sonar")` the ultrasonic noise; `streams.stream("sun")`
+/// the sun's azimuth and its glare blobs ([`GlareModel::Sun`]). Attempt
+/// `a > 0` of a layout ([`Course::attempt`]) draws camera, sonar and sun
+/// from `streams.child("attempt/<a>")` instead, on the same bales.
 pub struct Course {
     p: CourseParams,
+    /// The sun's azimuth (rad) and the generator its glare blobs are drawn
+    /// from, cloned afresh for each image (the same blobs every time).
+    sun: (Real, armyant_core::Rng),
     lane: Lane,
     bales: Vec<Shape>,
     world: World,
@@ -335,6 +461,7 @@ pub struct Course {
     fwd: GroundCamera,
     sides: [GroundCamera; 2],
     sonar: SonarRing,
+    sonar_mounts: [(Real, Real, Real); 5],
     banks: [Bumper; 3],
     detector: LineDetector,
     cart: AckermannCart,
@@ -351,14 +478,30 @@ pub struct Course {
 impl Course {
     /// A new run of the course `p` on the seed behind `streams`.
     pub fn new(p: &CourseParams, streams: &SeedStreams) -> Course {
+        Course::attempt(p, streams, 0)
+    }
+
+    /// Attempt `attempt` (0 first) at the layout of `streams`: the same
+    /// lane and bales as every other attempt, its own glare, sun and sonar
+    /// noise. The race gave "all vehicles … three attempts at completing
+    /// the course" (the CALVIN paper).
+    pub fn attempt(p: &CourseParams, streams: &SeedStreams, attempt: usize) -> Course {
+        let noise = if attempt == 0 {
+            streams.clone()
+        } else {
+            streams.child(&format!("attempt/{attempt}"))
+        };
+        let mut sun_rng = noise.stream("sun");
+        let azimuth = sun_rng.random::<Real>() * std::f64::consts::TAU - std::f64::consts::PI;
         let lane = Lane::standard(p.length, p.lane_width);
         let bales = place_bales(&lane, p.bales, &mut streams.stream("course"));
         // Generated bales are finite rectangles with positive extents, which
         // `World::new` always accepts; an error here is a bug in `place_bales`.
         let world = World::new(bales.clone()).expect("generated bales are valid rectangles");
-        let (fwd, sides) = cameras(p.wheelbase);
+        let (fwd, sides) = cameras(&p.body);
+        // One beam, read from each sensor's own mount.
         let sonar = SonarRing {
-            angles: SONAR_ANGLES.to_vec(),
+            angles: vec![0.0],
             max_range: SONAR_MAX_RANGE,
             min_range: 0.2,
             beam_half_angle: 0.15,
@@ -369,7 +512,7 @@ impl Course {
             center,
             half_width: 0.35,
         };
-        let wb = p.wheelbase;
+        let wb = p.body.wheelbase;
         let start = lane.at(1.0, 0.0);
         let state = CartState {
             pose: Pose::new(
@@ -395,14 +538,16 @@ impl Course {
             lane,
             bales,
             world,
-            cam_rng: streams.stream("camera"),
-            sonar_rng: streams.stream("sonar"),
+            cam_rng: noise.stream("camera"),
+            sonar_rng: noise.stream("sonar"),
+            sun: (azimuth, sun_rng),
             fwd,
             sides,
             sonar,
+            sonar_mounts: p.body.sonar_mounts(),
             banks: [bank(0.7), bank(0.0), bank(-0.7)],
             detector: LineDetector {
-                spots: vec![(0.3, 0.55), (0.3, -0.55)],
+                spots: vec![(0.3, p.body.radius()), (0.3, -p.body.radius())],
             },
             cart: cart(p),
             state,
@@ -439,7 +584,7 @@ impl Course {
             self.over = true;
             return None;
         }
-        let f = front(self.state.pose, self.p.wheelbase);
+        let f = front(self.state.pose, self.p.body.wheelbase);
         // Mid-body point: the reference for bounds and progress.
         let mid = (
             0.5 * (self.state.pose.x + f.x),
@@ -480,25 +625,56 @@ impl Course {
         };
         let (lane, hint) = (&self.lane, self.hint);
         let seen = |x: Real, y: Real| lane.paint_within(x, y, hint, half_pixel(cam));
-        cam.render(
-            self.state.pose,
-            &seen,
-            &self.p.glare,
-            &mut self.cam_rng,
-            out,
-        );
+        let g = self.p.glare;
+        match self.p.glare_model {
+            GlareModel::Independent => {
+                cam.render(self.state.pose, &seen, &g, &mut self.cam_rng, out);
+            }
+            GlareModel::Sun => {
+                // Shadows as before; glare where the camera faces the sun.
+                let shadows = Glare {
+                    glare_probability: 0.0,
+                    ..g
+                };
+                cam.render(self.state.pose, &seen, &shadows, &mut self.cam_rng, out);
+                if sun_glare(self.state.pose.theta + cam.yaw, self.sun.0, &g) {
+                    let glare = Glare {
+                        glare_probability: 1.0,
+                        shadow_probability: 0.0,
+                        ..g
+                    };
+                    cam.add_blobs(&glare, &mut self.sun.1.clone(), out);
+                }
+            }
+        }
     }
 
-    /// The five ultrasonic ranges (m), leftmost beam first, from the front
-    /// of the cart.
+    /// The sun's azimuth this attempt (rad; drawn whatever the glare model).
+    pub fn sun_azimuth(&self) -> Real {
+        self.sun.0
+    }
+
+    /// The five ultrasonic ranges (m), leftmost beam first, each from its
+    /// sensor's mount on the front bumper ([`Body::sonar_mounts`]).
     pub fn ranges(&mut self, out: &mut [Real]) {
-        let f = front(self.state.pose, self.p.wheelbase);
-        self.sonar.read(&self.world, f, &mut self.sonar_rng, out);
+        let pose = self.state.pose;
+        let (sn, cs) = pose.theta.sin_cos();
+        for (o, &(ax, ay, angle)) in out.iter_mut().zip(&self.sonar_mounts) {
+            let at = Pose::new(
+                pose.x + ax * cs - ay * sn,
+                pose.y + ax * sn + ay * cs,
+                pose.theta + angle,
+            );
+            let mut one = [0.0];
+            self.sonar
+                .read(&self.world, at, &mut self.sonar_rng, &mut one);
+            *o = one[0];
+        }
     }
 
     /// The downward line detectors at the front corners: left, right.
     pub fn line(&self, out: &mut [bool]) {
-        let f = front(self.state.pose, self.p.wheelbase);
+        let f = front(self.state.pose, self.p.body.wheelbase);
         let (lane, hint) = (&self.lane, self.hint);
         let paint = |x: Real, y: Real| lane.paint(x, y, hint);
         self.detector.read(f, &paint, out);
@@ -514,7 +690,8 @@ impl Course {
     /// and goes deeper is rejected; the front bumper banks report a frontal
     /// contact; a side or rear scrape drags the bale aside.
     pub fn apply(&mut self, speed: Real, steer: Real) {
-        let wb = self.p.wheelbase;
+        let wb = self.p.body.wheelbase;
+        let radius = self.p.body.radius();
         self.pressed = [false; 3];
         let mut touching = false;
         for _ in 0..SUBSTEPS {
@@ -528,17 +705,17 @@ impl Course {
                 world
                     .nearest_distance(f.x, f.y)
                     .min(world.nearest_distance(s.pose.x, s.pose.y))
-                    - BODY_RADIUS
+                    - radius
             };
             let after = clearance(&next);
             let hit = after <= 0.0 && after < clearance(&self.state);
             if hit {
                 touching = true;
-                let front_hit = world.nearest_distance(nf.x, nf.y) <= BODY_RADIUS;
+                let front_hit = world.nearest_distance(nf.x, nf.y) <= radius;
                 let mut felt = [false; 3];
                 if front_hit {
                     for (k, b) in self.banks.iter().enumerate() {
-                        felt[k] = b.pressed(world, nf, BODY_RADIUS);
+                        felt[k] = b.pressed(world, nf, radius);
                     }
                 }
                 if felt.iter().any(|&f| f) {
@@ -699,6 +876,105 @@ mod tests {
         let s = c.score();
         assert!(!pressed && s.obstacles_moved == 1, "{s:?}");
         assert!(s.distance > 4.0, "{}", s.distance);
+    }
+
+    #[test]
+    fn sun_glare_covers_the_asked_fraction_of_headings_and_faces_the_sun() {
+        let g = Glare {
+            glare_probability: 0.35,
+            ..Glare::NONE
+        };
+        let n = 3600;
+        let hits = (0..n)
+            .filter(|k| sun_glare(std::f64::consts::TAU * *k as Real / n as Real, 1.0, &g))
+            .count();
+        assert!((hits as Real / n as Real - 0.35).abs() < 0.01, "{hits}");
+        assert!(sun_glare(1.0, 1.0, &g) && !sun_glare(1.0 + std::f64::consts::PI, 1.0, &g));
+    }
+
+    #[test]
+    fn under_the_sun_only_the_camera_facing_it_has_glare_and_always_the_same() {
+        let p = CourseParams {
+            length: 30.0,
+            bales: 0,
+            glare: Glare {
+                glare_probability: 0.35,
+                shadow_probability: 0.0,
+                blobs: 2,
+                radius: 0.25,
+            },
+            glare_model: GlareModel::Sun,
+            ..CourseParams::default()
+        };
+        let mut c = Course::new(&p, &SeedStreams::new(4));
+        // Face the left camera (yaw +π/2) to the sun: the right one looks away.
+        let theta = c.sun_azimuth() - FRAC_PI_2;
+        c.state.pose.theta = theta;
+        let (mut left, mut right, mut again) =
+            (BinaryImage::default(), BinaryImage::default(), BinaryImage::default());
+        c.side_image(0, &mut left);
+        c.side_image(1, &mut right);
+        c.side_image(0, &mut again);
+        let mut clear = Course::new(
+            &CourseParams {
+                glare: Glare::NONE,
+                ..p
+            },
+            &SeedStreams::new(4),
+        );
+        clear.state.pose.theta = theta;
+        let (mut l0, mut r0) = (BinaryImage::default(), BinaryImage::default());
+        clear.side_image(0, &mut l0);
+        clear.side_image(1, &mut r0);
+        assert!(left.lit_fraction() > l0.lit_fraction(), "no glare facing the sun");
+        assert_eq!(right, r0, "glare looking away from the sun");
+        assert_eq!(left, again, "the sun's blobs moved between frames");
+    }
+
+    #[test]
+    fn attempts_share_the_bales_but_not_the_noise() {
+        let p = CourseParams {
+            length: 40.0,
+            bales: 2,
+            sonar_noise: 0.1,
+            ..CourseParams::default()
+        };
+        let streams = SeedStreams::new(6);
+        let (a0, a1) = (Course::attempt(&p, &streams, 0), Course::attempt(&p, &streams, 1));
+        assert_eq!(a0.bales, a1.bales);
+        assert_eq!(a0.bales, Course::new(&p, &streams).bales);
+        assert_ne!(a0.sun_azimuth(), a1.sun_azimuth());
+    }
+
+    #[test]
+    fn a_body_places_its_sonar_across_its_own_bumper() {
+        let narrow = Body {
+            wheelbase: 1.0,
+            width: 0.8,
+        };
+        let (m, c) = (narrow.sonar_mounts(), Body::CALVIN.sonar_mounts());
+        assert!(m[0].1 > 0.0 && m[4].1 < 0.0 && m[2].1 == 0.0);
+        assert!(m[0].1 < c[0].1 && m[0].0 == 1.0 && c[0].0 == 1.5);
+        assert_eq!(m.map(|x| x.2), SONAR_ANGLES);
+        // The narrow body passes a gap the golf cart scrapes through.
+        let drive = |body: Body| {
+            let mut c = course_with_one_bale(6.0, 0.0);
+            c.bales = vec![];
+            let at = c.lane.at(6.0, 0.95);
+            c.bales.push(Shape::Rect {
+                x: at.x,
+                y: at.y,
+                half_width: 0.5,
+                half_height: 0.4,
+                angle: at.theta,
+            });
+            c.touched = vec![false];
+            c.world = World::new(c.bales.clone()).unwrap();
+            c.p.body = body;
+            drive_straight(&mut c, 40);
+            c.score().obstacles_moved
+        };
+        assert_eq!((drive(narrow), drive(Body::CALVIN)), (0, 1));
     }
 
     #[test]

@@ -299,7 +299,6 @@ fn navigation_world(n: &NavigationConfig, r: &NavigationRecord) -> Value {
     use armyant_envs::course as c;
     if n.task == Task::Course {
         let lane = c::Lane::standard(n.course_length_m, n.lane_width_m);
-        let wheelbase = armyant_control::subsumption::vehicles::VehicleParams::default().wheelbase;
         // One point a metre is plenty to draw (the lane is sampled every 0.25 m).
         let centre: Vec<[Real; 2]> = lane
             .centre
@@ -349,11 +348,14 @@ fn navigation_world(n: &NavigationConfig, r: &NavigationRecord) -> Value {
                 "length": lane.length(),
                 "dashed": lane.dashed.iter().map(|&(a, b, s)| json!([a, b, s])).collect::<Vec<_>>(),
             },
-            "robots": n.vehicles.iter().map(|v| json!({
-                "name": v.name(),
-                "body": {"kind": "cart", "radius": c::BODY_RADIUS, "wheelbase": wheelbase,
-                         "reference": "track.csv (x, y) is the mid-body point"},
-            })).collect::<Vec<_>>(),
+            "robots": n.vehicles.iter().map(|&v| {
+                let body = crate::family::navigation::vehicle_body(n, v);
+                json!({
+                    "name": v.name(),
+                    "body": {"kind": "cart", "radius": body.radius(), "wheelbase": body.wheelbase,
+                             "reference": "track.csv (x, y) is the mid-body point"},
+                })
+            }).collect::<Vec<_>>(),
             "sensors": sonar,
             "layers": armyant_control::subsumption::vehicles::LAYER_NAMES,
             "episodes": episodes,

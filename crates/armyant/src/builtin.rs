@@ -116,6 +116,10 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         include_str!("../../../scenarios/course-calvin.toml"),
     ),
     (
+        "course-race",
+        include_str!("../../../scenarios/course-race.toml"),
+    ),
+    (
         "navigation-compare",
         include_str!("../../../scenarios/navigation-compare.toml"),
     ),

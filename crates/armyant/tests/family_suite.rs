@@ -123,6 +123,8 @@ const WOODS: &[&str] = &[
 ];
 const COURSE: &[&str] = &[
     "runs.csv",
+    "race.csv",
+    "tuning.csv",
     "track.csv",
     "course_steps.csv",
     "world.json",
@@ -144,7 +146,12 @@ const SHORT_LABMATE: &[&str] = &[
     "dcs.test_trials=2",
     "dcs.window=5",
 ];
-const SHORT_COURSE: &[&str] = &["scenario.seeds=2", "navigation.course_length_m=10.0"];
+const SHORT_COURSE: &[&str] = &[
+    "scenario.seeds=2",
+    "navigation.course_length_m=10.0",
+    "navigation.tuning_layouts=1",
+    "navigation.attempts=2",
+];
 
 family_suite! {
     // trials (`[environment]` + `[controllers.*]`)
@@ -265,6 +272,9 @@ family_suite! {
         sets SHORT_COURSE,
         files COURSE;
     course_calvin: "course-calvin",
+        sets SHORT_COURSE,
+        files COURSE;
+    course_race: "course-race",
         sets SHORT_COURSE,
         files COURSE;
     navigation_compare: "navigation-compare",

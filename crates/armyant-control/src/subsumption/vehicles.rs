@@ -6,7 +6,7 @@
 //! emergency at the top.
 
 use super::network::{Behaviour, Command, Layer, Network, Output};
-use armyant_core::Real;
+use armyant_core::{Choice, Real};
 use armyant_sim::sensor::{BinaryImage, GroundCamera};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -49,24 +49,14 @@ pub struct VehicleParams {
     pub wheelbase: Real,
     /// Lane width the vision expects (m).
     pub lane_width: Real,
-    /// Ultrasonic range (m) under which obstacle avoidance speaks.
-    pub avoid_range: Real,
+    /// The obstacle avoidance rules' settings (the same rules on both
+    /// vehicles; only their output differs, absolute or delta).
+    pub avoid: AvoidRules,
     /// Steps obstacle avoidance keeps its last output after the obstacle
     /// leaves the fan: 6 steps (1 s, about a vehicle length at cruise), so
     /// the cart clears a bale it can no longer see before path following
     /// pulls it back.
     pub avoid_hold: u32,
-    /// Scale of BOB's absolute avoidance angle relative to the rules' angle:
-    /// 1.0, with [`absolute_avoid_range`](Self::absolute_avoid_range).
-    pub absolute_avoid_gain: Real,
-    /// Ultrasonic range (m) under which BOB's absolute avoidance speaks:
-    /// 2.0 m. Tuned on the course (30 seeds each of three run seeds:
-    /// completion 0.47–0.53 against 0.13–0.37 with CALVIN's 3.5 m and a
-    /// gain of 0.5): from 3.5 m a bale on the inside of a curve reads as
-    /// ahead-left, and the full turn "toward the side with more room" took
-    /// the cart out of the lane on the outside; nearer, the bearing is
-    /// surer and the turn shorter.
-    pub absolute_avoid_range: Real,
     /// Consecutive bad images before CALVIN switches cameras (3, the
     /// CALVIN paper: "a series of three consecutive poor images"); 0 never
     /// switches.
@@ -79,12 +69,108 @@ pub struct VehicleParams {
     pub path_hold: u32,
     /// Lit fraction above which an image is judged washed out by glare.
     pub max_lit_fraction: Real,
-    /// CALVIN: vision steering (rad) beyond which the lane is taken to be
-    /// curving, so an obstacle blocking the way ahead is passed on the
-    /// inside of the curve. 0.05 rad: the course's curves (radii 14–20 m)
-    /// ask for 0.075–0.107 rad with the 1.5 m wheelbase, a straight for
-    /// about 0.
+}
+
+/// The settings of the obstacle avoidance IF-THEN rules ([`Avoid::rules`]).
+/// The seed gives neither vehicle's rules ("A collection of IF-THEN rules
+/// was used to analyze the distance values returned by the sensors"), so
+/// both vehicles get the same rules and the same settings, or the same
+/// tuning ([`AvoidTuning`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AvoidRules {
+    /// Ultrasonic range (m) under which the rules speak: 3.5 m, a little
+    /// over two cart lengths, time for a half-lock turn at cruise speed.
+    pub range: Real,
+    /// Scale of the steering the rules give (1.0: from half to full lock
+    /// as the obstacle nears).
+    pub gain: Real,
+    /// Vision steering (rad) beyond which the lane is taken to be curving,
+    /// so an obstacle blocking the way ahead is passed on the inside of the
+    /// curve; `INFINITY` turns the curve rule off. 0.05 rad: the course's
+    /// curves (radii 14–20 m) ask for 0.075–0.107 rad with a 1.5 m
+    /// wheelbase, a straight for about 0. Both vehicles' microcontrollers
+    /// received the vision's steering angle (the seed's Figures 4.4, 4.5),
+    /// so both may read it.
     pub curve_steer: Real,
+}
+
+impl Default for AvoidRules {
+    fn default() -> Self {
+        Self {
+            range: 3.5,
+            gain: 1.0,
+            curve_steer: 0.05,
+        }
+    }
+}
+
+impl AvoidRules {
+    /// The grid [`AvoidTuning::TrainingLayouts`] searches, in order: range
+    /// 2.0 / 2.75 / 3.5 m × gain 0.5 / 0.75 / 1.0 × curve rule off / 0.05
+    /// rad (18 settings; the untuned default is one of them).
+    pub fn grid() -> Vec<AvoidRules> {
+        let mut out = Vec::new();
+        for range in [2.0, 2.75, 3.5] {
+            for gain in [0.5, 0.75, 1.0] {
+                for curve_steer in [Real::INFINITY, 0.05] {
+                    out.push(AvoidRules {
+                        range,
+                        gain,
+                        curve_steer,
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
+/// How the avoidance rules' settings are chosen (a declared reconstruction
+/// choice, `navigation.avoid_tuning`): the same effort for every vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum AvoidTuning {
+    /// Every vehicle uses [`AvoidRules::default`], set from the geometry.
+    None,
+    /// Each vehicle is tuned on its own over [`AvoidRules::grid`] on
+    /// training layouts (other layouts than the ones it is scored on) and
+    /// raced with the best setting.
+    #[default]
+    TrainingLayouts,
+}
+
+impl Choice for AvoidTuning {
+    const ALL: &'static [Self] = &[AvoidTuning::None, AvoidTuning::TrainingLayouts];
+    fn name(self) -> &'static str {
+        match self {
+            AvoidTuning::None => "none",
+            AvoidTuning::TrainingLayouts => "training-layouts",
+        }
+    }
+}
+
+/// Whether the vehicles carry the emergency path following layer (a
+/// declared reconstruction choice, `navigation.emergency_path`). The seed
+/// lists it as future work: "the addition of a second module for boundary
+/// detection is planned" (§5.3), so the vehicles as raced had none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum EmergencyPathLayer {
+    /// As built and raced: three layers.
+    #[default]
+    Absent,
+    /// The proposed extension: a downward line detector's layer just below
+    /// the bumper emergency.
+    Present,
+}
+
+impl Choice for EmergencyPathLayer {
+    const ALL: &'static [Self] = &[EmergencyPathLayer::Absent, EmergencyPathLayer::Present];
+    fn name(self) -> &'static str {
+        match self {
+            EmergencyPathLayer::Absent => "absent",
+            EmergencyPathLayer::Present => "present",
+        }
+    }
 }
 
 impl Default for VehicleParams {
@@ -97,14 +183,11 @@ impl Default for VehicleParams {
             max_steer: 0.5,
             wheelbase: 1.5,
             lane_width: 3.0,
-            avoid_range: 3.5,
+            avoid: AvoidRules::default(),
             avoid_hold: 6,
-            absolute_avoid_gain: 1.0,
-            absolute_avoid_range: 2.0,
             switch_after: 3,
             path_hold: 60,
             max_lit_fraction: 0.3,
-            curve_steer: 0.05,
         }
     }
 }
@@ -115,6 +198,7 @@ impl Default for VehicleParams {
 pub struct BobPath {
     cam: GroundCamera,
     p: VehicleParams,
+    heading: PathHeading,
     sums: Vec<Real>,
     /// The lane midpoint (m, lateral in the camera's view) found last time.
     last_mid: Real,
@@ -126,9 +210,15 @@ impl BobPath {
         Self {
             cam,
             p,
+            heading: PathHeading::default(),
             sums: Vec::new(),
             last_mid: 0.0,
         }
+    }
+
+    /// The heading this behaviour publishes for obstacle avoidance.
+    pub fn heading(&self) -> PathHeading {
+        self.heading.clone()
     }
 
     fn lateral(&self, col: usize) -> Real {
@@ -206,6 +296,7 @@ impl Behaviour<VehicleSenses> for BobPath {
         self.last_mid = mid;
         let ahead = self.cam.mount_x + 0.5 * (self.cam.near + self.cam.far);
         let steer = pure_pursuit(self.p.wheelbase, ahead, mid, self.p.max_steer);
+        self.heading.set(steer);
         Some(Output::Absolute(Command {
             steer,
             speed: self.p.cruise_speed,
@@ -238,10 +329,11 @@ impl CameraSwitch {
     }
 }
 
-/// The preliminary heading CALVIN's vision last asked for (rad, + = left),
-/// shared with obstacle avoidance: on CALVIN the microcontroller "integrates
-/// the desired steering angle (based solely on vision) with information
-/// from the ultrasonic and tactile sensors" (the CALVIN paper), so the
+/// The preliminary heading the vision last asked for (rad, + = left),
+/// shared with obstacle avoidance: the microcontroller "integrates the
+/// desired steering angle (based solely on vision) with information from
+/// the ultrasonic and tactile sensors" (the CALVIN paper; on BOB too the PC
+/// sends the vision's output to the microcontroller, Figure 4.5), so the
 /// avoidance rules may read it.
 #[derive(Debug, Clone, Default)]
 pub struct PathHeading(Arc<AtomicU64>);
@@ -362,7 +454,8 @@ impl Behaviour<VehicleSenses> for CalvinPath {
 }
 
 /// Ultrasonic obstacle avoidance: IF-THEN rules on the five ranges. Gives
-/// an absolute steering angle (BOB) or a steering delta (CALVIN).
+/// an absolute steering angle (BOB) or a steering delta (CALVIN); the rules
+/// and their settings ([`VehicleParams::avoid`]) are the same on both.
 pub struct Avoid {
     p: VehicleParams,
     delta: bool,
@@ -370,7 +463,8 @@ pub struct Avoid {
 }
 
 impl Avoid {
-    /// `delta = false`: BOB's absolute angle; `true`: CALVIN's delta.
+    /// `delta = false`: BOB's absolute angle; `true`: CALVIN's delta; no
+    /// vision heading (the curve rule stays silent).
     pub fn new(p: VehicleParams, delta: bool) -> Self {
         Self {
             p,
@@ -379,31 +473,30 @@ impl Avoid {
         }
     }
 
-    /// CALVIN's delta avoidance reading the vision's preliminary heading
-    /// `heading` (see [`rules`](Self::rules)).
-    pub fn with_path_heading(p: VehicleParams, heading: PathHeading) -> Self {
+    /// Avoidance reading the vision's preliminary heading `heading` (see
+    /// [`rules`](Self::rules)).
+    pub fn with_path_heading(p: VehicleParams, delta: bool, heading: PathHeading) -> Self {
         Self {
             p,
-            delta: true,
+            delta,
             heading: Some(heading),
         }
     }
 
     /// The rules: the steering angle (rad, + = left) to avoid what the
-    /// five ranges show, or `None` when nothing is within range. With the
-    /// vision's heading (CALVIN), an obstacle blocking the way ahead while
-    /// the lane curves (the heading beyond
-    /// [`curve_steer`](VehicleParams::curve_steer)) is passed on the inside
-    /// of the curve: the sonar fan looks along the tangent, so a bale on
-    /// the outside of a curve shows up ahead with the "more room" on the
-    /// outside, where the gap between bale and boundary line is narrower
-    /// than the cart.
+    /// five ranges show, or `None` when nothing is within
+    /// [`AvoidRules::range`]. With the vision's heading, an obstacle
+    /// blocking the way ahead while the lane curves (the heading beyond
+    /// [`AvoidRules::curve_steer`]) is passed on the inside of the curve:
+    /// the sonar fan looks along the tangent, so a bale on the outside of a
+    /// curve shows up ahead with the "more room" on the outside, where the
+    /// gap between bale and boundary line is narrower than the cart.
     pub fn rules(&self, r: &[Real; 5]) -> Option<Real> {
-        let range = if self.delta {
-            self.p.avoid_range
-        } else {
-            self.p.absolute_avoid_range
-        };
+        let AvoidRules {
+            range,
+            gain,
+            curve_steer,
+        } = self.p.avoid;
         let left = r[0].min(r[1]);
         let right = r[3].min(r[4]);
         let centre = r[2];
@@ -418,7 +511,7 @@ impl Avoid {
             // inside of the curve; IF blocked ahead THEN turn hard toward
             // the side with more room.
             let path = self.heading.as_ref().map_or(0.0, PathHeading::get);
-            let dir = if path.abs() > self.p.curve_steer {
+            let dir = if path.abs() > curve_steer {
                 path.signum()
             } else if left >= right {
                 1.0
@@ -435,7 +528,7 @@ impl Avoid {
             // IF only the right is near THEN veer left.
             max * (0.5 + 0.5 * urgency)
         };
-        Some(steer)
+        Some((gain * steer).clamp(-max, max))
     }
 }
 
@@ -452,10 +545,9 @@ impl Behaviour<VehicleSenses> for Avoid {
                 max_speed: Some(self.p.avoid_speed),
             }
         } else {
-            // An absolute angle replaces the heading, with no pull back to
-            // the lane: BOB's rules steer more gently than CALVIN's delta.
+            // An absolute angle replaces the heading.
             Output::Absolute(Command {
-                steer: self.p.absolute_avoid_gain * steer,
+                steer,
                 speed: self.p.avoid_speed,
             })
         })
@@ -555,14 +647,12 @@ impl Behaviour<VehicleSenses> for Silent {
     }
 }
 
-/// BOB's network: forward camera, absolute obstacle avoidance.
+/// BOB's network: forward camera, absolute obstacle avoidance (reading the
+/// vision's heading, as CALVIN's does).
 pub fn bob(cam: GroundCamera, p: VehicleParams, emergency_path: bool) -> Network<VehicleSenses> {
-    layers(
-        Box::new(BobPath::new(cam, p)),
-        p,
-        Avoid::new(p, false),
-        emergency_path,
-    )
+    let path = BobPath::new(cam, p);
+    let avoid = Avoid::with_path_heading(p, false, path.heading());
+    layers(Box::new(path), p, avoid, emergency_path)
 }
 
 /// CALVIN's network: two side cameras with a switch, steering-delta
@@ -575,7 +665,7 @@ pub fn calvin(
 ) -> (Network<VehicleSenses>, CameraSwitch) {
     let switch = CameraSwitch::default();
     let path = CalvinPath::new(cams, p, switch.clone());
-    let avoid = Avoid::with_path_heading(p, path.heading());
+    let avoid = Avoid::with_path_heading(p, true, path.heading());
     (layers(Box::new(path), p, avoid, emergency_path), switch)
 }
 
@@ -597,29 +687,65 @@ mod tests {
 
     #[test]
     fn an_obstacle_on_the_left_makes_the_vehicle_veer_right_and_harder_when_closer() {
-        // BOB's absolute rules speak within 2 m, CALVIN's delta within 3.5 m.
-        for (delta, (far_r, near_r)) in [(false, (1.8, 0.8)), (true, (3.0, 1.0))] {
+        // The same rules for both outputs: they speak within 3.5 m.
+        for delta in [false, true] {
             let a = Avoid::new(VehicleParams::default(), delta);
             let mut r = far();
-            r[0] = far_r;
+            r[0] = 3.0;
             let mild = a.rules(&r).unwrap();
-            r[0] = near_r;
+            r[0] = 1.0;
             let hard = a.rules(&r).unwrap();
             assert!(mild < 0.0 && hard < mild, "{delta}: {mild} {hard}");
         }
+        // A shorter range setting keeps them silent at 3 m; a smaller gain
+        // steers less.
+        let p = |range, gain| VehicleParams {
+            avoid: AvoidRules {
+                range,
+                gain,
+                ..AvoidRules::default()
+            },
+            ..VehicleParams::default()
+        };
         let mut r = far();
         r[0] = 3.0;
-        assert_eq!(Avoid::new(VehicleParams::default(), false).rules(&r), None);
+        assert_eq!(Avoid::new(p(2.0, 1.0), false).rules(&r), None);
+        r[0] = 1.0;
+        let (full, half) = (
+            Avoid::new(p(3.5, 1.0), false).rules(&r).unwrap(),
+            Avoid::new(p(3.5, 0.5), false).rules(&r).unwrap(),
+        );
+        assert!((half - 0.5 * full).abs() < 1e-12, "{full} {half}");
     }
 
     #[test]
-    fn calvin_passes_an_obstacle_ahead_on_the_inside_of_a_curve() {
+    fn the_tuning_grid_holds_the_untuned_setting_and_a_curve_rule_off() {
+        let g = AvoidRules::grid();
+        assert_eq!(g.len(), 18);
+        assert!(g.contains(&AvoidRules::default()));
+        assert!(g.iter().any(|a| a.curve_steer.is_infinite()));
+        // With the curve rule off, a curving heading changes nothing.
+        let p = VehicleParams {
+            avoid: AvoidRules {
+                curve_steer: Real::INFINITY,
+                ..AvoidRules::default()
+            },
+            ..VehicleParams::default()
+        };
+        let h = PathHeading::default();
+        h.set(-0.2);
+        let a = Avoid::with_path_heading(p, false, h);
+        assert!(a.rules(&[6.0, 6.0, 3.3, 3.1, 6.0]).unwrap() > 0.0);
+    }
+
+    #[test]
+    fn an_obstacle_ahead_is_passed_on_the_inside_of_a_curve() {
         // A bale on the outside of a right curve, seen ahead and ahead-right
         // along the tangent: the sonar's "more room" is on the left.
         let p = VehicleParams::default();
         let r = [6.0, 6.0, 3.3, 3.1, 6.0];
         let heading = PathHeading::default();
-        let a = Avoid::with_path_heading(p, heading.clone());
+        let a = Avoid::with_path_heading(p, true, heading.clone());
         // On a straight the rules turn toward the room (left) ...
         assert!(a.rules(&r).unwrap() > 0.0);
         // ... in a right curve, toward its inside (right); in a left curve, left.

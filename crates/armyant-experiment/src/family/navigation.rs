@@ -20,9 +20,11 @@ use crate::run::{ExperimentError, RunCtx, RunOptions, par_map, run_seed};
 use crate::stats::mean;
 use armyant_control::fuzzy::{SelfTuner, Ssx, SsxParams};
 use armyant_control::learned::{LcsNavParams, LcsNavigator};
-use armyant_control::subsumption::vehicles::{LAYER_NAMES, VehicleParams};
+use armyant_control::subsumption::vehicles::{
+    AvoidRules, AvoidTuning, EmergencyPathLayer, LAYER_NAMES, VehicleParams,
+};
 use armyant_core::{Real, SeedStreams};
-use armyant_envs::course::{CaveParams, CourseParams, Lane};
+use armyant_envs::course::{Body, BodyModel, CaveParams, CourseParams, Lane};
 use armyant_plot::{LayeredPath, LayeredPlot, PlotError, layered_trajectory};
 use armyant_scenario::Scenario;
 use armyant_scenario::family::navigation::{NavigationConfig, Task, Vehicle};
@@ -35,13 +37,113 @@ use std::path::{Path, PathBuf};
 
 family_run!(NavigationConfig => NavigationRecord);
 
-/// One vehicle under one lighting condition, over every seed.
+/// One vehicle under one lighting condition, over every layout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Condition {
     /// Metric prefix: the vehicle name with `_` for `-`, plus `_glare`.
     pub label: String,
-    /// One outcome per seed, in seed order (tracks kept for seed 0 only).
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// With glare.
+    pub glare: bool,
+    /// Attempts per layout.
+    pub attempts: usize,
+    /// One outcome per layout and attempt, layout-major (tracks kept for
+    /// layout 0's first attempt only).
     pub runs: Vec<CourseOutcome>,
+    /// Per layout, the vehicle's place among the run's vehicles in the same
+    /// lighting (1 = first; ties share the mean place).
+    pub ranks: Vec<Real>,
+    /// The avoidance settings the vehicle raced with.
+    pub avoid: AvoidRules,
+}
+
+impl Condition {
+    /// The attempts at layout `k`.
+    pub fn layout(&self, k: usize) -> &[CourseOutcome] {
+        let a = self.attempts.max(1);
+        &self.runs[(k * a).min(self.runs.len())..((k + 1) * a).min(self.runs.len())]
+    }
+
+    /// Layouts raced.
+    pub fn layouts(&self) -> usize {
+        self.runs.len() / self.attempts.max(1)
+    }
+}
+
+/// A layout's race result: the shortest time among completed attempts,
+/// else the furthest distance in any one (the CALVIN paper: "the vehicle to
+/// complete the course in the shortest amount of time, or to proceed the
+/// furthest in any one run would be declared the winner").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaceResult {
+    /// Some attempt completed.
+    pub completed: bool,
+    /// The shortest completed time (s; NaN when none completed).
+    pub time: Real,
+    /// The furthest distance of any attempt (m).
+    pub distance: Real,
+}
+
+impl RaceResult {
+    /// The race result of `attempts`.
+    pub fn of(attempts: &[CourseOutcome]) -> RaceResult {
+        let times = attempts
+            .iter()
+            .filter(|o| o.score.completed)
+            .map(|o| o.score.time);
+        let time = times.fold(Real::NAN, Real::min);
+        RaceResult {
+            completed: time.is_finite(),
+            time,
+            distance: attempts
+                .iter()
+                .map(|o| o.score.distance)
+                .fold(0.0, Real::max),
+        }
+    }
+
+    /// Whether `self` places ahead of `other`: a completion beats none, a
+    /// shorter time a longer one, else the longer distance.
+    fn ahead_of(&self, other: &RaceResult) -> std::cmp::Ordering {
+        use std::cmp::Ordering;
+        match (self.completed, other.completed) {
+            (true, false) => Ordering::Less,
+            (false, true) => Ordering::Greater,
+            (true, true) => self.time.total_cmp(&other.time),
+            (false, false) => other.distance.total_cmp(&self.distance),
+        }
+    }
+}
+
+/// Places of `results` (1 = first, ties share the mean place).
+fn places(results: &[RaceResult]) -> Vec<Real> {
+    results
+        .iter()
+        .map(|r| {
+            let ahead = results
+                .iter()
+                .filter(|o| o.ahead_of(r) == std::cmp::Ordering::Less)
+                .count();
+            let tied = results
+                .iter()
+                .filter(|o| o.ahead_of(r) == std::cmp::Ordering::Equal)
+                .count();
+            ahead as Real + 0.5 * (tied as Real + 1.0)
+        })
+        .collect()
+}
+
+/// One avoidance setting tried for one vehicle on the training layouts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TuningRow {
+    /// The setting.
+    pub avoid: AvoidRules,
+    /// Mean race score over the training layouts and lighting conditions
+    /// (completed: 2 − time / time limit; else distance / length).
+    pub objective: Real,
+    /// Fraction of training runs completed.
+    pub completion: Real,
 }
 
 /// What a `[navigation]` run recorded.
@@ -51,40 +153,51 @@ pub struct NavigationRecord {
     pub conditions: Vec<Condition>,
     /// The course length and lane width, for plots.
     pub lane: (Real, Real),
+    /// Per vehicle (file order), the avoidance tuning on the training
+    /// layouts (empty without tuning).
+    pub tuning: Vec<(String, Vec<TuningRow>)>,
     /// Cave runs: `(label, one outcome per map)` (paths kept for map 0 only).
     pub caves: Vec<(String, Vec<CaveRun>)>,
     /// The classifier system's training caves, in order: reached or not.
     pub lcs_training: Vec<bool>,
 }
 
-fn driver(v: Vehicle) -> Driver {
-    // (emergency path layer, camera switching) of each CALVIN variant.
-    let calvin = |emergency_path, switching| Driver::Calvin {
-        emergency_path,
-        switching,
-    };
+fn driver(v: Vehicle, emergency: EmergencyPathLayer) -> Driver {
+    let emergency_path = emergency == EmergencyPathLayer::Present;
     match v {
-        Vehicle::Calvin => calvin(true, true),
-        Vehicle::CalvinNoSwitch => calvin(true, false),
-        Vehicle::CalvinNoEmergency => calvin(false, true),
-        Vehicle::CalvinBare => calvin(false, false),
-        Vehicle::Bob => Driver::Bob {
-            emergency_path: false,
+        Vehicle::Calvin => Driver::Calvin {
+            emergency_path,
+            switching: true,
         },
-        Vehicle::BobEmergency => Driver::Bob {
-            emergency_path: true,
+        Vehicle::CalvinNoSwitch => Driver::Calvin {
+            emergency_path,
+            switching: false,
         },
+        Vehicle::Bob => Driver::Bob { emergency_path },
     }
 }
 
-fn vehicle_params(c: &NavigationConfig) -> VehicleParams {
+/// The body vehicle `v` drives on under `c` (`navigation.bodies`).
+pub fn vehicle_body(c: &NavigationConfig, v: Vehicle) -> Body {
+    match (c.bodies, v) {
+        (BodyModel::Own, Vehicle::Bob) => Body {
+            wheelbase: c.bob_wheelbase_m,
+            width: c.bob_width_m,
+        },
+        _ => Body::CALVIN,
+    }
+}
+
+fn vehicle_params(c: &NavigationConfig, v: Vehicle, avoid: AvoidRules) -> VehicleParams {
     VehicleParams {
         cruise_speed: c.cruise_speed_kmh / 3.6,
+        wheelbase: vehicle_body(c, v).wheelbase,
+        avoid,
         ..VehicleParams::default()
     }
 }
 
-fn params(c: &NavigationConfig, glare: bool) -> CourseParams {
+fn params(c: &NavigationConfig, v: Vehicle, glare: bool) -> CourseParams {
     CourseParams {
         length: c.course_length_m,
         lane_width: c.lane_width_m,
@@ -101,10 +214,82 @@ fn params(c: &NavigationConfig, glare: bool) -> CourseParams {
             Glare::NONE
         },
         sonar_noise: c.sonar_noise,
-        cruise_speed: vehicle_params(c).cruise_speed,
-        wheelbase: vehicle_params(c).wheelbase,
+        cruise_speed: c.cruise_speed_kmh / 3.6,
+        body: vehicle_body(c, v),
+        glare_model: c.glare_model,
         ..CourseParams::default()
     }
+}
+
+/// The race score of one run, for tuning: a completion beats any
+/// non-completion (2 − time / time limit ≥ 1), else the fraction of the
+/// lane covered.
+fn run_score(o: &CourseOutcome, p: &CourseParams) -> Real {
+    let length = Lane::standard(p.length, p.lane_width).length().max(1e-9);
+    if o.score.completed {
+        let limit = p.time_factor * length / p.cruise_speed.max(0.1);
+        2.0 - o.score.time / limit
+    } else {
+        o.score.distance / length
+    }
+}
+
+/// Tunes every vehicle's avoidance rules over [`AvoidRules::grid`] on
+/// `tuning_layouts` training layouts (`tune/<k>`, never raced), one attempt
+/// each, under every lighting condition of the run; returns per vehicle
+/// the grid's rows (in grid order) and the best setting (the first of
+/// equals).
+fn tune(
+    config: &NavigationConfig,
+    lighting: &[bool],
+    streams: &SeedStreams,
+    opts: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<(Vec<TuningRow>, AvoidRules)>, ExperimentError> {
+    let grid = AvoidRules::grid();
+    let n = config.tuning_layouts;
+    let tasks: Vec<(usize, usize, usize, bool)> = (0..config.vehicles.len())
+        .flat_map(|v| {
+            (0..grid.len()).flat_map(move |g| {
+                (0..n).flat_map(move |k| lighting.iter().map(move |&l| (v, g, k, l)))
+            })
+        })
+        .collect();
+    let outs = par_map(opts.threads, &tasks, progress, |&(v, g, k, glare)| {
+        let vehicle = config.vehicles[v];
+        let p = params(config, vehicle, glare);
+        let o = run_course(
+            &p,
+            vehicle_params(config, vehicle, grid[g]),
+            driver(vehicle, config.emergency_path),
+            &streams.child(&format!("tune/{k}")),
+            0,
+        );
+        Ok((run_score(&o, &p), o.score.completed))
+    })?;
+    let per = grid.len() * n * lighting.len();
+    Ok(outs
+        .chunks(per.max(1))
+        .map(|vehicle| {
+            let rows: Vec<TuningRow> = vehicle
+                .chunks((n * lighting.len()).max(1))
+                .zip(&grid)
+                .map(|(r, &avoid)| TuningRow {
+                    avoid,
+                    objective: mean(r.iter().map(|x| x.0)),
+                    completion: mean(r.iter().map(|x| if x.1 { 1.0 } else { 0.0 })),
+                })
+                .collect();
+            let best = rows
+                .iter()
+                .fold(None::<&TuningRow>, |b, r| match b {
+                    Some(b) if b.objective >= r.objective => Some(b),
+                    _ => Some(r),
+                })
+                .map_or(AvoidRules::default(), |r| r.avoid);
+            (rows, best)
+        })
+        .collect())
 }
 
 /// Runs a `[navigation]` scenario.
@@ -117,43 +302,89 @@ pub fn run(
     if config.task != Task::Course {
         return run_caves(scenario, config, opts, progress, &streams);
     }
-    let mut conds: Vec<(String, Vehicle, bool)> = Vec::new();
-    for &v in &config.vehicles {
+    let lighting: Vec<bool> = if config.has_glare() {
+        vec![false, true]
+    } else {
+        vec![false]
+    };
+    let (tuning, chosen): (Vec<(String, Vec<TuningRow>)>, Vec<AvoidRules>) =
+        match config.avoid_tuning {
+            AvoidTuning::None => (
+                Vec::new(),
+                vec![AvoidRules::default(); config.vehicles.len()],
+            ),
+            AvoidTuning::TrainingLayouts => {
+                let t = tune(config, &lighting, &streams, opts, progress)?;
+                let chosen = t.iter().map(|(_, b)| *b).collect();
+                let rows = config
+                    .vehicles
+                    .iter()
+                    .zip(t)
+                    .map(|(v, (rows, _))| (v.name().to_string(), rows))
+                    .collect();
+                (rows, chosen)
+            }
+        };
+    let mut conds: Vec<(String, usize, bool)> = Vec::new();
+    for (i, &v) in config.vehicles.iter().enumerate() {
         let base = v.name().replace('-', "_");
-        conds.push((base.clone(), v, false));
+        conds.push((base.clone(), i, false));
         if config.has_glare() {
-            conds.push((format!("{base}_glare"), v, true));
+            conds.push((format!("{base}_glare"), i, true));
         }
     }
-    let seeds = scenario.seeds;
-    let tasks: Vec<(usize, usize)> = (0..conds.len())
-        .flat_map(|c| (0..seeds).map(move |k| (c, k)))
+    let (seeds, attempts) = (scenario.seeds, config.attempts);
+    let tasks: Vec<(usize, usize, usize)> = (0..conds.len())
+        .flat_map(|c| (0..seeds).flat_map(move |k| (0..attempts).map(move |a| (c, k, a))))
         .collect();
-    let outs = par_map(opts.threads, &tasks, progress, |&(c, k)| {
-        let (_, v, glare) = &conds[c];
+    let outs = par_map(opts.threads, &tasks, progress, |&(c, k, a)| {
+        let (_, i, glare) = conds[c];
+        let v = config.vehicles[i];
         let mut out = run_course(
-            &params(config, *glare),
-            vehicle_params(config),
-            driver(*v),
+            &params(config, v, glare),
+            vehicle_params(config, v, chosen[i]),
+            driver(v, config.emergency_path),
             &streams.child(&format!("course/{k}")),
+            a,
         );
-        if k > 0 {
+        if k > 0 || a > 0 {
             out.track = Vec::new();
             out.steps = Vec::new();
         }
         Ok(out)
     })?;
     let mut it = outs.into_iter();
-    let conditions = conds
+    let mut conditions: Vec<Condition> = conds
         .iter()
-        .map(|(label, _, _)| Condition {
+        .map(|(label, i, glare)| Condition {
             label: label.clone(),
-            runs: it.by_ref().take(seeds).collect(),
+            vehicle: config.vehicles[*i].name().to_string(),
+            glare: *glare,
+            attempts,
+            runs: it.by_ref().take(seeds * attempts).collect(),
+            ranks: Vec::new(),
+            avoid: chosen[*i],
         })
         .collect();
+    // Places among the vehicles under the same lighting, layout by layout.
+    for &l in &lighting {
+        let idx: Vec<usize> = (0..conditions.len())
+            .filter(|&c| conditions[c].glare == l)
+            .collect();
+        for k in 0..seeds {
+            let results: Vec<RaceResult> = idx
+                .iter()
+                .map(|&c| RaceResult::of(conditions[c].layout(k)))
+                .collect();
+            for (&c, place) in idx.iter().zip(places(&results)) {
+                conditions[c].ranks.push(place);
+            }
+        }
+    }
     Ok(NavigationRecord {
         conditions,
         lane: (config.course_length_m, config.lane_width_m),
+        tuning,
         caves: Vec::new(),
         lcs_training: Vec::new(),
     })
@@ -170,6 +401,7 @@ fn run_caves(
         rocks: config.rocks,
         range_noise: config.range_noise,
         range_bias: config.range_bias,
+        bias_model: config.range_bias_model,
         bearing_noise_deg: config.bearing_noise_deg,
         ..CaveParams::default()
     };
@@ -255,6 +487,7 @@ fn run_caves(
     Ok(NavigationRecord {
         conditions: Vec::new(),
         lane: (0.0, 0.0),
+        tuning: Vec::new(),
         caves,
         lcs_training,
     })
@@ -304,13 +537,21 @@ fn polygon(s: &Shape) -> Vec<(f64, f64)> {
 
 /// What each metric of a [`NavigationRecord`] means: `metric | meaning`, one a line.
 const NAVIGATION_RECORD_DOCS: &str = r#"
-<vehicle>[_glare].completion_rate | fraction of seeds on which the vehicle reached the end of the lane in bounds within the time limit
-<vehicle>[_glare].out_of_bounds_rate | fraction of seeds that ended by leaving the lane (the competition ends the run)
-<vehicle>[_glare].distance_mean | mean distance covered along the lane (m)
-<vehicle>[_glare].time_mean | mean time of the completed runs (s; absent when none completed)
-<vehicle>[_glare].collisions_mean | mean bumper contacts per run
-<vehicle>[_glare].obstacles_moved_mean | mean distinct bales touched per run
-<vehicle>[_glare].switches_mean | mean camera switches per run (CALVIN)
+<vehicle>[_glare].completion_rate | fraction of attempts (every layout, every attempt) in which the vehicle reached the end of the lane in bounds within the time limit
+<vehicle>[_glare].out_of_bounds_rate | fraction of attempts that ended by leaving the lane (the competition ends the run)
+<vehicle>[_glare].distance_mean | mean distance covered along the lane per attempt (m)
+<vehicle>[_glare].time_mean | mean time of the completed attempts (s; absent when none completed)
+<vehicle>[_glare].collisions_mean | mean bumper contacts per attempt
+<vehicle>[_glare].obstacles_moved_mean | mean distinct bales touched per attempt
+<vehicle>[_glare].switches_mean | mean camera switches per attempt (CALVIN)
+<vehicle>[_glare].race_completion_rate | fraction of layouts on which at least one of the attempts completed (the race's result)
+<vehicle>[_glare].race_distance_mean | mean over layouts of the furthest distance in any attempt (m)
+<vehicle>[_glare].race_time_mean | mean over the layouts completed of the shortest completed time (s; absent when none)
+<vehicle>[_glare].race_place_mean | mean place among the run's vehicles under the same lighting, layout by layout (1 = first; ties share the mean place): the shortest completed time, else the furthest distance
+<vehicle>[_glare].race_win_rate | fraction of layouts on which the vehicle placed first (a tie for first counts as half)
+<vehicle>.avoid_range | the obstacle avoidance range (m) the vehicle raced with (tuned on training layouts or the untuned default)
+<vehicle>.avoid_gain | the avoidance steering gain it raced with
+<vehicle>.avoid_curve_rule | 1 when it raced with the curve rule (pass an obstacle ahead on the inside of a curve), 0 without
 fuzzy[_untuned].success_rate | fraction of random caves in which the SSX navigator reached the goal in time
 <controller>.success_rate | caves: fraction of random caves in which the controller reached the goal in time (the comparison's subsumption and lcs)
 <controller>.completion_rate | caves: the same as success_rate (the comparison's name; controllers fuzzy, subsumption, lcs)
@@ -358,6 +599,50 @@ impl Recorded for NavigationRecord {
                 format!("{}.switches_mean", c.label),
                 mean(r.iter().map(|o| o.switches as Real)),
             );
+            let race: Vec<RaceResult> = (0..c.layouts())
+                .map(|k| RaceResult::of(c.layout(k)))
+                .collect();
+            m.insert(
+                format!("{}.race_completion_rate", c.label),
+                mean(race.iter().map(|r| if r.completed { 1.0 } else { 0.0 })),
+            );
+            m.insert(
+                format!("{}.race_distance_mean", c.label),
+                mean(race.iter().map(|r| r.distance)),
+            );
+            m.insert(
+                format!("{}.race_time_mean", c.label),
+                mean(race.iter().filter(|r| r.completed).map(|r| r.time)),
+            );
+            m.insert(
+                format!("{}.race_place_mean", c.label),
+                mean(c.ranks.iter().copied()),
+            );
+            m.insert(
+                format!("{}.race_win_rate", c.label),
+                mean(c.ranks.iter().map(|&p| {
+                    if p == 1.0 {
+                        1.0
+                    } else if p < 2.0 {
+                        0.5
+                    } else {
+                        0.0
+                    }
+                })),
+            );
+            if !c.glare {
+                let v = c.vehicle.replace('-', "_");
+                m.insert(format!("{v}.avoid_range"), c.avoid.range);
+                m.insert(format!("{v}.avoid_gain"), c.avoid.gain);
+                m.insert(
+                    format!("{v}.avoid_curve_rule"),
+                    if c.avoid.curve_steer.is_finite() {
+                        1.0
+                    } else {
+                        0.0
+                    },
+                );
+            }
         }
         for (label, r) in &self.caves {
             let rate = mean(r.iter().map(|o| if o.score.reached { 1.0 } else { 0.0 }));
@@ -398,19 +683,69 @@ impl Recorded for NavigationRecord {
 
     fn files(&self) -> Vec<(String, Vec<u8>)> {
         let mut runs = String::from(
-            "condition,seed,completed,out_of_bounds,distance_m,time_s,collisions,obstacles_moved,switches,steps_path,steps_avoid,steps_emergency_path,steps_bump\n",
+            "condition,seed,attempt,completed,out_of_bounds,distance_m,time_s,collisions,obstacles_moved,switches,steps_path,steps_avoid,steps_emergency_path,steps_bump\n",
         );
+        let mut race = String::from(
+            "condition,vehicle,glare,layout,completed,best_time_s,best_distance_m,place\n",
+        );
+        for c in &self.conditions {
+            for k in 0..c.layouts() {
+                let r = RaceResult::of(c.layout(k));
+                let _ = writeln!(
+                    race,
+                    "{},{},{},{k},{},{},{:.3},{}",
+                    c.label,
+                    c.vehicle,
+                    c.glare,
+                    r.completed,
+                    if r.completed {
+                        format!("{:.3}", r.time)
+                    } else {
+                        String::new()
+                    },
+                    r.distance,
+                    c.ranks.get(k).copied().unwrap_or(Real::NAN)
+                );
+            }
+        }
+        let mut tuning = String::from(
+            "vehicle,avoid_range_m,avoid_gain,curve_steer_rad,objective,completion,chosen\n",
+        );
+        for (v, rows) in &self.tuning {
+            let chosen = self
+                .conditions
+                .iter()
+                .find(|c| &c.vehicle == v)
+                .map(|c| c.avoid);
+            for r in rows {
+                let _ = writeln!(
+                    tuning,
+                    "{v},{},{},{},{:.4},{:.4},{}",
+                    r.avoid.range,
+                    r.avoid.gain,
+                    if r.avoid.curve_steer.is_finite() {
+                        r.avoid.curve_steer.to_string()
+                    } else {
+                        "off".into()
+                    },
+                    r.objective,
+                    r.completion,
+                    chosen == Some(r.avoid)
+                );
+            }
+        }
         let mut track = String::from("condition,step,x,y,layer\n");
         // Replay (issue 17): beside track.csv, row for row.
         let mut course_steps = String::from(
             "condition,step,theta,range_0,range_1,range_2,range_3,range_4,bump_left,bump_centre,bump_right,line_left,line_right,speed,steer\n",
         );
         for c in &self.conditions {
-            for (k, o) in c.runs.iter().enumerate() {
+            for (i, o) in c.runs.iter().enumerate() {
+                let (k, a) = (i / c.attempts.max(1), i % c.attempts.max(1));
                 let s = o.control_steps;
                 let _ = writeln!(
                     runs,
-                    "{},{k},{},{},{:.3},{:.3},{},{},{},{},{},{},{}",
+                    "{},{k},{a},{},{},{:.3},{:.3},{},{},{},{},{},{},{}",
                     c.label,
                     o.score.completed,
                     o.score.out_of_bounds,
@@ -452,7 +787,7 @@ impl Recorded for NavigationRecord {
                 }
             }
         }
-        let mut caves = String::from("condition,map,reached,time_s,collisions\n");
+        let mut caves = String::from("condition,map,reached,time_s,collisions,range_bias\n");
         // Replay (issue 17): the recorded cave paths (map 0), one row per step.
         let mut cave_paths = String::from("condition,map,step,x,y,dominant\n");
         for (label, r) in &self.caves {
@@ -469,8 +804,8 @@ impl Recorded for NavigationRecord {
             for (k, o) in r.iter().enumerate() {
                 let _ = writeln!(
                     caves,
-                    "{label},{k},{},{:.3},{}",
-                    o.score.reached, o.score.time, o.score.collisions
+                    "{label},{k},{},{:.3},{},{:.4}",
+                    o.score.reached, o.score.time, o.score.collisions, o.score.bias
                 );
             }
         }
@@ -500,11 +835,16 @@ impl Recorded for NavigationRecord {
             ];
         }
         if self.caves.is_empty() {
-            vec![
+            let mut files = vec![
                 ("runs.csv".into(), runs.into_bytes()),
+                ("race.csv".into(), race.into_bytes()),
                 ("track.csv".into(), track.into_bytes()),
                 ("course_steps.csv".into(), course_steps.into_bytes()),
-            ]
+            ];
+            if !self.tuning.is_empty() {
+                files.push(("tuning.csv".into(), tuning.into_bytes()));
+            }
+            files
         } else {
             vec![
                 ("caves.csv".into(), caves.into_bytes()),

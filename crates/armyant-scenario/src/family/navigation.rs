@@ -20,6 +20,10 @@ use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
 use crate::wire::ScenarioWire;
 use armyant_control::fuzzy::{Membership, NamedTerm, Rule, SsxRuleBase};
+use armyant_control::subsumption::vehicles::{AvoidTuning, EmergencyPathLayer};
+use armyant_core::Choice;
+use armyant_envs::cave::RangeBiasModel;
+use armyant_envs::course::{BodyModel, GlareModel};
 use serde::{Deserialize, Serialize};
 
 /// The `[navigation]` table as written.
@@ -31,10 +35,35 @@ pub struct NavigationWire {
     /// the same caves).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub task: Option<String>,
-    /// Vehicles to run: `calvin`, `calvin-no-switch`, `calvin-no-emergency`,
-    /// `calvin-bare`, `bob`, `bob-emergency`.
+    /// Vehicles to run: `calvin`, `calvin-no-switch`, `bob`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vehicles: Option<Vec<String>>,
+    /// `absent` (as raced) or `present` (the proposed emergency path
+    /// following layer, on every vehicle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub emergency_path: Option<String>,
+    /// `own` (each vehicle its body) or `shared` (CALVIN's for both).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bodies: Option<String>,
+    /// BOB's width (m), with `bodies = "own"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bob_width_m: Option<f64>,
+    /// BOB's wheelbase (m), with `bodies = "own"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bob_wheelbase_m: Option<f64>,
+    /// `independent` (glare frame by frame) or `sun` (where a camera faces
+    /// the sun).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub glare_model: Option<String>,
+    /// `none` or `training-layouts`: how the avoidance rules are set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub avoid_tuning: Option<String>,
+    /// Training layouts per tuning (with `avoid_tuning = "training-layouts"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tuning_layouts: Option<i64>,
+    /// Attempts per layout (the race's three).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attempts: Option<i64>,
     /// Lane length (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub course_length_m: Option<f64>,
@@ -71,6 +100,9 @@ pub struct NavigationWire {
     /// SSX: relative acoustic range bias.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub range_bias: Option<f64>,
+    /// SSX: `fixed` (the same bias in every cave) or `per-cave`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_bias_model: Option<String>,
     /// SSX: acoustic bearing noise (degrees, standard deviation).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bearing_noise_deg: Option<f64>,
@@ -159,30 +191,22 @@ pub enum Task {
     Compare,
 }
 
-/// A vehicle variant on the course.
+/// A vehicle variant on the course (the emergency path layer is
+/// `navigation.emergency_path`, for every vehicle of the run).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Vehicle {
-    /// CALVIN with camera switching and the emergency path layer.
+    /// CALVIN as built: two side cameras, switching after three bad images.
     Calvin,
-    /// CALVIN without camera switching.
+    /// CALVIN without camera switching (the ablation).
     CalvinNoSwitch,
-    /// CALVIN without the emergency path layer.
-    CalvinNoEmergency,
-    /// CALVIN with neither (the 1996 vehicle had switching; this is the ablation).
-    CalvinBare,
-    /// BOB as built (no emergency path layer).
+    /// BOB as built: one forward camera.
     Bob,
-    /// BOB with the emergency path layer.
-    BobEmergency,
 }
 
-const VEHICLES: [(&str, Vehicle); 6] = [
+const VEHICLES: [(&str, Vehicle); 3] = [
     ("calvin", Vehicle::Calvin),
     ("calvin-no-switch", Vehicle::CalvinNoSwitch),
-    ("calvin-no-emergency", Vehicle::CalvinNoEmergency),
-    ("calvin-bare", Vehicle::CalvinBare),
     ("bob", Vehicle::Bob),
-    ("bob-emergency", Vehicle::BobEmergency),
 ];
 
 impl Vehicle {
@@ -223,10 +247,28 @@ pub struct NavigationConfig {
     pub glare_radius: f64,
     /// Ultrasonic relative noise; default 0.02.
     pub sonar_noise: f64,
+    /// The emergency path layer; default absent (the seed's future work).
+    pub emergency_path: EmergencyPathLayer,
+    /// The vehicles' bodies; default own.
+    pub bodies: BodyModel,
+    /// BOB's width (m); default 0.9 (not in the seed).
+    pub bob_width_m: f64,
+    /// BOB's wheelbase (m); default 1.0 (not in the seed).
+    pub bob_wheelbase_m: f64,
+    /// How glare falls; default independent.
+    pub glare_model: GlareModel,
+    /// How the avoidance rules are set; default training-layouts.
+    pub avoid_tuning: AvoidTuning,
+    /// Training layouts per tuning; default 10.
+    pub tuning_layouts: usize,
+    /// Attempts per layout; default 3 (the race's).
+    pub attempts: usize,
     /// SSX range noise; default 0.1 (10 %, "imprecise" acoustic ranging).
     pub range_noise: f64,
     /// SSX range bias; default 0.
     pub range_bias: f64,
+    /// SSX: how the bias varies between caves; default fixed.
+    pub range_bias_model: RangeBiasModel,
     /// SSX bearing noise (deg); default 10.
     pub bearing_noise_deg: f64,
     /// SSX rocks per cave; default 14.
@@ -322,8 +364,47 @@ impl FamilySpec for NavigationConfig {
             glare_radius: ctx.positive("navigation.glare_radius", w.glare_radius, 0.25)?,
             sonar_noise: ctx
                 .probability("navigation.sonar_noise", w.sonar_noise.unwrap_or(0.02))?,
+            emergency_path: choice(
+                ctx,
+                "navigation.emergency_path",
+                w.emergency_path.as_deref(),
+                "emergency path layer",
+            )?,
+            bodies: choice(ctx, "navigation.bodies", w.bodies.as_deref(), "body model")?,
+            bob_width_m: {
+                let v = ctx.positive("navigation.bob_width_m", w.bob_width_m, 0.9)?;
+                if v > 1.5 {
+                    // The rules: "less than 1.5 meters wide".
+                    return Err(ctx.invalid(
+                        "navigation.bob_width_m",
+                        Violation::MustBeAtMost { max: 1.5, got: v },
+                    ));
+                }
+                v
+            },
+            bob_wheelbase_m: ctx.positive("navigation.bob_wheelbase_m", w.bob_wheelbase_m, 1.0)?,
+            glare_model: choice(
+                ctx,
+                "navigation.glare_model",
+                w.glare_model.as_deref(),
+                "glare model",
+            )?,
+            avoid_tuning: choice(
+                ctx,
+                "navigation.avoid_tuning",
+                w.avoid_tuning.as_deref(),
+                "avoidance tuning",
+            )?,
+            tuning_layouts: ctx.at_least_one("navigation.tuning_layouts", w.tuning_layouts, 10)?,
+            attempts: ctx.at_least_one("navigation.attempts", w.attempts, 3)?,
             range_noise: ctx.probability("navigation.range_noise", w.range_noise.unwrap_or(0.1))?,
             range_bias: ctx.finite("navigation.range_bias", w.range_bias, 0.0)?,
+            range_bias_model: choice(
+                ctx,
+                "navigation.range_bias_model",
+                w.range_bias_model.as_deref(),
+                "range bias model",
+            )?,
             bearing_noise_deg: ctx.positive(
                 "navigation.bearing_noise_deg",
                 w.bearing_noise_deg,
@@ -378,8 +459,17 @@ impl FamilySpec for NavigationConfig {
             glare_blobs: course.then_some(c.glare_blobs as i64),
             glare_radius: cs(c.glare_radius),
             sonar_noise: cs(c.sonar_noise),
+            emergency_path: course.then(|| c.emergency_path.name().into()),
+            bodies: course.then(|| c.bodies.name().into()),
+            bob_width_m: cs(c.bob_width_m),
+            bob_wheelbase_m: cs(c.bob_wheelbase_m),
+            glare_model: course.then(|| c.glare_model.name().into()),
+            avoid_tuning: course.then(|| c.avoid_tuning.name().into()),
+            tuning_layouts: course.then_some(c.tuning_layouts as i64),
+            attempts: course.then_some(c.attempts as i64),
             range_noise: cv(c.range_noise),
             range_bias: cv(c.range_bias),
+            range_bias_model: (!course).then(|| c.range_bias_model.name().into()),
             bearing_noise_deg: cv(c.bearing_noise_deg),
             rocks: (!course).then_some(c.rocks as i64),
             compare_untuned: (c.task == Task::Ssx).then_some(c.compare_untuned),
@@ -387,6 +477,29 @@ impl FamilySpec for NavigationConfig {
             fuzzy: (!course).then(|| fuzzy_wire(&c.rule_base)),
             lcs_training_caves: (c.task == Task::Compare).then_some(c.lcs_training_caves as i64),
         }
+    }
+}
+
+/// Checks a key naming one alternative of a [`Choice`]; its default when
+/// absent, else an error naming the alternatives.
+fn choice<C: Choice + Default>(
+    ctx: &Ctx<'_>,
+    key: &str,
+    given: Option<&str>,
+    what: &'static str,
+) -> Result<C, ScenarioError> {
+    match given {
+        None => Ok(C::default()),
+        Some(v) => C::from_name(v).ok_or_else(|| {
+            ctx.invalid(
+                key,
+                Violation::UnknownChoice {
+                    choice: what,
+                    got: v.to_string(),
+                    expected: C::names(),
+                },
+            )
+        }),
     }
 }
 
@@ -402,8 +515,17 @@ fn task_name(t: Task) -> &'static str {
 fn check_applicable(w: &NavigationWire, task: Task, ctx: &Ctx<'_>) -> Result<(), ScenarioError> {
     let course = task == Task::Course;
     let caves = !course;
-    let keys: [(&str, bool, bool); 19] = [
+    let keys: [(&str, bool, bool); 28] = [
         ("vehicles", w.vehicles.is_some(), course),
+        ("emergency_path", w.emergency_path.is_some(), course),
+        ("bodies", w.bodies.is_some(), course),
+        ("bob_width_m", w.bob_width_m.is_some(), course),
+        ("bob_wheelbase_m", w.bob_wheelbase_m.is_some(), course),
+        ("glare_model", w.glare_model.is_some(), course),
+        ("avoid_tuning", w.avoid_tuning.is_some(), course),
+        ("tuning_layouts", w.tuning_layouts.is_some(), course),
+        ("attempts", w.attempts.is_some(), course),
+        ("range_bias_model", w.range_bias_model.is_some(), caves),
         ("course_length_m", w.course_length_m.is_some(), course),
         ("lane_width_m", w.lane_width_m.is_some(), course),
         ("bales", w.bales.is_some(), course),

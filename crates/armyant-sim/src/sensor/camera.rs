@@ -148,6 +148,12 @@ impl GroundCamera {
                 out.pixels[row * self.width + col] = paint(x, y);
             }
         }
+        self.add_blobs(glare, rng, out);
+    }
+
+    /// Applies `glare` to an already rendered `out`: with its probabilities,
+    /// bright (glare) and dark (shadow) blobs at places drawn from `rng`.
+    pub fn add_blobs(&self, glare: &Glare, rng: &mut Rng, out: &mut BinaryImage) {
         let side = self.width.min(self.height) as Real;
         let r = (glare.radius * side).max(0.5);
         for (p, value) in [

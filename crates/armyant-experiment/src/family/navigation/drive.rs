@@ -75,17 +75,20 @@ pub struct CourseStep {
 }
 
 /// Runs `driver` down the course `p` with the network settings `vp` (its
-/// lane width is taken from the course). Randomness as in [`Course::new`].
+/// lane width and wheelbase are taken from the course and its body), attempt
+/// `attempt` at the layout. Randomness as in [`Course::attempt`].
 pub(crate) fn run_course(
     p: &CourseParams,
     vp: VehicleParams,
     driver: Driver,
     streams: &SeedStreams,
+    attempt: usize,
 ) -> CourseOutcome {
-    let mut course = Course::new(p, streams);
+    let mut course = Course::attempt(p, streams, attempt);
     let (fwd, sides) = course.cameras();
     let vp = VehicleParams {
         lane_width: p.lane_width,
+        wheelbase: p.body.wheelbase,
         ..vp
     };
     let (mut net, switch): (Network<VehicleSenses>, Option<vehicles::CameraSwitch>) = match driver {
