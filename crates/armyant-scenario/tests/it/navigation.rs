@@ -238,3 +238,75 @@ fn bad_terms_and_sentences_are_rejected() {
         assert!(msg.contains(what), "{key}: {msg}");
     }
 }
+
+#[test]
+fn the_course_choices_default_to_the_vehicles_as_raced() {
+    use armyant_control::subsumption::vehicles::{AvoidTuning, EmergencyPathLayer};
+    use armyant_envs::course::{BodyModel, GlareModel};
+    let n = family_of!(COURSE, Navigation);
+    assert_eq!(n.emergency_path, EmergencyPathLayer::Absent);
+    assert_eq!(n.bodies, BodyModel::Own);
+    assert_eq!(n.glare_model, GlareModel::Independent);
+    assert_eq!(n.avoid_tuning, AvoidTuning::TrainingLayouts);
+    assert_eq!((n.attempts, n.tuning_layouts), (3, 10));
+    assert_eq!((n.bob_width_m, n.bob_wheelbase_m), (0.9, 1.0));
+    let first = load(COURSE).unwrap();
+    let text = &first.resolved_toml;
+    for key in [
+        "emergency_path = \"absent\"",
+        "bodies = \"own\"",
+        "glare_model = \"independent\"",
+        "avoid_tuning = \"training-layouts\"",
+        "attempts = 3",
+    ] {
+        assert!(text.contains(key), "{key} not spelt out: {text}");
+    }
+    assert!(!text.contains("range_bias_model"), "{text}");
+    assert_eq!(load(text).unwrap().scenario, first.scenario);
+}
+
+#[test]
+fn an_unknown_alternative_of_a_navigation_choice_names_the_alternatives() {
+    let cases = [
+        (COURSE, "emergency_path", "absent, present"),
+        (COURSE, "bodies", "own, shared"),
+        (COURSE, "glare_model", "independent, sun"),
+        (COURSE, "avoid_tuning", "none, training-layouts"),
+        (SSX, "range_bias_model", "fixed, per-cave"),
+    ];
+    for (base, key, expected_names) in cases {
+        let text = format!("{base}{key} = \"sometimes\"\n");
+        let (v, k, line) = violation(&text);
+        let Violation::UnknownChoice { got, expected, .. } = v else {
+            panic!("{key}: {v:?}")
+        };
+        assert_eq!((got.as_str(), expected.as_str()), ("sometimes", expected_names));
+        assert_eq!(k, format!("navigation.{key}"));
+        assert_eq!(line, base.lines().count() + 1);
+    }
+    // Each chosen alternative loads.
+    for ok in [
+        "emergency_path = \"present\"",
+        "bodies = \"shared\"",
+        "glare_model = \"sun\"",
+        "avoid_tuning = \"none\"",
+    ] {
+        assert!(load(&format!("{COURSE}{ok}\n")).is_ok(), "{ok}");
+    }
+    assert!(load(&format!("{SSX}range_bias_model = \"per-cave\"\n")).is_ok());
+}
+
+#[test]
+fn bob_must_be_narrower_than_the_rules_allow_and_course_choices_stay_on_the_course() {
+    let (v, key, _) = violation(&format!("{COURSE}bob_width_m = 1.6\n"));
+    assert_eq!(key, "navigation.bob_width_m");
+    assert!(matches!(v, Violation::MustBeAtMost { .. }), "{v:?}");
+    let (v, key, _) = violation(&format!("{SSX}glare_model = \"sun\"\n"));
+    assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
+    assert_eq!(key, "navigation.glare_model");
+    let (v, key, _) = violation(&format!("{COURSE}range_bias_model = \"fixed\"\n"));
+    assert!(matches!(v, Violation::KeyDoesNotApply { .. }), "{v:?}");
+    assert_eq!(key, "navigation.range_bias_model");
+    let (_, key, _) = violation(&format!("{COURSE}attempts = 0\n"));
+    assert_eq!(key, "navigation.attempts");
+}
