@@ -148,7 +148,7 @@ const SHORT_LABMATE: &[&str] = &[
 ];
 const SHORT_COURSE: &[&str] = &[
     "scenario.seeds=2",
-    "navigation.course_length_m=10.0",
+    "navigation.course_length_m=4.0",
     "navigation.tuning_layouts=1",
     "navigation.attempts=2",
 ];

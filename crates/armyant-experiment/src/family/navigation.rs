@@ -1005,6 +1005,100 @@ mod tests {
         run(&RunCtx::new(s, &opts, &|_, _| {}), c).unwrap().files()
     }
 
+    fn outcome(completed: bool, distance: Real, time: Real) -> CourseOutcome {
+        CourseOutcome {
+            score: armyant_envs::course::CourseScore {
+                completed,
+                distance,
+                time,
+                out_of_bounds: !completed,
+                collisions: 0,
+                obstacles_moved: 0,
+                bales: Vec::new(),
+            },
+            switches: 0,
+            control_steps: [0; 4],
+            track: Vec::new(),
+            steps: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_race_takes_the_shortest_completed_time_else_the_furthest_distance() {
+        let a = RaceResult::of(&[
+            outcome(false, 80.0, 50.0),
+            outcome(true, 150.0, 200.0),
+            outcome(true, 150.0, 190.0),
+        ]);
+        assert!(a.completed && a.time == 190.0 && a.distance == 150.0, "{a:?}");
+        let b = RaceResult::of(&[outcome(false, 80.0, 50.0), outcome(false, 95.0, 60.0)]);
+        assert!(!b.completed && b.distance == 95.0, "{b:?}");
+        let c = RaceResult::of(&[outcome(false, 40.0, 50.0)]);
+        let slow = RaceResult::of(&[outcome(true, 150.0, 300.0)]);
+        // Any completion beats any distance; among completions the faster;
+        // ties share the place.
+        assert_eq!(places(&[b, a, c, slow]), vec![3.0, 1.0, 4.0, 2.0]);
+        assert_eq!(places(&[b, b]), vec![1.5, 1.5]);
+    }
+
+    #[test]
+    fn a_tuned_race_records_every_setting_tried_and_races_the_best_on_other_layouts() {
+        let s = scenario(
+            "[scenario]\nname = \"r\"\nseeds = 2\n\n[navigation]\nvehicles = [\"calvin\", \"bob\"]\ncourse_length_m = 3.0\ntuning_layouts = 1\nattempts = 2\nglare_probability = 0.3\nglare_model = \"sun\"\n",
+        );
+        let files = files_with(&s, 2);
+        let text = |name: &str| {
+            String::from_utf8(files.iter().find(|(n, _)| n == name).unwrap().1.clone()).unwrap()
+        };
+        let tuning = text("tuning.csv");
+        for v in ["calvin", "bob"] {
+            let rows: Vec<Vec<&str>> = tuning
+                .lines()
+                .filter(|l| l.starts_with(&format!("{v},")))
+                .map(|l| l.split(',').collect())
+                .collect();
+            assert_eq!(rows.len(), AvoidRules::grid().len(), "{tuning}");
+            let best = rows
+                .iter()
+                .map(|r| r[4].parse::<f64>().unwrap())
+                .fold(f64::MIN, f64::max);
+            let chosen: Vec<_> = rows.iter().filter(|r| r[6] == "true").collect();
+            assert_eq!(chosen.len(), 1, "{tuning}");
+            assert_eq!(chosen[0][4].parse::<f64>().unwrap(), best);
+        }
+        // Two layouts × two lighting conditions × two vehicles, places 1–2.
+        let race = text("race.csv");
+        assert_eq!(race.lines().count(), 1 + 8, "{race}");
+        for l in race.lines().skip(1) {
+            let place: f64 = l.rsplit(',').next().unwrap().parse().unwrap();
+            assert!((1.0..=2.0).contains(&place), "{l}");
+        }
+        assert_eq!(text("runs.csv").lines().count(), 1 + 16);
+        assert_eq!(files, files_with(&s, 1));
+    }
+
+    #[test]
+    fn per_cave_bias_gives_each_cave_its_own_bias_for_both_navigators() {
+        let s = scenario(
+            "[scenario]\nname = \"b\"\nseeds = 3\n\n[navigation]\ntask = \"ssx\"\nrocks = 2\nrange_bias = 0.5\nrange_bias_model = \"per-cave\"\n",
+        );
+        let files = files_with(&s, 2);
+        let caves = String::from_utf8(
+            files.iter().find(|(n, _)| n == "caves.csv").unwrap().1.clone(),
+        )
+        .unwrap();
+        let bias = |label: &str| -> Vec<String> {
+            caves
+                .lines()
+                .filter(|l| l.starts_with(&format!("{label},")))
+                .map(|l| l.rsplit(',').next().unwrap().to_string())
+                .collect()
+        };
+        let (tuned, untuned) = (bias("fuzzy"), bias("fuzzy_untuned"));
+        assert_eq!(tuned, untuned, "both navigators hear the same cave");
+        assert!(tuned.iter().any(|b| b != &tuned[0]), "{caves}");
+    }
+
     #[test]
     fn the_comparison_runs_all_three_controllers_on_the_same_caves() {
         let s = scenario(
