@@ -29,7 +29,8 @@ from replay_support import (
 RUNS = {
     "animat": ["animat", "--set", "scenario.seeds=2"],
     "dlcs": ["dlcs-animat", "--set", "scenario.seeds=2"],
-    "course": ["course-calvin", "--set", "scenario.seeds=1"],
+    "course": ["course-calvin", "--set", "scenario.seeds=1", "--set", "navigation.attempts=1",
+               "--set", "navigation.avoid_tuning=none"],
 }
 
 

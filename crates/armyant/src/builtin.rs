@@ -124,6 +124,10 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         include_str!("../../../scenarios/navigation-compare.toml"),
     ),
     (
+        "ssx-bias",
+        include_str!("../../../scenarios/ssx-bias.toml"),
+    ),
+    (
         "ssx-fuzzy",
         include_str!("../../../scenarios/ssx-fuzzy.toml"),
     ),

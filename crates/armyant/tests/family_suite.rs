@@ -284,6 +284,9 @@ family_suite! {
     ssx_fuzzy: "ssx-fuzzy",
         sets &["scenario.seeds=2"],
         files &["table.csv", "caves.csv", "cave_paths.csv", "world.json", "plots/cave-*"];
+    ssx_bias: "ssx-bias",
+        sets &["scenario.seeds=2"],
+        files &["table.csv", "caves.csv", "cave_paths.csv", "world.json", "plots/cave-*"];
     // docking
     docking: "docking",
         sets &["scenario.seeds=2", "scenario.trials=3", "docking.approach_trials=3",
