@@ -450,7 +450,10 @@ mod tests {
             .map(|k| Cave::new(&p, &SeedStreams::new(k)).score().bias)
             .collect();
         assert!(biases.iter().all(|b| b.abs() <= 0.4), "{biases:?}");
-        assert!(biases.iter().any(|&b| (b - biases[0]).abs() > 0.05), "{biases:?}");
+        assert!(
+            biases.iter().any(|&b| (b - biases[0]).abs() > 0.05),
+            "{biases:?}"
+        );
         let fixed = CaveParams {
             bias_model: RangeBiasModel::Fixed,
             ..p

@@ -910,8 +910,11 @@ mod tests {
         // Face the left camera (yaw +π/2) to the sun: the right one looks away.
         let theta = c.sun_azimuth() - FRAC_PI_2;
         c.state.pose.theta = theta;
-        let (mut left, mut right, mut again) =
-            (BinaryImage::default(), BinaryImage::default(), BinaryImage::default());
+        let (mut left, mut right, mut again) = (
+            BinaryImage::default(),
+            BinaryImage::default(),
+            BinaryImage::default(),
+        );
         c.side_image(0, &mut left);
         c.side_image(1, &mut right);
         c.side_image(0, &mut again);
@@ -926,7 +929,10 @@ mod tests {
         let (mut l0, mut r0) = (BinaryImage::default(), BinaryImage::default());
         clear.side_image(0, &mut l0);
         clear.side_image(1, &mut r0);
-        assert!(left.lit_fraction() > l0.lit_fraction(), "no glare facing the sun");
+        assert!(
+            left.lit_fraction() > l0.lit_fraction(),
+            "no glare facing the sun"
+        );
         assert_eq!(right, r0, "glare looking away from the sun");
         assert_eq!(left, again, "the sun's blobs moved between frames");
     }
@@ -940,7 +946,10 @@ mod tests {
             ..CourseParams::default()
         };
         let streams = SeedStreams::new(6);
-        let (a0, a1) = (Course::attempt(&p, &streams, 0), Course::attempt(&p, &streams, 1));
+        let (a0, a1) = (
+            Course::attempt(&p, &streams, 0),
+            Course::attempt(&p, &streams, 1),
+        );
         assert_eq!(a0.bales, a1.bales);
         assert_eq!(a0.bales, Course::new(&p, &streams).bales);
         assert_ne!(a0.sun_azimuth(), a1.sun_azimuth());

@@ -123,10 +123,7 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         "navigation-compare",
         include_str!("../../../scenarios/navigation-compare.toml"),
     ),
-    (
-        "ssx-bias",
-        include_str!("../../../scenarios/ssx-bias.toml"),
-    ),
+    ("ssx-bias", include_str!("../../../scenarios/ssx-bias.toml")),
     (
         "ssx-fuzzy",
         include_str!("../../../scenarios/ssx-fuzzy.toml"),

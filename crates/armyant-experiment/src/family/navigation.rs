@@ -1030,7 +1030,10 @@ mod tests {
             outcome(true, 150.0, 200.0),
             outcome(true, 150.0, 190.0),
         ]);
-        assert!(a.completed && a.time == 190.0 && a.distance == 150.0, "{a:?}");
+        assert!(
+            a.completed && a.time == 190.0 && a.distance == 150.0,
+            "{a:?}"
+        );
         let b = RaceResult::of(&[outcome(false, 80.0, 50.0), outcome(false, 95.0, 60.0)]);
         assert!(!b.completed && b.distance == 95.0, "{b:?}");
         let c = RaceResult::of(&[outcome(false, 40.0, 50.0)]);
@@ -1084,7 +1087,12 @@ mod tests {
         );
         let files = files_with(&s, 2);
         let caves = String::from_utf8(
-            files.iter().find(|(n, _)| n == "caves.csv").unwrap().1.clone(),
+            files
+                .iter()
+                .find(|(n, _)| n == "caves.csv")
+                .unwrap()
+                .1
+                .clone(),
         )
         .unwrap();
         let bias = |label: &str| -> Vec<String> {

@@ -280,7 +280,10 @@ fn an_unknown_alternative_of_a_navigation_choice_names_the_alternatives() {
         let Violation::UnknownChoice { got, expected, .. } = v else {
             panic!("{key}: {v:?}")
         };
-        assert_eq!((got.as_str(), expected.as_str()), ("sometimes", expected_names));
+        assert_eq!(
+            (got.as_str(), expected.as_str()),
+            ("sometimes", expected_names)
+        );
         assert_eq!(k, format!("navigation.{key}"));
         assert_eq!(line, base.lines().count() + 1);
     }
