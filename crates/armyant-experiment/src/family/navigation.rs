@@ -960,7 +960,7 @@ impl Recorded for NavigationRecord {
             };
             let fig = LayeredPlot {
                 title: format!(
-                    "{} — {}: seed 0 {outcome}, {:.0}% of {} seeds completed",
+                    "{} — {}: layout 0 attempt 1 {outcome}, {:.0}% of {} attempts completed",
                     scenario.name,
                     c.label,
                     100.0 * rate,
