@@ -3,9 +3,12 @@
 //! caves. The run loops joining controllers (`armyant-control`) to worlds
 //! (`armyant-envs`) are in [`drive`].
 //!
-//! Randomness: `SeedStreams::new(seed)` → child `course/<k>` for seed `k`
-//! (its streams `course` place the bales, `camera` draws glare, `sonar` the
-//! ultrasonic noise), child `cave/<k>` for cave `k` (`cave` draws the map,
+//! Randomness: `SeedStreams::new(seed)` → child `course/<k>` for layout
+//! `k` (its streams `course` place the bales, `camera` draws glare, `sonar`
+//! the ultrasonic noise, `sun` the sun; attempts after the first draw these
+//! from its child `attempt/<a>` on the same bales), child `tune/<k>` for the
+//! avoidance tuning's training layouts (never raced), child `cave/<k>` for
+//! cave `k` (`cave` draws the map,
 //! `acoustic` the noise, `lcs` the classifier system's choices), and
 //! `lcs-train/<k>` for the classifier system's training caves, which are
 //! other caves than the evaluation ones. Every vehicle and condition of seed
