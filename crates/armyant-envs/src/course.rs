@@ -487,7 +487,7 @@ impl Course {
     /// the course" (the CALVIN paper).
     pub fn attempt(p: &CourseParams, streams: &SeedStreams, attempt: usize) -> Course {
         let noise = if attempt == 0 {
-            streams.clone()
+            *streams
         } else {
             streams.child(&format!("attempt/{attempt}"))
         };
