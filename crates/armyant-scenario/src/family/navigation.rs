@@ -2,8 +2,13 @@
 //! the obstacle course, and navigators in random caves.
 //!
 //! `task = "course"` runs each listed vehicle over `scenario.seeds` random
-//! bale layouts, without glare and — when `glare_probability` or
-//! `shadow_probability` is above zero — again with it, on the same seeds.
+//! bale layouts, `attempts` times each, without glare and — when
+//! `glare_probability` or `shadow_probability` is above zero — again with
+//! it, on the same layouts; with `avoid_tuning = "training-layouts"` each
+//! vehicle's avoidance settings are first tuned on `tuning_layouts` other
+//! layouts. The reconstruction choices (`emergency_path`, `bodies`,
+//! `glare_model`, `avoid_tuning`; caves: `range_bias_model`) are
+//! [`armyant_core::Choice`]s, documented in `docs/results/navigation.md`.
 //! `task = "ssx"` runs the SSX fuzzy navigator on one random cave per seed,
 //! with and without self-tuning; `task = "compare"` runs the fuzzy
 //! navigator, a two-layer subsumption network and a learned classifier
