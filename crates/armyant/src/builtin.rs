@@ -120,9 +120,14 @@ pub const SCENARIOS: &[(&str, &str)] = &[
         include_str!("../../../scenarios/course-calvin.toml"),
     ),
     (
+        "course-race",
+        include_str!("../../../scenarios/course-race.toml"),
+    ),
+    (
         "navigation-compare",
         include_str!("../../../scenarios/navigation-compare.toml"),
     ),
+    ("ssx-bias", include_str!("../../../scenarios/ssx-bias.toml")),
     (
         "ssx-fuzzy",
         include_str!("../../../scenarios/ssx-fuzzy.toml"),

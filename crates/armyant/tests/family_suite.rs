@@ -132,6 +132,8 @@ const WOODS: &[&str] = &[
 ];
 const COURSE: &[&str] = &[
     "runs.csv",
+    "race.csv",
+    "tuning.csv",
     "track.csv",
     "course_steps.csv",
     "world.json",
@@ -153,7 +155,12 @@ const SHORT_LABMATE: &[&str] = &[
     "dcs.test_trials=2",
     "dcs.window=5",
 ];
-const SHORT_COURSE: &[&str] = &["scenario.seeds=2", "navigation.course_length_m=10.0"];
+const SHORT_COURSE: &[&str] = &[
+    "scenario.seeds=2",
+    "navigation.course_length_m=4.0",
+    "navigation.tuning_layouts=1",
+    "navigation.attempts=2",
+];
 
 family_suite! {
     // trials (`[environment]` + `[controllers.*]`)
@@ -285,11 +292,17 @@ family_suite! {
     course_calvin: "course-calvin",
         sets SHORT_COURSE,
         files COURSE;
+    course_race: "course-race",
+        sets SHORT_COURSE,
+        files COURSE;
     navigation_compare: "navigation-compare",
         sets &["scenario.seeds=2", "navigation.lcs_training_caves=2"],
         files &["table.csv", "caves.csv", "lcs_training.csv", "cave_paths.csv", "world.json",
                "plots/cave-*"];
     ssx_fuzzy: "ssx-fuzzy",
+        sets &["scenario.seeds=2"],
+        files &["table.csv", "caves.csv", "cave_paths.csv", "world.json", "plots/cave-*"];
+    ssx_bias: "ssx-bias",
         sets &["scenario.seeds=2"],
         files &["table.csv", "caves.csv", "cave_paths.csv", "world.json", "plots/cave-*"];
     // docking
