@@ -4,7 +4,10 @@
 //! - [`Labmate`] is the environment: a round differential-drive body in jog
 //!   mode (commands: forward and angular velocity), eight sonars
 //!   ([`SONAR_ANGLES`]), two bumpers, the orientation reflex after an
-//!   approach closer than 20 cm and a random turn after a 200-step trial.
+//!   approach closer than 20 cm (by default as the robot senses it: a
+//!   bumper or a front sonar, [`Approach`]; the reflex rotating only,
+//!   [`Reflex`]) and a random turn after a 200-step trial. The evaluation
+//!   `W` transforms the front readings by φ ([`Phi`]).
 //! - [`LabmateParams`] holds its settings; [`SonarModel::ideal`] and
 //!   [`SonarModel::realistic`] are the seed's two sonar models.
 //! - [`LabmateMap`] holds a world: the built-in `training` and `test` maps
@@ -43,6 +46,114 @@ pub const SONAR_ANGLES: [Real; 8] = [
 /// Indices into [`SONAR_ANGLES`] of the four front sonars (±15°, ±45°).
 pub const FRONT: [usize; 4] = [7, 0, 1, 2];
 
+/// What ends a trial as an approach (a reconstruction choice, issue 15).
+/// The seed: "The Labmate never leaves jog mode except in case of bumper
+/// contact or too small sensor readings, in which case it stops and
+/// triggers an emergency and orientation behavior" (§4), and the trial ends
+/// when "the distance to an obstacle drops below 20 cm" (§4.1).
+///
+/// Wire form: `"sensed" | "sensed_all" | "ground_truth"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Approach {
+    /// The robot's own sensing: a pressed bumper, or one of the four front
+    /// sonars ([`FRONT`]) reading less than `approach`. The default: the
+    /// seed's trigger is what the robot senses, and its reflex ends when
+    /// "the front sensors indicate free space", so the readings that end
+    /// the reflex are the ones that start it.
+    #[default]
+    Sensed,
+    /// As `sensed`, but any of the eight sonars reading less than
+    /// `approach` counts ("too small sensor readings", no sonar named). A
+    /// rotating-only reflex leaves a side or rear reading small, so the next
+    /// step can trigger again.
+    SensedAll,
+    /// The rim clearance to the nearest obstacle in the simulator (ground
+    /// truth) below `approach`, or any contact: armyant's trigger before
+    /// issue 15, with its contact rule (a blocked move is not carried out;
+    /// under the sensed triggers the robot stops at the first contact). It
+    /// penalises approaches the sonars cannot see.
+    GroundTruth,
+}
+
+impl armyant_core::Choice for Approach {
+    const ALL: &'static [Approach] = &[Approach::Sensed, Approach::SensedAll, Approach::GroundTruth];
+
+    fn name(self) -> &'static str {
+        match self {
+            Approach::Sensed => "sensed",
+            Approach::SensedAll => "sensed_all",
+            Approach::GroundTruth => "ground_truth",
+        }
+    }
+}
+
+/// What the orientation reflex does after an approach (a reconstruction
+/// choice, issue 15). The seed: the orientation behaviour "causes the
+/// Labmate to rotate until the front sensors indicate free space" (§4.1).
+///
+/// Wire form: `"rotate" | "back_off"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reflex {
+    /// Turn on the spot, towards the side with more room, in 10° steps until
+    /// every front sonar reads more than `free_space` (else to the heading
+    /// whose nearest front reading is largest). The default: the seed's
+    /// sentence.
+    #[default]
+    Rotate,
+    /// First back away from the nearest obstacle down the simulator's
+    /// clearance gradient (ground truth, 5 cm creeps) until the rim is
+    /// 1.5 × `approach` clear, then rotate as `rotate`: armyant's reflex
+    /// before issue 15 (not in the seed).
+    BackOff,
+}
+
+impl armyant_core::Choice for Reflex {
+    const ALL: &'static [Reflex] = &[Reflex::Rotate, Reflex::BackOff];
+
+    fn name(self) -> &'static str {
+        match self {
+            Reflex::Rotate => "rotate",
+            Reflex::BackOff => "back_off",
+        }
+    }
+}
+
+/// The transform φ of one front reading in the evaluation `W` (seed
+/// eq. 17/18; a reconstruction choice, issue 15). With `x̂ = (x −
+/// x_min)/(x_max − x_min)` and `x` clipped to `[x_min, x_max]`:
+///
+/// Wire form: `"log" | "linear" | "power"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phi {
+    /// `φ(x) = ln(x/x_min) / ln(x_max/x_min)` (SPEC §8). The default: the
+    /// seed calls φ non-linear and chose it so that for a fixed sum of the
+    /// readings `W` is largest when all are equal ("as can be easily
+    /// verified by a Lagrangian multiplier"), which holds for a strictly
+    /// concave φ such as this one.
+    #[default]
+    Log,
+    /// `φ = x̂`: `W` is the same for every split of a fixed sum, against
+    /// the seed's Lagrange remark. armyant's φ before issue 15.
+    Linear,
+    /// `φ = x̂^p`, `p = phi_exponent` (concave for `p < 1`).
+    Power,
+}
+
+impl armyant_core::Choice for Phi {
+    const ALL: &'static [Phi] = &[Phi::Log, Phi::Linear, Phi::Power];
+
+    fn name(self) -> &'static str {
+        match self {
+            Phi::Log => "log",
+            Phi::Linear => "linear",
+            Phi::Power => "power",
+        }
+    }
+}
+
 /// The reflex creeps out until the rim clearance is this many times the
 /// approach distance (1.5 × 20 cm = 30 cm: a margin over the trigger).
 const REFLEX_CLEARANCE: Real = 1.5;
@@ -50,6 +161,10 @@ const REFLEX_CLEARANCE: Real = 1.5;
 const REFLEX_CREEP_M: Real = 0.05;
 /// At most this many creeps (2 m) per reflex.
 const REFLEX_CREEP_STEPS: usize = 40;
+/// A body this close (m) to an obstacle touches it: the Labmate stops at
+/// the first contact (to within 2⁻⁴⁰ of the move), so its bumper reads a
+/// contact within this margin.
+const CONTACT_M: Real = 1e-3;
 
 /// Errors of the Labmate.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -137,11 +252,14 @@ pub struct LabmateParams {
     /// The orientation reflex turns until all front sonars read more than
     /// this (m): "until the front sensors indicate free space".
     pub free_space: Real,
-    /// Exponent of φ: `φ(x) = clip((x − x_min)/(x_max − x_min))^p`. SPEC
-    /// §8 writes the linear φ (p = 1); the seed's remark that `W` is
-    /// largest when the front readings are equal holds only for a concave
-    /// φ (p < 1), which the garbled eq. 18 may have had.
+    /// The form of φ ([`Phi`]).
+    pub phi: Phi,
+    /// Exponent `p` of `phi = power`: `φ = x̂^p`.
     pub phi_exponent: Real,
+    /// What ends a trial as an approach ([`Approach`]).
+    pub trigger: Approach,
+    /// What the orientation reflex does ([`Reflex`]).
+    pub reflex: Reflex,
     /// Reinforcement per step for forward speed, `k · v/max_speed` (0 = the
     /// seed's reinforcement). Not in the seed: with `ΔW` alone, circling on
     /// the spot at the lowest speed is collision-free and never changes `W`,
@@ -172,7 +290,10 @@ impl Default for LabmateParams {
             approach: 0.2,
             trial_steps: 200,
             free_space: 0.6,
-            phi_exponent: 1.0,
+            phi: Phi::Log,
+            phi_exponent: 0.5,
+            trigger: Approach::Sensed,
+            reflex: Reflex::Rotate,
             speed_bonus: 0.0,
             straight_bonus: 0.0,
         }
@@ -201,6 +322,9 @@ impl LabmateParams {
         }
         if !(0.0..self.max_range).contains(&self.min_range) {
             return Err(LabmateError::Invalid("need 0 ≤ min_range < max_range"));
+        }
+        if self.phi == Phi::Log && self.min_range <= 0.0 {
+            return Err(LabmateError::Invalid("phi = log needs min_range > 0"));
         }
         if !(0.0..180.0).contains(&self.sonar.beam_deg) || !(0.0..1.0).contains(&self.sonar.noise) {
             return Err(LabmateError::Invalid("beam in [0°, 180°), noise in [0, 1)"));
@@ -332,6 +456,7 @@ pub struct Labmate {
     step: u32,
     last: Vec<Real>,
     end: TrialEnd,
+    true_approach: bool,
 }
 
 impl Labmate {
@@ -371,6 +496,7 @@ impl Labmate {
             step: 0,
             last: vec![0.0; 8],
             end: TrialEnd::Running,
+            true_approach: false,
         })
     }
 
@@ -400,6 +526,7 @@ impl Labmate {
     pub fn set_pose(&mut self, pose: Pose, rng: &mut Rng) {
         self.pose = Some(pose);
         self.end = TrialEnd::Running;
+        self.true_approach = false;
         self.step = 0;
         self.last = self.sense(pose, rng);
     }
@@ -421,14 +548,38 @@ impl Labmate {
 
     /// The seed's evaluation `W(s) = Σ_front ¼ φ(s_i)` (eq. 17/18).
     pub fn evaluation(&self, s: &[Real]) -> Real {
+        FRONT.iter().map(|&i| 0.25 * self.phi(s[i])).sum()
+    }
+
+    /// φ of one reading (m from the rim), in `[0, 1]`: 0 at or below the
+    /// sonar minimum `x_min`, 1 at or beyond the cut-off `x_max` ([`Phi`]).
+    pub fn phi(&self, x: Real) -> Real {
         let p = &self.params;
-        FRONT
-            .iter()
-            .map(|&i| {
-                let x = ((s[i] - p.min_range) / (p.max_range - p.min_range)).clamp(0.0, 1.0);
-                0.25 * x.powf(p.phi_exponent)
-            })
-            .sum()
+        let x = x.clamp(p.min_range, p.max_range);
+        match p.phi {
+            Phi::Log => (x / p.min_range).ln() / (p.max_range / p.min_range).ln(),
+            Phi::Linear => (x - p.min_range) / (p.max_range - p.min_range),
+            Phi::Power => ((x - p.min_range) / (p.max_range - p.min_range)).powf(p.phi_exponent),
+        }
+    }
+
+    /// Whether the readings `s` (and the bumpers at the attempted pose, when
+    /// `bumped`) end the trial under a sensed trigger ([`Approach`]).
+    fn sensed_approach(&self, s: &[Real], bumped: bool) -> bool {
+        let small = |i: usize| s[i] < self.params.approach;
+        bumped
+            || match self.params.trigger {
+                Approach::SensedAll => (0..s.len()).any(small),
+                _ => FRONT.iter().any(|&i| small(i)),
+            }
+    }
+
+    /// Whether, in the current or last trial, the rim ever came closer
+    /// than `approach` to an obstacle or the body touched one (ground
+    /// truth, whatever the trigger: under a sensed trigger an approach the
+    /// sonars miss is counted here and not there).
+    pub fn true_approach(&self) -> bool {
+        self.true_approach
     }
 
     /// Sonar readings from `pose` (m from the rim).
@@ -455,17 +606,21 @@ impl Labmate {
 
     /// The emergency and orientation behaviour after an approach (seed
     /// §4.1: the Labmate "stops and triggers an emergency and orientation
-    /// behaviour"): first it backs away from the nearest obstacle (down the
-    /// clearance gradient, in 5 cm creeps) until the rim is clear of the
-    /// approach zone, then it turns on the spot, towards the side with more
-    /// room, until every front sonar reads free space; with no such heading
-    /// it takes the one whose nearest front reading is largest. Without the
-    /// back-off a robot beside a wall would be "approaching" at every step
-    /// whatever it did.
+    /// behaviour" that "causes the Labmate to rotate until the front
+    /// sensors indicate free space"): it turns on the spot, towards the side
+    /// with more room, until every front sonar reads free space; with no
+    /// such heading it takes the one whose nearest front reading is
+    /// largest. With [`Reflex::BackOff`] it first backs away from the
+    /// nearest obstacle (down the simulator's clearance gradient, in 5 cm
+    /// creeps) until the rim is clear of the approach zone.
     fn reflex(&self, mut pose: Pose, rng: &mut Rng) -> Pose {
         let clear = REFLEX_CLEARANCE * self.params.approach;
         let h = 0.01;
-        for _ in 0..REFLEX_CREEP_STEPS {
+        let creeps = match self.params.reflex {
+            Reflex::Rotate => 0,
+            Reflex::BackOff => REFLEX_CREEP_STEPS,
+        };
+        for _ in 0..creeps {
             if self.clearance(pose) >= clear {
                 break;
             }
@@ -502,7 +657,10 @@ impl Labmate {
             };
             let s = self.sense(p, rng);
             let nearest = FRONT.iter().map(|&i| s[i]).fold(Real::INFINITY, Real::min);
-            if nearest > self.params.free_space {
+            // The front bumper is a front sensor too: a contact the sonars
+            // miss (a wall's end between two beams) keeps it pressed.
+            let touching = self.bumpers[0].pressed(&self.world, p, self.params.radius + CONTACT_M);
+            if nearest > self.params.free_space && !touching {
                 return p;
             }
             if nearest > best.0 {
@@ -522,6 +680,7 @@ impl Labmate {
             .ok_or_else(|| LabmateError::NoStart(self.map.name.clone()))?;
         self.pose = Some(p);
         self.end = TrialEnd::Running;
+        self.true_approach = false;
         self.step = 0;
         self.last = self.sense(p, rng);
         Ok(self.last.clone())
@@ -551,12 +710,15 @@ impl Environment for Labmate {
         self.pose = Some(pose);
         self.step = 0;
         self.end = TrialEnd::Running;
+        self.true_approach = false;
         self.last = self.sense(pose, rng);
         self.last.clone()
     }
 
     /// Drives for one period; the payoff is `W(s_t) − W(s_{t−1})`, or −1 on
-    /// an approach (which ends the trial, as does the last step).
+    /// an approach (which ends the trial, as does the last step). Under a
+    /// sensed trigger a contact no bumper registers (the body touching at
+    /// its side) stops the move but ends nothing: the robot does not know.
     fn step(&mut self, action: &[Real; 2], rng: &mut Rng) -> Outcome<Vec<Real>> {
         let p = &self.params;
         let pose = self.pose.unwrap_or_default();
@@ -565,18 +727,43 @@ impl Environment for Labmate {
         // Jog mode: wheel speeds from (v, ω).
         let (vl, vr) = (v - w * p.half_track, v + w * p.half_track);
         let next = differential_step(pose, vl, vr, p.half_track, p.dt);
-        let bumped = self.world.disc_collides(next.x, next.y, p.radius)
+        let crashed = self.world.disc_collides(next.x, next.y, p.radius);
+        let bumped = crashed
             && self
                 .bumpers
                 .iter()
                 .any(|b| b.pressed(&self.world, next, p.radius));
-        let crashed = self.world.disc_collides(next.x, next.y, p.radius);
-        // A blocked move is not carried out: the Labmate stops on contact.
-        let pose = if crashed { pose } else { next };
+        let pose = match (crashed, p.trigger) {
+            (false, _) => next,
+            // armyant's contact rule before issue 15: a blocked move is
+            // not carried out.
+            (true, Approach::GroundTruth) => pose,
+            // The Labmate drives until it touches, and stays in contact
+            // (so its bumper stays pressed until it turns away).
+            (true, _) => {
+                let t = self.world.free_fraction(
+                    pose.x,
+                    pose.y,
+                    next.x - pose.x,
+                    next.y - pose.y,
+                    p.radius,
+                );
+                Pose {
+                    x: pose.x + t * (next.x - pose.x),
+                    y: pose.y + t * (next.y - pose.y),
+                    theta: wrap_angle(pose.theta + t * wrap_angle(next.theta - pose.theta)),
+                }
+            }
+        };
         self.pose = Some(pose);
         self.step += 1;
         let s = self.sense(pose, rng);
-        let approach = crashed || bumped || self.clearance(pose) < p.approach;
+        let truth = crashed || self.clearance(pose) < p.approach;
+        self.true_approach |= truth;
+        let approach = match p.trigger {
+            Approach::GroundTruth => truth,
+            Approach::Sensed | Approach::SensedAll => self.sensed_approach(&s, bumped),
+        };
         let payoff = if approach {
             -1.0
         } else {
@@ -644,8 +831,12 @@ mod tests {
         );
     }
 
+    fn env_with(params: LabmateParams) -> Labmate {
+        Labmate::new(params, LabmateMap::builtin("training").unwrap()).unwrap()
+    }
+
     #[test]
-    fn driving_into_a_wall_ends_the_trial_with_minus_one_and_the_reflex_turns_away() {
+    fn driving_into_a_wall_ends_the_trial_with_minus_one_and_the_reflex_only_turns() {
         let mut e = env(SonarModel::ideal(), "training");
         let mut rng = SeedStreams::new(2).stream("env");
         e.reset(&mut rng);
@@ -660,10 +851,86 @@ mod tests {
             .unwrap();
         assert_eq!(out.payoff, -1.0);
         assert_eq!(e.trial_end(), TrialEnd::Approach);
+        // The front sonar facing the wall read less than 20 cm.
+        assert!(e.last[0] < 0.2 || e.last[1] < 0.2, "{:?}", e.last);
+        let before = e.pose().unwrap();
+        let s = e.reset(&mut rng);
+        let after = e.pose().unwrap();
+        // Rotated on the spot until the front sonars read free space.
+        assert_eq!((after.x, after.y), (before.x, before.y));
+        assert_ne!(after.theta, before.theta);
+        assert!(FRONT.iter().all(|&i| s[i] > 0.6), "{s:?}");
+    }
+
+    #[test]
+    fn the_back_off_reflex_leaves_the_robot_clear_of_the_approach_zone() {
+        let mut e = env_with(LabmateParams {
+            sonar: SonarModel::ideal(),
+            trigger: Approach::GroundTruth,
+            reflex: Reflex::BackOff,
+            ..LabmateParams::default()
+        });
+        let mut rng = SeedStreams::new(2).stream("env");
+        e.reset(&mut rng);
+        e.pose = Some(Pose {
+            x: 12.0 - 1.0,
+            y: 8.0,
+            theta: 0.0,
+        });
+        assert!((0..20).any(|_| e.step(&[1.0, 0.0], &mut rng).done()));
+        assert_eq!(e.trial_end(), TrialEnd::Approach);
         let s = e.reset(&mut rng);
         assert!(FRONT.iter().all(|&i| s[i] > 0.3), "{s:?}");
-        // The reflex leaves the robot clear of the approach zone.
         assert!(e.clearance(e.pose().unwrap()) >= 0.3);
+    }
+
+    #[test]
+    fn a_wall_beside_the_robot_ends_a_trial_only_for_the_triggers_that_see_it() {
+        // Heading north, the east wall 10 cm from the rim: the side sonar
+        // reads its minimum, the front sonars more than 20 cm.
+        let pose = Pose {
+            x: 12.0 - 0.38 - 0.1,
+            y: 4.0,
+            theta: FRAC_PI_2,
+        };
+        let mut ended = Vec::new();
+        for trigger in [Approach::Sensed, Approach::SensedAll, Approach::GroundTruth] {
+            let mut e = env_with(LabmateParams {
+                sonar: SonarModel::ideal(),
+                trigger,
+                ..LabmateParams::default()
+            });
+            let mut rng = SeedStreams::new(7).stream("env");
+            e.set_pose(pose, &mut rng);
+            let out = e.step(&[0.0, 0.0], &mut rng);
+            assert!(e.true_approach());
+            ended.push(out.terminated);
+        }
+        assert_eq!(ended, [false, true, true]);
+    }
+
+    #[test]
+    fn the_log_phi_makes_equal_readings_best_for_a_fixed_sum_and_the_linear_does_not() {
+        let w = |phi: Phi, s: [Real; 4]| {
+            let e = env_with(LabmateParams {
+                phi,
+                ..LabmateParams::default()
+            });
+            let mut r = [2.0; 8];
+            for (k, &i) in FRONT.iter().enumerate() {
+                r[i] = s[k];
+            }
+            e.evaluation(&r)
+        };
+        let equal = [1.0; 4];
+        let split = [0.4, 1.6, 0.7, 1.3];
+        assert!(w(Phi::Log, equal) > w(Phi::Log, split) + 0.01);
+        assert!(w(Phi::Power, equal) > w(Phi::Power, split) + 0.01);
+        assert!((w(Phi::Linear, equal) - w(Phi::Linear, split)).abs() < 1e-12);
+        for phi in [Phi::Log, Phi::Linear, Phi::Power] {
+            assert!(w(phi, [0.15; 4]).abs() < 1e-12);
+            assert!((w(phi, [2.0; 4]) - 1.0).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -24,7 +24,7 @@ use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule, Modulati
 use armyant_envs::labmate::{Labmate, LabmateMap, LabmateParams, TrialEnd};
 use armyant_plot::{LearningCurve, Path as PlotPath, PlotError, Series, TrajectoryPlot};
 use armyant_scenario::Scenario;
-use armyant_scenario::family::dcs::{DcsConfig, DcsTask, TestStarts};
+use armyant_scenario::family::dcs::{DcsConfig, DcsTask, TestStarts, Training};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -48,8 +48,12 @@ pub struct TrialRow {
     pub rep: usize,
     /// Trial (0-based).
     pub trial: usize,
-    /// Whether the trial ended in an approach closer than 20 cm.
+    /// Whether the trial ended in an approach closer than 20 cm (as the
+    /// trigger, `dcs.approach`, detects it).
     pub collision: bool,
+    /// Whether the rim came closer than 20 cm to an obstacle or touched one
+    /// during the trial (ground truth, whatever the trigger).
+    pub true_approach: bool,
     /// Steps driven.
     pub steps: u32,
     /// Mean squared TD error over the trial.
@@ -67,6 +71,9 @@ pub struct RepRecord {
     pub trials: Vec<TrialRow>,
     /// Test trials that ended in a collision, of `test_trials`.
     pub test_collisions: usize,
+    /// Test trials in which the rim came closer than 20 cm or touched
+    /// (ground truth), of `test_trials`.
+    pub test_true_approaches: usize,
     /// Test trials run.
     pub test_trials: usize,
     /// Mean distance driven per test step (m): a robot that stands still
@@ -120,6 +127,8 @@ pub struct LabmateRecord {
     pub window: usize,
     /// Sonar model name.
     pub sonar: String,
+    /// The collision-free share of a window that counts as learned.
+    pub criterion: Real,
 }
 
 fn labmate(config: &DcsConfig, map: &str) -> Labmate {
@@ -201,6 +210,7 @@ fn run_rep(
             rep: 0,
             trial,
             collision,
+            true_approach: env.true_approach(),
             steps,
             mean_sq_td: sq / steps as Real,
             mean_reward: sum_r / steps as Real,
@@ -215,7 +225,7 @@ fn run_rep(
         if trials_to_criterion.is_none() && full && share >= config.criterion {
             trials_to_criterion = Some(trial + 1);
         }
-        if config.stop_at_criterion && full && share >= config.stop_criterion {
+        if config.training == Training::UntilCriterion && full && share >= config.stop_criterion {
             break;
         }
     }
@@ -223,6 +233,7 @@ fn run_rep(
     let mut test = labmate(config, "test");
     let mut test_rng = streams.stream("labmate/test");
     let mut test_collisions = 0;
+    let mut test_true_approaches = 0;
     let mut test_paths = Vec::new();
     let mut test_trace = Vec::new();
     let (mut driven, mut test_steps, mut reach) = (0.0, 0usize, 0.0);
@@ -259,6 +270,7 @@ fn run_rep(
         }
         let collision = test.trial_end() == TrialEnd::Approach;
         test_collisions += usize::from(collision);
+        test_true_approaches += usize::from(test.true_approach());
         if let Some(&(x0, y0)) = path.first() {
             reach += path
                 .iter()
@@ -275,6 +287,7 @@ fn run_rep(
     Ok(RepRecord {
         trials: rows,
         test_collisions,
+        test_true_approaches,
         test_trials: config.test_trials,
         test_step_m: driven / test_steps.max(1) as Real,
         test_reach_m: reach / config.test_trials.max(1) as Real,
@@ -351,6 +364,7 @@ pub(crate) fn run_labmate(
         reps,
         window: config.window,
         sonar: config.sonar.name().to_string(),
+        criterion: config.criterion,
     })
 }
 
@@ -362,6 +376,27 @@ impl RepRecord {
 
     fn test_free_rate(&self) -> Real {
         1.0 - self.test_collisions as Real / self.test_trials.max(1) as Real
+    }
+
+    fn test_true_free_rate(&self) -> Real {
+        1.0 - self.test_true_approaches as Real / self.test_trials.max(1) as Real
+    }
+
+    /// Whether this seed learned: its last `window` training trials were at
+    /// least `criterion` collision-free (the seed: "the simulated Labmate
+    /// finally managed to learn a collision avoiding navigation policy").
+    fn learned(&self, window: usize, criterion: Real) -> bool {
+        self.trials.len() >= window && self.free_rate_last(window) >= criterion
+    }
+
+    /// Share of training trials with a ground-truth approach that the
+    /// trigger did not end (approaches the robot did not sense).
+    fn unsensed_rate(&self) -> Real {
+        mean(
+            self.trials
+                .iter()
+                .map(|t| Real::from(u8::from(t.true_approach && !t.collision))),
+        )
     }
 }
 
@@ -399,7 +434,43 @@ impl LabmateRecord {
         }
     }
 
-    fn curve(&self, title: &str, y: &str, f: impl Fn(&TrialRow) -> Real) -> LearningCurve {
+    /// Window means of a per-trial quantity for one repetition.
+    fn per_rep(&self, rep: &RepRecord, f: impl Fn(&TrialRow) -> Real) -> (Vec<Real>, Vec<Real>) {
+        rep.trials
+            .chunks(self.window.max(1))
+            .scan(0, |end, c| {
+                *end += c.len();
+                Some((*end as Real, mean(c.iter().map(&f))))
+            })
+            .unzip()
+    }
+
+    /// The curve of `f`: the mean ± sd over seeds, and, when `per_seed`,
+    /// one line per seed (so a diverging seed shows).
+    fn curve(
+        &self,
+        title: &str,
+        y: &str,
+        per_seed: bool,
+        f: impl Fn(&TrialRow) -> Real + Copy,
+    ) -> LearningCurve {
+        let mut series = vec![self.windowed(f)];
+        if per_seed {
+            for (i, r) in self.reps.iter().enumerate() {
+                let (x, m) = self.per_rep(r, f);
+                let tag = if r.learned(self.window, self.criterion) {
+                    "learned"
+                } else {
+                    "did not learn"
+                };
+                series.push(Series {
+                    name: format!("seed {i} ({tag})"),
+                    x,
+                    mean: m,
+                    sd: None,
+                });
+            }
+        }
         LearningCurve {
             title: format!(
                 "{title} ({} sonar, averaged over {} trials)",
@@ -407,8 +478,60 @@ impl LabmateRecord {
             ),
             x_label: "trial".into(),
             y_label: y.into(),
-            series: vec![self.windowed(f)],
+            series,
         }
+    }
+
+    /// `curves.csv`: per seed and window of `window` trials, the window
+    /// means behind the plots (the seed's Figure 6 per seed).
+    fn curves_csv(&self) -> String {
+        let mut csv = String::from(
+            "rep,trial_end,collision_free,true_approach_free,mean_sq_td,mean_reward,units\n",
+        );
+        for (i, r) in self.reps.iter().enumerate() {
+            let mut end = 0;
+            for c in r.trials.chunks(self.window.max(1)) {
+                end += c.len();
+                let share = |g: fn(&TrialRow) -> bool| {
+                    mean(c.iter().map(|t| Real::from(u8::from(!g(t)))))
+                };
+                let _ = writeln!(
+                    csv,
+                    "{i},{end},{:.4},{:.4},{:.6e},{:.6e},{}",
+                    share(|t| t.collision),
+                    share(|t| t.true_approach),
+                    mean(c.iter().map(|t| t.mean_sq_td)),
+                    mean(c.iter().map(|t| t.mean_reward)),
+                    c.last().map_or(0, |t| t.units)
+                );
+            }
+        }
+        csv
+    }
+
+    /// `seeds.csv`: one row per seed: whether it learned, when, and how it
+    /// did on the test map.
+    fn seeds_csv(&self) -> String {
+        let mut csv = String::from(
+            "rep,trials,learned,trials_to_criterion,train_free_last_window,test_free,test_true_approach_free,test_speed_m_s,test_reach_m,units\n",
+        );
+        let dt = LabmateParams::default().dt;
+        for (i, r) in self.reps.iter().enumerate() {
+            let _ = writeln!(
+                csv,
+                "{i},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
+                r.trials.len(),
+                u8::from(r.learned(self.window, self.criterion)),
+                r.trials_to_criterion.map_or(String::new(), |t| t.to_string()),
+                r.free_rate_last(self.window),
+                r.test_free_rate(),
+                r.test_true_free_rate(),
+                r.test_step_m / dt,
+                r.test_reach_m,
+                r.rules.rules.len()
+            );
+        }
+        csv
     }
 }
 
@@ -417,6 +540,11 @@ const LABMATE_RECORD_DOCS: &str = r#"
 dcs.collision_free_rate_train_last100 | share of the last `window` training trials without an approach closer than 20 cm, mean over seeds
 dcs.collision_free_rate_test | share of test-map trials (learning off, prototype actions) without an approach, mean over seeds
 dcs.collision_free_rate_test_min | the worst seed's test-map collision-free share
+dcs.collision_free_rate_test_true | share of test-map trials in which the rim never came closer than 20 cm to an obstacle nor touched one (ground truth, whatever `dcs.approach`), mean over seeds
+dcs.seeds_learned | seeds that learned: the last `window` training trials at least `criterion` collision-free (the seed's "finally managed to learn a collision avoiding navigation policy")
+dcs.fraction_learned | `dcs.seeds_learned` over the seeds run (the seed's success measure: "in most of the experiments")
+dcs.trials_to_criterion_mean | mean (over the seeds that reached it) of the first trial at which the trailing window reached `criterion`; absent when no seed did
+dcs.unsensed_approach_rate_train | share of training trials with a ground-truth approach (rim closer than 20 cm, or contact) that the trigger did not end: approaches the robot did not sense (0 under `approach = "ground_truth"`)
 dcs.test_speed_m_s | mean speed on the test map (m/s; top speed 0.4): a robot that stands still is collision-free too
 dcs.test_reach_m | mean over test trials of the farthest distance from the trial's start (m), mean over seeds: circling on the spot stays below 1
 dcs.units | units (rules) after training, mean over seeds
@@ -445,6 +573,24 @@ impl Recorded for LabmateRecord {
                 .fold(Real::INFINITY, Real::min),
         );
         m.insert(
+            "dcs.collision_free_rate_test_true".into(),
+            mean(self.reps.iter().map(|r| r.test_true_free_rate())),
+        );
+        let learned = self
+            .reps
+            .iter()
+            .filter(|r| r.learned(w, self.criterion))
+            .count();
+        m.insert("dcs.seeds_learned".into(), learned as Real);
+        m.insert(
+            "dcs.fraction_learned".into(),
+            learned as Real / self.reps.len().max(1) as Real,
+        );
+        m.insert(
+            "dcs.unsensed_approach_rate_train".into(),
+            mean(self.reps.iter().map(|r| r.unsensed_rate())),
+        );
+        m.insert(
             "dcs.test_speed_m_s".into(),
             mean(self.reps.iter().map(|r| r.test_step_m)) / LabmateParams::default().dt,
         );
@@ -469,6 +615,10 @@ impl Recorded for LabmateRecord {
             .filter_map(|r| r.trials_to_criterion.map(|t| t as Real))
             .collect();
         m.insert("dcs.seeds_reaching_criterion".into(), reached.len() as Real);
+        m.insert(
+            "dcs.trials_to_criterion_mean".into(),
+            mean(reached.iter().copied()),
+        );
         m.insert("dcs.trials_to_criterion".into(), median(reached));
         m.retain(|_, v| v.is_finite());
         m
@@ -482,20 +632,24 @@ impl Recorded for LabmateRecord {
         serde_json::json!({
             "sonar": self.sonar,
             "window": self.window,
+            "criterion": self.criterion,
             "trials_to_criterion_per_seed": self.reps.iter().map(|r| r.trials_to_criterion).collect::<Vec<_>>(),
+            "learned_per_seed": self.reps.iter().map(|r| r.learned(self.window, self.criterion)).collect::<Vec<_>>(),
         })
     }
 
     fn files(&self) -> Vec<(String, Vec<u8>)> {
-        let mut csv = String::from("rep,trial,collision,steps,mean_sq_td,mean_reward,units\n");
+        let mut csv =
+            String::from("rep,trial,collision,true_approach,steps,mean_sq_td,mean_reward,units\n");
         for r in &self.reps {
             for t in &r.trials {
                 let _ = writeln!(
                     csv,
-                    "{},{},{},{},{:.6e},{:.6e},{}",
+                    "{},{},{},{},{},{:.6e},{:.6e},{}",
                     t.rep,
                     t.trial,
                     u8::from(t.collision),
+                    u8::from(t.true_approach),
                     t.steps,
                     t.mean_sq_td,
                     t.mean_reward,
@@ -503,7 +657,11 @@ impl Recorded for LabmateRecord {
                 );
             }
         }
-        let mut files = vec![("metrics.csv".to_string(), csv.into_bytes())];
+        let mut files = vec![
+            ("metrics.csv".to_string(), csv.into_bytes()),
+            ("curves.csv".to_string(), self.curves_csv().into_bytes()),
+            ("seeds.csv".to_string(), self.seeds_csv().into_bytes()),
+        ];
         // Replay (issue 17): repetition 0's drawn test trials, step by step.
         let mut steps = String::from(
             "rep,trial,step,x,y,theta,sonar1,sonar2,sonar3,sonar4,sonar5,sonar6,sonar7,sonar8,v,omega\n",
@@ -541,28 +699,28 @@ impl Recorded for LabmateRecord {
 
     fn render(&self, _scenario: &Scenario, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
         let mut out = armyant_plot::learning_curve(
-            &self.curve("Averaged squared TD error", "mean δ² per step", |t| {
+            &self.curve("Averaged squared TD error", "mean δ² per step", true, |t| {
                 t.mean_sq_td
             }),
             dir,
             "td_error",
         )?;
         out.extend(armyant_plot::learning_curve(
-            &self.curve("Averaged reinforcement", "mean r per step", |t| {
+            &self.curve("Averaged reinforcement", "mean r per step", true, |t| {
                 t.mean_reward
             }),
             dir,
             "reinforcement",
         )?);
         out.extend(armyant_plot::learning_curve(
-            &self.curve("Collision-free trials", "share of trials", |t| {
+            &self.curve("Collision-free trials", "share of trials", true, |t| {
                 Real::from(u8::from(!t.collision))
             }),
             dir,
             "collision_free",
         )?);
         out.extend(armyant_plot::learning_curve(
-            &self.curve("Units (rules)", "units", |t| t.units as Real),
+            &self.curve("Units (rules)", "units", false, |t| t.units as Real),
             dir,
             "units",
         )?);

@@ -197,7 +197,7 @@ pub(crate) fn crash(
 
 /// Checks a key naming one alternative of a [`Choice`]; `default` when
 /// absent, else an error naming the alternatives.
-fn choice<C: Choice>(
+pub(crate) fn choice<C: Choice>(
     ctx: &Ctx<'_>,
     key: &str,
     given: Option<&str>,

@@ -7,6 +7,9 @@ use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
 use crate::wire::ScenarioWire;
+use crate::family::classifier::choice;
+use armyant_core::Choice;
+use armyant_envs::labmate::{Approach, Phi, Reflex};
 use serde::{Deserialize, Serialize};
 
 /// The `[dcs]` table as written.
@@ -32,15 +35,31 @@ pub struct DcsWire {
     /// learned.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub criterion: Option<f64>,
-    /// End training at the first trial where the trailing window reaches
-    /// `criterion` (the seed ends training when avoidance is learned).
+    /// How long training runs: `"fixed"` (all `scenario.trials` trials, the
+    /// seed's protocol) or `"until_criterion"` (stop at the first trial
+    /// whose trailing window reaches `stop_criterion`); labmate only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stop_at_criterion: Option<bool>,
-    /// With `stop_at_criterion`, the trailing window's collision-free share
-    /// at which training ends (default: `criterion`); may be stricter than
-    /// `criterion`, which `trials_to_criterion` still counts to.
+    pub training: Option<String>,
+    /// With `training = "until_criterion"`, the trailing window's
+    /// collision-free share at which training ends (default: `criterion`);
+    /// may be stricter than `criterion`, which `trials_to_criterion` still
+    /// counts to.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stop_criterion: Option<f64>,
+    /// What ends a trial as an approach: `"sensed"` (a bumper or a front
+    /// sonar below 20 cm), `"sensed_all"` (a bumper or any sonar),
+    /// `"ground_truth"` (the simulator's rim clearance); labmate only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub approach: Option<String>,
+    /// The orientation reflex: `"rotate"` (on the spot until the front
+    /// sonars read free space) or `"back_off"` (first back away down the
+    /// simulator's clearance gradient); labmate only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reflex: Option<String>,
+    /// The transform φ of the evaluation `W`: `"log"`, `"linear"` or
+    /// `"power"` (with `phi_exponent`); labmate only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi: Option<String>,
     /// Reinforcement per step for forward speed (0 = the seed's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_bonus: Option<f64>,
@@ -48,8 +67,8 @@ pub struct DcsWire {
     /// seed's); labmate only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub straight_bonus: Option<f64>,
-    /// Exponent `p` of the φ transform `clip((x − x_min)/(x_max − x_min))^p`
-    /// (1 = SPEC §8's linear φ); labmate only.
+    /// Exponent `p` of `phi = "power"`: `φ = clip((x − x_min)/(x_max −
+    /// x_min))^p`; labmate, `phi = "power"` only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phi_exponent: Option<f64>,
     /// Lowest forward speed (m/s; top speed 0.4); labmate only.
@@ -163,6 +182,33 @@ impl TestStarts {
     }
 }
 
+/// How long the Labmate trains (a reconstruction choice, issue 15).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Training {
+    /// All `scenario.trials` trials. The default: the seed trains for a
+    /// length ("In our experiments training took between 1000 and 10 000
+    /// trials", §4.4) and reads the end of training off the curves ("End of
+    /// training is indicated by the averaged TD-error approaching a
+    /// minimum, the averaged reinforcement approaching its maximum, and of
+    /// course, avoidance of collision").
+    Fixed,
+    /// Stop at the first trial whose trailing `window` reaches
+    /// `stop_criterion` (armyant's protocol before issue 15; not in the
+    /// seed).
+    UntilCriterion,
+}
+
+impl Choice for Training {
+    const ALL: &'static [Training] = &[Training::Fixed, Training::UntilCriterion];
+
+    fn name(self) -> &'static str {
+        match self {
+            Training::Fixed => "fixed",
+            Training::UntilCriterion => "until_criterion",
+        }
+    }
+}
+
 /// What a `[dcs]` scenario learns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DcsTask {
@@ -214,15 +260,21 @@ pub struct DcsConfig {
     pub window: usize,
     /// Collision-free share that counts as learned (labmate).
     pub criterion: f64,
-    /// End training once the criterion is reached (labmate).
-    pub stop_at_criterion: bool,
-    /// Share at which training ends when `stop_at_criterion` (labmate).
+    /// How long training runs (labmate).
+    pub training: Training,
+    /// Share at which training ends under `until_criterion` (labmate).
     pub stop_criterion: f64,
+    /// What ends a trial as an approach (labmate).
+    pub approach: Approach,
+    /// The orientation reflex (labmate).
+    pub reflex: Reflex,
+    /// The form of φ (labmate).
+    pub phi: Phi,
     /// Forward-speed reinforcement weight (labmate).
     pub speed_bonus: f64,
     /// Fast-and-straight reinforcement weight (labmate).
     pub straight_bonus: f64,
-    /// Exponent of φ (labmate).
+    /// Exponent of φ under `phi = power` (labmate).
     pub phi_exponent: f64,
     /// Lowest forward speed, m/s (labmate).
     pub min_speed: f64,
@@ -266,8 +318,12 @@ pub const DEFAULT_WINDOW: usize = 100;
 pub const DEFAULT_TEST_TRIALS: usize = 100;
 /// The issue's "≥ 90 % collision-free" bar.
 pub const DEFAULT_CRITERION: f64 = 0.9;
-/// The issue's "≤ ~150 units" (the seed used at most about 100).
-pub const DEFAULT_UNITS_MAX: i64 = 150;
+/// The seed's unit cap: "At most N_max = 100 neural units (rules) have been
+/// utilized" (§4.4).
+pub const DEFAULT_UNITS_MAX: i64 = 100;
+/// The exponent of `phi = "power"` when none is given (a concave φ; not in
+/// the seed).
+pub const DEFAULT_PHI_EXPONENT: f64 = 0.5;
 /// Distance-driven insertion: 2.5 m in the 8-D sonar space (about 0.9 m
 /// per sonar). The seed gives no value. Measured on `labmate-smoke` with
 /// 1,000 trials × 2 seeds: 1.0 m filled the 150-unit cap within 40 trials
@@ -347,7 +403,10 @@ impl DcsConfig {
             sonar,
             speed_bonus: self.speed_bonus,
             straight_bonus: self.straight_bonus,
+            phi: self.phi,
             phi_exponent: self.phi_exponent,
+            trigger: self.approach,
+            reflex: self.reflex,
             min_speed: self.min_speed,
             ..LabmateParams::default()
         }
@@ -368,8 +427,11 @@ impl FamilySpec for DcsConfig {
             ("sonar", w.sonar.is_some()),
             ("test_trials", w.test_trials.is_some()),
             ("criterion", w.criterion.is_some()),
-            ("stop_at_criterion", w.stop_at_criterion.is_some()),
+            ("training", w.training.is_some()),
             ("stop_criterion", w.stop_criterion.is_some()),
+            ("approach", w.approach.is_some()),
+            ("reflex", w.reflex.is_some()),
+            ("phi", w.phi.is_some()),
             ("speed_bonus", w.speed_bonus.is_some()),
             ("straight_bonus", w.straight_bonus.is_some()),
             ("phi_exponent", w.phi_exponent.is_some()),
@@ -532,6 +594,44 @@ impl FamilySpec for DcsConfig {
             ));
         }
         let criterion = prob(ctx, "criterion", w.criterion, DEFAULT_CRITERION)?;
+        let training = choice(
+            ctx,
+            &key("training"),
+            w.training.as_deref(),
+            Training::Fixed,
+            "training protocol",
+        )?;
+        if training != Training::UntilCriterion {
+            ctx.reject_given(
+                "dcs",
+                &[("stop_criterion", w.stop_criterion.is_some())],
+                "dcs training",
+                training.name(),
+            )?;
+        }
+        let approach = choice(
+            ctx,
+            &key("approach"),
+            w.approach.as_deref(),
+            Approach::default(),
+            "approach trigger",
+        )?;
+        let reflex = choice(
+            ctx,
+            &key("reflex"),
+            w.reflex.as_deref(),
+            Reflex::default(),
+            "orientation reflex",
+        )?;
+        let phi = choice(ctx, &key("phi"), w.phi.as_deref(), Phi::default(), "phi form")?;
+        if phi != Phi::Power {
+            ctx.reject_given(
+                "dcs",
+                &[("phi_exponent", w.phi_exponent.is_some())],
+                "dcs phi",
+                phi.name(),
+            )?;
+        }
         Ok(DcsConfig {
             task,
             sonar,
@@ -542,11 +642,18 @@ impl FamilySpec for DcsConfig {
             )?,
             window: ctx.at_least_one(&key("window"), w.window, DEFAULT_WINDOW)?,
             criterion,
-            stop_at_criterion: w.stop_at_criterion.unwrap_or(false),
+            training,
             stop_criterion: prob(ctx, "stop_criterion", w.stop_criterion, criterion)?,
+            approach,
+            reflex,
+            phi,
             speed_bonus: ctx.non_negative_real(&key("speed_bonus"), w.speed_bonus, 0.0)?,
             straight_bonus: ctx.non_negative_real(&key("straight_bonus"), w.straight_bonus, 0.0)?,
-            phi_exponent: ctx.positive(&key("phi_exponent"), w.phi_exponent, 1.0)?,
+            phi_exponent: ctx.positive(
+                &key("phi_exponent"),
+                w.phi_exponent,
+                DEFAULT_PHI_EXPONENT,
+            )?,
             min_speed,
             test_starts,
             units_max,
@@ -601,11 +708,18 @@ impl FamilySpec for DcsConfig {
                 w.sonar = Some(c.sonar.name().to_string());
                 w.test_trials = Some(c.test_trials as i64);
                 w.criterion = Some(c.criterion);
-                w.stop_at_criterion = Some(c.stop_at_criterion);
-                w.stop_criterion = Some(c.stop_criterion);
+                w.training = Some(c.training.name().to_string());
+                if c.training == Training::UntilCriterion {
+                    w.stop_criterion = Some(c.stop_criterion);
+                }
+                w.approach = Some(c.approach.name().to_string());
+                w.reflex = Some(c.reflex.name().to_string());
+                w.phi = Some(c.phi.name().to_string());
+                if c.phi == Phi::Power {
+                    w.phi_exponent = Some(c.phi_exponent);
+                }
                 w.speed_bonus = Some(c.speed_bonus);
                 w.straight_bonus = Some(c.straight_bonus);
-                w.phi_exponent = Some(c.phi_exponent);
                 w.min_speed = Some(c.min_speed);
                 w.test_starts = Some(c.test_starts.name().to_string());
                 w.prior_speed = Some(c.prior_speed);

@@ -17,7 +17,7 @@ use armyant_ros::LabmateRobot;
 use armyant_ros::drive::{Control, DriveOptions, Reading};
 use armyant_ros::msg::Twist;
 use armyant_scenario::Family;
-use armyant_scenario::family::dcs::{DcsConfig, DcsTask, Sonar};
+use armyant_scenario::family::dcs::{DcsConfig, DcsTask};
 use armyant_sim::Pose;
 use std::path::Path;
 use std::time::Duration;
@@ -52,20 +52,13 @@ pub fn labmate_config(family: &Family) -> Option<&DcsConfig> {
 /// sensors bring their own noise), placed where `armyant run`'s first test
 /// trial starts for `(seed, rep)` (or at `--start`).
 pub fn setup(config: &DcsConfig, ros: &RosArgs, seed: u64) -> Result<LabmateSetup, CliError> {
-    let sonar = match config.sonar {
-        Sonar::Ideal => SonarModel::ideal(),
-        Sonar::Realistic => SonarModel::realistic(),
-    };
+    let base = config.labmate_params();
     let params = LabmateParams {
         sonar: SonarModel {
             noise: 0.0,
-            ..sonar
+            ..base.sonar
         },
-        speed_bonus: config.speed_bonus,
-        straight_bonus: config.straight_bonus,
-        phi_exponent: config.phi_exponent,
-        min_speed: config.min_speed,
-        ..LabmateParams::default()
+        ..base
     };
     let map = LabmateMap::builtin(&ros.map).map_err(bad)?;
     let mut env = Labmate::new(params, map).map_err(bad)?;
