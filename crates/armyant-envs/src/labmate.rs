@@ -165,6 +165,12 @@ const REFLEX_CREEP_STEPS: usize = 40;
 /// the first contact (to within 2⁻⁴⁰ of the move), so its bumper reads a
 /// contact within this margin.
 const CONTACT_M: Real = 1e-3;
+/// The front half of the rim: a forward move (turning at most 0.5 rad per
+/// step) can only touch what lies there.
+const FRONT_HALF: Bumper = Bumper {
+    center: 0.0,
+    half_width: FRAC_PI_2,
+};
 
 /// Errors of the Labmate.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -657,9 +663,10 @@ impl Labmate {
             };
             let s = self.sense(p, rng);
             let nearest = FRONT.iter().map(|&i| s[i]).fold(Real::INFINITY, Real::min);
-            // The front bumper is a front sensor too: a contact the sonars
-            // miss (a wall's end between two beams) keeps it pressed.
-            let touching = self.bumpers[0].pressed(&self.world, p, self.params.radius + CONTACT_M);
+            // The bumper is a front sensor too: a contact the sonars miss
+            // (a wall's end between two beams) must be behind the front
+            // half, where a forward move cannot press it again.
+            let touching = FRONT_HALF.pressed(&self.world, p, self.params.radius + CONTACT_M);
             if nearest > self.params.free_space && !touching {
                 return p;
             }
