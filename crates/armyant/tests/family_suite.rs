@@ -97,6 +97,8 @@ const ENTRAINMENT: &[&str] = &[
 const SWEEP: &[&str] = &["metrics.csv", "plots/omega_ratio", "plots/amplitude"];
 const LABMATE: &[&str] = &[
     "metrics.csv",
+    "curves.csv",
+    "seeds.csv",
     "labmate_steps.csv",
     "world.json",
     "rules/rep-*.json",

@@ -382,10 +382,19 @@ impl RepRecord {
         1.0 - self.test_true_approaches as Real / self.test_trials.max(1) as Real
     }
 
-    /// Whether this seed learned: its last `window` training trials were at
-    /// least `criterion` collision-free (the seed: "the simulated Labmate
-    /// finally managed to learn a collision avoiding navigation policy").
-    fn learned(&self, window: usize, criterion: Real) -> bool {
+    /// Whether this seed learned: some trailing window of `window`
+    /// training trials was at least `criterion` collision-free (the seed:
+    /// "training took between 1000 and 10 000 trials"; "the simulated
+    /// Labmate finally managed to learn a collision avoiding navigation
+    /// policy").
+    fn learned(&self) -> bool {
+        self.trials_to_criterion.is_some()
+    }
+
+    /// Whether what was learned held: the last `window` training trials
+    /// were still at least `criterion` collision-free (the seed: the
+    /// controller "behaves stable, i.e. does not show sudden breakdowns").
+    fn held(&self, window: usize, criterion: Real) -> bool {
         self.trials.len() >= window && self.free_rate_last(window) >= criterion
     }
 
@@ -458,10 +467,10 @@ impl LabmateRecord {
         if per_seed {
             for (i, r) in self.reps.iter().enumerate() {
                 let (x, m) = self.per_rep(r, f);
-                let tag = if r.learned(self.window, self.criterion) {
-                    "learned"
-                } else {
-                    "did not learn"
+                let tag = match (r.trials_to_criterion, r.held(self.window, self.criterion)) {
+                    (Some(t), true) => format!("learned at {t}, held"),
+                    (Some(t), false) => format!("learned at {t}, broke down"),
+                    (None, _) => "never learned".to_string(),
                 };
                 series.push(Series {
                     name: format!("seed {i} ({tag})"),
@@ -513,15 +522,16 @@ impl LabmateRecord {
     /// did on the test map.
     fn seeds_csv(&self) -> String {
         let mut csv = String::from(
-            "rep,trials,learned,trials_to_criterion,train_free_last_window,test_free,test_true_approach_free,test_speed_m_s,test_reach_m,units\n",
+            "rep,trials,learned,held,trials_to_criterion,train_free_last_window,test_free,test_true_approach_free,test_speed_m_s,test_reach_m,units\n",
         );
         let dt = LabmateParams::default().dt;
         for (i, r) in self.reps.iter().enumerate() {
             let _ = writeln!(
                 csv,
-                "{i},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
+                "{i},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
                 r.trials.len(),
-                u8::from(r.learned(self.window, self.criterion)),
+                u8::from(r.learned()),
+                u8::from(r.held(self.window, self.criterion)),
                 r.trials_to_criterion.map_or(String::new(), |t| t.to_string()),
                 r.free_rate_last(self.window),
                 r.test_free_rate(),
@@ -541,7 +551,8 @@ dcs.collision_free_rate_train_last100 | share of the last `window` training tria
 dcs.collision_free_rate_test | share of test-map trials (learning off, prototype actions) without an approach, mean over seeds
 dcs.collision_free_rate_test_min | the worst seed's test-map collision-free share
 dcs.collision_free_rate_test_true | share of test-map trials in which the rim never came closer than 20 cm to an obstacle nor touched one (ground truth, whatever `dcs.approach`), mean over seeds
-dcs.seeds_learned | seeds that learned: the last `window` training trials at least `criterion` collision-free (the seed's "finally managed to learn a collision avoiding navigation policy")
+dcs.seeds_learned | seeds that learned: some trailing window of `window` training trials at least `criterion` collision-free (the seed: "training took between 1000 and 10 000 trials")
+dcs.seeds_held | seeds whose last `window` training trials were still at least `criterion` collision-free: what was learned held to the end of training (the seed: "does not show sudden breakdowns")
 dcs.fraction_learned | `dcs.seeds_learned` over the seeds run (the seed's success measure: "in most of the experiments")
 dcs.trials_to_criterion_mean | mean (over the seeds that reached it) of the first trial at which the trailing window reached `criterion`; absent when no seed did
 dcs.unsensed_approach_rate_train | share of training trials with a ground-truth approach (rim closer than 20 cm, or contact) that the trigger did not end: approaches the robot did not sense (0 under `approach = "ground_truth"`)
@@ -576,12 +587,14 @@ impl Recorded for LabmateRecord {
             "dcs.collision_free_rate_test_true".into(),
             mean(self.reps.iter().map(|r| r.test_true_free_rate())),
         );
-        let learned = self
+        let learned = self.reps.iter().filter(|r| r.learned()).count();
+        let held = self
             .reps
             .iter()
-            .filter(|r| r.learned(w, self.criterion))
+            .filter(|r| r.held(w, self.criterion))
             .count();
         m.insert("dcs.seeds_learned".into(), learned as Real);
+        m.insert("dcs.seeds_held".into(), held as Real);
         m.insert(
             "dcs.fraction_learned".into(),
             learned as Real / self.reps.len().max(1) as Real,
@@ -634,7 +647,8 @@ impl Recorded for LabmateRecord {
             "window": self.window,
             "criterion": self.criterion,
             "trials_to_criterion_per_seed": self.reps.iter().map(|r| r.trials_to_criterion).collect::<Vec<_>>(),
-            "learned_per_seed": self.reps.iter().map(|r| r.learned(self.window, self.criterion)).collect::<Vec<_>>(),
+            "learned_per_seed": self.reps.iter().map(RepRecord::learned).collect::<Vec<_>>(),
+            "held_per_seed": self.reps.iter().map(|r| r.held(self.window, self.criterion)).collect::<Vec<_>>(),
         })
     }
 

@@ -18,7 +18,38 @@ sonar = "ideal"
 fn a_dcs_scenario_takes_the_documented_defaults() {
     let d = family_of!(LABMATE, Dcs);
     assert_eq!(d.sonar, Sonar::Ideal);
-    assert_eq!((d.window, d.units_max, d.lambda), (100, 150, 0.0));
+    assert_eq!((d.window, d.units_max, d.lambda), (100, 100, 0.0));
+    use armyant_envs::labmate::{Approach, Phi, Reflex};
+    use armyant_scenario::family::dcs::Training;
+    assert_eq!(
+        (d.approach, d.reflex, d.phi, d.training),
+        (Approach::Sensed, Reflex::Rotate, Phi::Log, Training::Fixed)
+    );
+}
+
+#[test]
+fn the_labmate_choices_refuse_unknown_names_and_keys_their_choice_ignores() {
+    let (v, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "approach = \"lidar\""));
+    assert_eq!(
+        v,
+        Violation::UnknownChoice {
+            choice: "approach trigger",
+            got: "lidar".into(),
+            expected: "sensed, sensed_all, ground_truth".into(),
+        }
+    );
+    assert_eq!(key, "dcs.approach");
+    let (_, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "phi_exponent = 0.5"));
+    assert_eq!(key, "dcs.phi_exponent");
+    let (_, key, _) = violation(&LABMATE.replace("sonar = \"ideal\"", "stop_criterion = 0.95"));
+    assert_eq!(key, "dcs.stop_criterion");
+    let ok = LABMATE.replace(
+        "sonar = \"ideal\"",
+        "phi = \"power\"\nphi_exponent = 0.3\ntraining = \"until_criterion\"\nstop_criterion = 0.95\nreflex = \"back_off\"",
+    );
+    let first = load(&ok).unwrap();
+    let again = load(&first.resolved_toml).unwrap();
+    assert_eq!(first.scenario, again.scenario);
 }
 
 #[test]
