@@ -77,7 +77,8 @@ pub enum Approach {
 }
 
 impl armyant_core::Choice for Approach {
-    const ALL: &'static [Approach] = &[Approach::Sensed, Approach::SensedAll, Approach::GroundTruth];
+    const ALL: &'static [Approach] =
+        &[Approach::Sensed, Approach::SensedAll, Approach::GroundTruth];
 
     fn name(self) -> &'static str {
         match self {

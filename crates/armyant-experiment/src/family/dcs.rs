@@ -501,9 +501,8 @@ impl LabmateRecord {
             let mut end = 0;
             for c in r.trials.chunks(self.window.max(1)) {
                 end += c.len();
-                let share = |g: fn(&TrialRow) -> bool| {
-                    mean(c.iter().map(|t| Real::from(u8::from(!g(t)))))
-                };
+                let share =
+                    |g: fn(&TrialRow) -> bool| mean(c.iter().map(|t| Real::from(u8::from(!g(t)))));
                 let _ = writeln!(
                     csv,
                     "{i},{end},{:.4},{:.4},{:.6e},{:.6e},{}",
@@ -532,7 +531,8 @@ impl LabmateRecord {
                 r.trials.len(),
                 u8::from(r.learned()),
                 u8::from(r.held(self.window, self.criterion)),
-                r.trials_to_criterion.map_or(String::new(), |t| t.to_string()),
+                r.trials_to_criterion
+                    .map_or(String::new(), |t| t.to_string()),
                 r.free_rate_last(self.window),
                 r.test_free_rate(),
                 r.test_true_free_rate(),
@@ -713,9 +713,12 @@ impl Recorded for LabmateRecord {
 
     fn render(&self, _scenario: &Scenario, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
         let mut out = armyant_plot::learning_curve(
-            &self.curve("Averaged squared TD error", "mean δ² per step", true, |t| {
-                t.mean_sq_td
-            }),
+            &self.curve(
+                "Averaged squared TD error",
+                "mean δ² per step",
+                true,
+                |t| t.mean_sq_td,
+            ),
             dir,
             "td_error",
         )?;

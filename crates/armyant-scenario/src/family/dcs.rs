@@ -6,8 +6,8 @@
 use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
-use crate::wire::ScenarioWire;
 use crate::family::classifier::choice;
+use crate::wire::ScenarioWire;
 use armyant_core::Choice;
 use armyant_envs::labmate::{Approach, Phi, Reflex};
 use serde::{Deserialize, Serialize};
@@ -623,7 +623,13 @@ impl FamilySpec for DcsConfig {
             Reflex::default(),
             "orientation reflex",
         )?;
-        let phi = choice(ctx, &key("phi"), w.phi.as_deref(), Phi::default(), "phi form")?;
+        let phi = choice(
+            ctx,
+            &key("phi"),
+            w.phi.as_deref(),
+            Phi::default(),
+            "phi form",
+        )?;
         if phi != Phi::Power {
             ctx.reject_given(
                 "dcs",
