@@ -106,6 +106,8 @@ const SWEEP: &[&str] = &[
 ];
 const LABMATE: &[&str] = &[
     "metrics.csv",
+    "curves.csv",
+    "seeds.csv",
     "labmate_steps.csv",
     "world.json",
     "rules/rep-*.json",
