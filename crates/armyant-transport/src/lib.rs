@@ -51,7 +51,7 @@ pub mod wire;
 #[cfg(feature = "zenoh")]
 pub mod zenoh;
 
-pub use local::{BusStats, FaultModel, LocalBus, LocalEndpoint};
+pub use local::{BusStats, FaultModel, INBOX_CAPACITY, LocalBus, LocalEndpoint};
 pub use transport::{Transport, TransportError};
 pub use wire::{
     Decoder, Delivery, DropCounts, DropReason, EncodeError, Encoder, FORMAT_VERSION, Header,

@@ -80,7 +80,17 @@ pub struct BusStats {
     pub lost: u64,
     /// Extra copies made by the fault model.
     pub duplicated: u64,
+    /// Deliveries refused by a full inbox ([`INBOX_CAPACITY`]): an agent
+    /// that stops reading (one at the goal while the others go on) would
+    /// otherwise hold every frame sent to it.
+    #[serde(default)]
+    pub overflowed: u64,
 }
+
+/// Frames an endpoint's inbox holds before it refuses new ones, as a full
+/// receive buffer does (tail drop, counted in [`BusStats::overflowed`]).
+/// Far above what an agent that reads every step ever holds.
+pub const INBOX_CAPACITY: usize = 1 << 16;
 
 /// Frames due at one tick: (recipient, frame), in scheduling order.
 type InFlight = Vec<(AgentId, Arc<[u8]>)>;
@@ -179,7 +189,8 @@ impl LocalBus {
     /// Moves the clock one tick on and delivers every frame now due, in the
     /// order it was scheduled.
     pub fn advance(&self) {
-        let mut hub = self.hub();
+        let mut guard = self.hub();
+        let hub = &mut *guard;
         hub.now += 1;
         let now = hub.now;
         while let Some(entry) = hub.pending.first_entry() {
@@ -189,7 +200,11 @@ impl LocalBus {
             let due = entry.remove();
             for (to, frame) in due {
                 if let Some(inbox) = hub.inboxes.get_mut(&to) {
-                    inbox.push_back(frame);
+                    if inbox.len() < INBOX_CAPACITY {
+                        inbox.push_back(frame);
+                    } else {
+                        hub.stats.overflowed += 1;
+                    }
                 }
             }
         }
@@ -283,6 +298,20 @@ impl Transport for LocalEndpoint {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_inbox_nobody_reads_is_bounded_and_counts_what_it_refused() {
+        let bus = LocalBus::new(FaultModel::perfect(), armyant_core::SeedStreams::new(1).stream("bus"));
+        let (mut a, _b) = (bus.endpoint(AgentId(0)), bus.endpoint(AgentId(1)));
+        let extra = 10;
+        for _ in 0..INBOX_CAPACITY + extra {
+            a.send_to(AgentId(1), b"x").unwrap();
+            bus.advance();
+        }
+        let stats = bus.stats();
+        assert_eq!(stats.overflowed, extra as u64);
+        assert_eq!(stats.deliveries, (INBOX_CAPACITY + extra) as u64);
+    }
     use armyant_core::SeedStreams;
 
     fn bus(f: FaultModel) -> LocalBus {

@@ -446,6 +446,7 @@ pub fn run_with(
             b.deliveries += run.bus.deliveries;
             b.lost += run.bus.lost;
             b.duplicated += run.bus.duplicated;
+            b.overflowed += run.bus.overflowed;
             for (agent, rules) in run.rules.into_iter().enumerate() {
                 record.rules.push((m, agent, rules));
             }
@@ -701,6 +702,7 @@ dlcs | DLCS agents over a perfect in-process bus
 lcs | the same agents (same initial rules, same starts) with passing off: isolated LCSs
 dlcs_faulty | DLCS agents over a faulty bus (loss, duplication, delay, jitter) with an intruder flooding bad frames
 net.dropped_<reason> | frames dropped by the agents' decoders, by reason, over all modes and seeds
+net.bus_overflowed | deliveries refused by a full inbox (armyant_transport::INBOX_CAPACITY frames; an agent at the goal stops reading), every mode
 net.faulty_bus_lost | deliveries the faulty bus lost
 net.faulty_bus_duplicated | deliveries the faulty bus duplicated
 "#;
@@ -729,6 +731,10 @@ impl Recorded for DlcsRecord {
         for (reason, n) in drops.iter() {
             s.insert(format!("net.dropped_{reason}"), n as Real);
         }
+        s.insert(
+            "net.bus_overflowed".into(),
+            self.bus.values().map(|b| b.overflowed as Real).sum(),
+        );
         if let Some(b) = self.bus.get("dlcs_faulty") {
             s.insert("net.faulty_bus_lost".into(), b.lost as Real);
             s.insert("net.faulty_bus_duplicated".into(), b.duplicated as Real);
