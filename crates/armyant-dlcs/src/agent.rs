@@ -523,6 +523,11 @@ impl<T: Transport> DlcsAgent<T> {
         &self.stats
     }
 
+    /// Frames the channel handed to its transport.
+    pub fn frames_sent(&self) -> armyant_transport::SentFrames {
+        self.channel.sent()
+    }
+
     /// Frames the channel dropped, by reason.
     pub fn drops(&self) -> &DropCounts {
         self.channel.drops()

@@ -75,6 +75,9 @@ pub enum ExperimentError {
     /// A distributed module composition lost its transport.
     #[error("module composition failed: {0}")]
     Composition(String),
+    /// No swarm key was configured and none could be drawn.
+    #[error(transparent)]
+    Key(#[from] armyant_transport::KeyError),
     /// The worker pool could not start.
     #[error("cannot start {threads} worker threads: {reason}")]
     Threads {

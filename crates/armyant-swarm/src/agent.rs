@@ -1,6 +1,6 @@
 //! One agent: a `DlcsAgent` driven by the world's control messages.
 
-use crate::protocol::{Ctl, WORLD, ctl_channel};
+use crate::protocol::{Ctl, WORLD};
 use crate::report::AgentReport;
 use crate::{Repetition, SwarmError};
 use armyant_core::AgentId;
@@ -8,7 +8,7 @@ use armyant_envs::animat::{AnimatSensors, interface};
 use armyant_experiment::family::dlcs as fam;
 use armyant_lcs::Message;
 use armyant_scenario::family::dlcs::DlcsConfig;
-use armyant_transport::Transport;
+use armyant_transport::{SecureChannel, SwarmKey, Transport};
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
@@ -36,16 +36,18 @@ impl Default for AgentOptions {
 
 /// Runs agent `id` of a `[dlcs]` scenario until the world says `End`;
 /// returns its report. Its classifier messages go over `net` (the DLCS
-/// swarm), the world's over `ctl` (the control swarm); both transports'
-/// local id must be `id`, and `epoch` must grow from one start of this
-/// agent to the next ([`crate::clock_epoch`]).
+/// swarm, authenticated with `key`), the world's over `ctl` (the control
+/// swarm's channel, [`crate::protocol::ctl_channel`], with the same key);
+/// both transports' local id must be `id`. The channel's epoch, used for
+/// both, must grow from one start of this agent to the next
+/// ([`crate::clock_epoch`]).
 pub fn run_agent<T: Transport>(
     config: &DlcsConfig,
+    key: &SwarmKey,
     at: Repetition,
     id: usize,
-    epoch: u64,
     net: T,
-    ctl: T,
+    mut ctl: SecureChannel<T>,
     opts: &AgentOptions,
 ) -> Result<AgentReport, SwarmError> {
     if id >= config.agents {
@@ -55,10 +57,10 @@ pub fn run_agent<T: Transport>(
         });
     }
     let streams = fam::rep_streams(at.seed, at.rep);
-    let mut agent = fam::make_agent(config, &streams, id, config.net.clone(), net, epoch)?;
+    let epoch = ctl.epoch();
+    let mut agent = fam::make_agent(config, key, &streams, id, config.net.clone(), net, epoch)?;
     agent.set_auto_receive(false);
     let mut rng = streams.stream(&format!("controller/agent-{id}"));
-    let mut ctl = ctl_channel(config, ctl, epoch);
     let mut msg = Message::zeros(interface::MESSAGE_LEN);
     let mut last_heard = Instant::now();
     let mut last_hello: Option<Instant> = None;
@@ -129,6 +131,8 @@ pub fn run_agent<T: Transport>(
                         .map(|(k, v)| (k.to_string(), v))
                         .collect(),
                     rules: agent.lcs().rules().to_text(),
+                    frames_broadcast: agent.frames_sent().broadcast,
+                    frames_directed: agent.frames_sent().directed,
                 });
             }
             Ctl::Hello | Ctl::Ready { .. } | Ctl::Action { .. } => {}

@@ -11,7 +11,11 @@
 //! agents' classifier messages go to each other directly, and the control
 //! swarm (`<swarm>-ctl`, [`protocol::ctl_swarm`]), where the world drives
 //! the agents ([`protocol::Ctl`]). Both are HMAC-authenticated with the
-//! swarm key.
+//! swarm key. There is no default key: in one process
+//! ([`local::run_local`]) a run without a configured key draws a random one
+//! of its own; `armyant run --processes` does the same and hands it to its
+//! children on their standard input; `armyant world` and `armyant agent`
+//! across hosts refuse to start without one.
 //!
 //! One time step `t`, for every agent still in its trial:
 //! 1. world → agent `Sync { expected }`: the agent receives until its
@@ -49,7 +53,7 @@ pub mod zenoh;
 
 pub use agent::{AgentOptions, run_agent};
 pub use local::run_local;
-pub use report::{AgentReport, PathReport, TrialReport, WorldReport, mode_run};
+pub use report::{Absence, AgentReport, PathReport, TrialReport, WorldReport, mode_run};
 pub use world::{WorldEvent, WorldOptions, run_world};
 
 use armyant_transport::{EncodeError, TransportError};

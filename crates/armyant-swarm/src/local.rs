@@ -3,15 +3,15 @@
 //! pump thread advances like a network's clock.
 
 use crate::agent::{AgentOptions, run_agent};
-use crate::protocol::WORLD;
+use crate::protocol::{WORLD, ctl_channel};
 use crate::report::{AgentReport, WorldReport, mode_run};
 use crate::world::{WorldEvent, WorldOptions, run_world};
 use crate::{Repetition, SwarmError};
 use armyant_core::{AgentId, SeedStreams};
-use armyant_experiment::family::dlcs::ModeRun;
+use armyant_experiment::family::dlcs::{ModeRun, configured_key as fam_key};
 use armyant_scenario::Scenario;
 use armyant_scenario::family::dlcs::DlcsConfig;
-use armyant_transport::{FaultModel, LocalBus};
+use armyant_transport::{FaultModel, LocalBus, SwarmKey};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
@@ -24,15 +24,22 @@ pub fn run_local_reports(
     at: Repetition,
 ) -> Result<(WorldReport, Vec<AgentReport>), SwarmError> {
     let n = config.agents;
+    let key = match fam_key(config) {
+        Some(k) => k,
+        None => SwarmKey::random().map_err(armyant_experiment::ExperimentError::from)?.0,
+    };
     // The buses draw nothing when perfect; their streams are their own.
     let streams = SeedStreams::new(at.seed).child("swarm-local");
     let net_bus = LocalBus::new(FaultModel::perfect(), streams.stream("net"));
     let ctl_bus = LocalBus::new(FaultModel::perfect(), streams.stream("ctl"));
-    let world_ctl = ctl_bus.endpoint(WORLD);
+    let world_ctl = ctl_channel(config, &key, ctl_bus.endpoint(WORLD), 0);
     let ends: Vec<_> = (0..n)
         .map(|i| {
             let id = AgentId(i as u32);
-            (net_bus.endpoint(id), ctl_bus.endpoint(id))
+            (
+                net_bus.endpoint(id),
+                ctl_channel(config, &key, ctl_bus.endpoint(id), 0),
+            )
         })
         .collect();
     // Patient: threads share the cores with whatever else runs.
@@ -56,11 +63,11 @@ pub fn run_local_reports(
             .into_iter()
             .enumerate()
             .map(|(i, (net, ctl))| {
-                let opts = &agent_opts;
-                s.spawn(move || run_agent(config, at, i, 0, net, ctl, opts))
+                let (opts, key) = (&agent_opts, &key);
+                s.spawn(move || run_agent(config, key, at, i, net, ctl, opts))
             })
             .collect();
-        let world = run_world(scenario, config, at, 0, world_ctl, &world_opts, &mut |e| {
+        let world = run_world(scenario, config, at, world_ctl, &world_opts, &mut |e| {
             if let WorldEvent::Gone(i) = e {
                 gone.push(i);
             }

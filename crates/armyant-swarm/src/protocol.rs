@@ -2,9 +2,8 @@
 //! swarm they travel on.
 
 use armyant_core::{AgentId, Real};
-use armyant_experiment::family::dlcs::swarm_key;
 use armyant_scenario::family::dlcs::DlcsConfig;
-use armyant_transport::{SecureChannel, Transport, swarm_id};
+use armyant_transport::{SecureChannel, SwarmKey, Transport, swarm_id};
 use serde::{Deserialize, Serialize};
 
 /// The world's agent id on the control swarm.
@@ -66,15 +65,16 @@ pub fn ctl_swarm(config: &DlcsConfig) -> String {
 }
 
 /// `transport` as a channel on the control swarm, authenticated with the
-/// scenario's swarm key, from `epoch`.
+/// run's swarm `key`, from `epoch`.
 pub fn ctl_channel<T: Transport>(
     config: &DlcsConfig,
+    key: &SwarmKey,
     transport: T,
     epoch: u64,
 ) -> SecureChannel<T> {
     SecureChannel::new(
         transport,
-        &swarm_key(config),
+        key,
         swarm_id(&ctl_swarm(config)),
         epoch,
     )

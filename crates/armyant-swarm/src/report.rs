@@ -52,6 +52,22 @@ pub struct WorldReport {
     pub ticks: u64,
     /// Control frames the world's decoder dropped, by reason.
     pub world_drops: BTreeMap<String, u64>,
+    /// Every time an agent did not answer in time and was marked gone, in
+    /// order (an agent may be gone, rejoin and go again).
+    #[serde(default)]
+    pub gone: Vec<Absence>,
+    /// Agents not present at the end of the run (gone and never back).
+    #[serde(default)]
+    pub missing: Vec<usize>,
+}
+
+/// An agent marked gone.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Absence {
+    /// The agent.
+    pub agent: usize,
+    /// The world's time step at which it was marked gone.
+    pub tick: u64,
 }
 
 /// An agent's report.
@@ -65,6 +81,12 @@ pub struct AgentReport {
     pub drops: BTreeMap<String, u64>,
     /// Its final rules, as a rule file.
     pub rules: String,
+    /// DLCS frames it handed to the network: broadcast.
+    #[serde(default)]
+    pub frames_broadcast: u64,
+    /// DLCS frames it handed to the network: sent to one agent.
+    #[serde(default)]
+    pub frames_directed: u64,
 }
 
 /// The `dlcs` mode's run of repetition `rep` of a scenario with `agents`
@@ -115,6 +137,11 @@ pub fn mode_run(
         )));
     }
     for r in by_agent {
+        // What an in-process perfect bus counts: a frame once as sent, and
+        // one delivery per other agent (broadcast) or one (directed).
+        out.bus.sent += r.frames_broadcast + r.frames_directed;
+        out.bus.deliveries +=
+            r.frames_broadcast * (agents.saturating_sub(1) as u64) + r.frames_directed;
         out.stats.merge(&r.stats);
         let drops = DropCounts::from_names(r.drops.iter().map(|(k, v)| (k.as_str(), *v)))
             .ok_or_else(|| bad("an agent's drop counters".into()))?;

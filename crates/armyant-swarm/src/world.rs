@@ -1,7 +1,7 @@
 //! The world: the multi-agent animat, serving its agents in lock step.
 
-use crate::protocol::{Ctl, ctl_channel};
-use crate::report::{PathReport, TrialReport, WorldReport};
+use crate::protocol::Ctl;
+use crate::report::{Absence, PathReport, TrialReport, WorldReport};
 use crate::{Repetition, SwarmError};
 use armyant_core::{AgentId, Real};
 use armyant_envs::animat::Wheels;
@@ -71,6 +71,9 @@ type Answer = (Wheels, u32, Vec<(u32, u32)>);
 struct World<'a, T> {
     ctl: SecureChannel<T>,
     present: Vec<bool>,
+    /// Every time an agent was marked gone: (agent, step).
+    gone: Vec<Absence>,
+    tick: u64,
     expected: Vec<u64>,
     timeout: Duration,
     events: &'a mut dyn FnMut(WorldEvent),
@@ -108,6 +111,10 @@ impl<T: Transport> World<'_, T> {
         }
         for &i in &waiting {
             self.present[i] = false;
+            self.gone.push(Absence {
+                agent: i,
+                tick: self.tick,
+            });
             (self.events)(WorldEvent::Gone(i));
         }
         Ok(from
@@ -154,23 +161,25 @@ impl<T: Transport> World<'_, T> {
 }
 
 /// Serves repetition `at` of a `[dlcs]` scenario to its agents over `ctl`
-/// (the control swarm; its local id must be [`crate::protocol::WORLD`]); `epoch` as for
-/// [`crate::run_agent`]. Tells `events` what happens; returns every
-/// agent's trials and paths once it has told every agent `End`.
+/// (the control swarm's channel, [`crate::protocol::ctl_channel`]; its
+/// local id must be [`crate::protocol::WORLD`]). Tells `events` what
+/// happens; returns every agent's trials and paths, and the agents that
+/// went missing, once it has told every agent `End`.
 pub fn run_world<T: Transport>(
     scenario: &Scenario,
     config: &DlcsConfig,
     at: Repetition,
-    epoch: u64,
-    ctl: T,
+    ctl: SecureChannel<T>,
     opts: &WorldOptions,
     events: &mut dyn FnMut(WorldEvent),
 ) -> Result<WorldReport, SwarmError> {
     let n = config.agents;
     let streams = fam::rep_streams(at.seed, at.rep);
     let mut w = World {
-        ctl: ctl_channel(config, ctl, epoch),
+        ctl,
         present: vec![false; n],
+        gone: Vec::new(),
+        tick: 0,
         expected: vec![0; n],
         timeout: opts.agent_timeout,
         events,
@@ -199,6 +208,7 @@ pub fn run_world<T: Transport>(
             .collect();
         while !env.all_done() {
             let started = Instant::now();
+            w.tick = tick;
             let active: Vec<usize> = (0..n)
                 .filter(|&i| !env.is_done(i) && w.present[i])
                 .collect();
@@ -300,6 +310,8 @@ pub fn run_world<T: Transport>(
         w.tell(i, &Ctl::End);
     }
     report.ticks = tick;
+    report.gone = std::mem::take(&mut w.gone);
+    report.missing = (0..n).filter(|&i| !w.present[i]).collect();
     report.world_drops = w
         .ctl
         .drops()

@@ -53,13 +53,16 @@ pub fn agent_transports(
 }
 
 /// The world's router listening on `endpoint`, and its control-swarm
-/// transport connected to it. Keep the router until the agents have
-/// read `End`.
+/// transport connected to it, retried for up to `patience` (others may be
+/// holding the router's pending connections: idle or hostile clients at
+/// the start must not stop the world). Keep the router until the agents
+/// have read `End`.
 pub fn world_transport(
     config: &DlcsConfig,
     endpoint: &str,
+    patience: Duration,
 ) -> Result<(ZenohRouter, ZenohTransport), SwarmError> {
     let router = ZenohRouter::start(&[endpoint.to_string()])?;
-    let ctl = client(&ctl_swarm(config), WORLD, endpoint)?;
+    let ctl = client_patient(&ctl_swarm(config), WORLD, endpoint, patience)?;
     Ok((router, ctl))
 }

@@ -46,6 +46,10 @@ fn assert_same(a: &DlcsRecord, b: &DlcsRecord) {
     assert_eq!(a.rows, b.rows, "agent trials differ");
     assert_eq!(a.paths, b.paths, "paths differ");
     assert_eq!(a.stats, b.stats, "network counters differ");
+    // Frames sent and delivered, as the in-process bus counts them (issue
+    // 21: a run over processes reported 0 messages).
+    assert_eq!(a.bus.get("dlcs"), b.bus.get("dlcs"), "bus counters differ");
+    assert!(a.bus["dlcs"].sent > 0);
     assert_eq!(a.summary(), b.summary(), "summary differs");
     let (fa, fb) = (a.files(), b.files());
     assert_eq!(
@@ -135,8 +139,12 @@ fn a_world_whose_agents_never_come_gives_up_naming_them() {
         &s,
         &c,
         Repetition { seed: 1, rep: 0 },
-        0,
-        bus.endpoint(armyant_swarm::protocol::WORLD),
+        armyant_swarm::protocol::ctl_channel(
+            &c,
+            &armyant_transport::SwarmKey::from_passphrase("t"),
+            bus.endpoint(armyant_swarm::protocol::WORLD),
+            0,
+        ),
         &opts,
         &mut |e| events.push(e),
     )

@@ -55,5 +55,5 @@ pub use local::{BusStats, FaultModel, LocalBus, LocalEndpoint};
 pub use transport::{Transport, TransportError};
 pub use wire::{
     Decoder, Delivery, DropCounts, DropReason, EncodeError, Encoder, FORMAT_VERSION, Header,
-    SWARM_KEY_ENV, SecureChannel, SwarmKey, swarm_id,
+    KeyError, MAX_EPOCH_AHEAD, SWARM_KEY_ENV, SecureChannel, SentFrames, SwarmKey, swarm_id,
 };

@@ -39,6 +39,13 @@ pub const DEFAULT_MAX_FRAME: usize = 64 * 1024;
 /// How many sequence numbers below the highest seen are still accepted
 /// (once each) from a sender, to tolerate reordering.
 pub const REPLAY_WINDOW: u64 = 64;
+/// How far a sender's epoch may be ahead of the receiver's clock (its own
+/// epoch plus the time since it started), in epoch units (microseconds for
+/// [`SecureChannel`]s started at the wall-clock time): 10 minutes. A frame
+/// beyond it is dropped as [`DropReason::FutureEpoch`], so that one frame
+/// claiming a huge epoch cannot make every later frame of that sender look
+/// like a replay of an older life.
+pub const MAX_EPOCH_AHEAD: u64 = 600_000_000;
 
 type HmacSha256 = Hmac<Sha256>;
 
@@ -67,6 +74,17 @@ impl SwarmKey {
         SwarmKey(h.finalize().into())
     }
 
+    /// A fresh random key from the operating system's generator (a run's
+    /// own key when none is configured), and its passphrase: 64 hex digits
+    /// from which [`SwarmKey::from_passphrase`] derives the same key, to
+    /// hand to other processes of the same run.
+    pub fn random() -> Result<(SwarmKey, String), KeyError> {
+        let mut bytes = [0u8; 32];
+        getrandom::fill(&mut bytes).map_err(|e| KeyError(e.to_string()))?;
+        let pass: String = bytes.iter().map(|b| format!("{b:02x}")).collect();
+        Ok((SwarmKey::from_passphrase(&pass), pass))
+    }
+
     /// The key from the passphrase in [`SWARM_KEY_ENV`], if set and non-empty.
     pub fn from_env() -> Option<SwarmKey> {
         std::env::var(SWARM_KEY_ENV)
@@ -75,6 +93,11 @@ impl SwarmKey {
             .map(|s| SwarmKey::from_passphrase(&s))
     }
 }
+
+/// The operating system's random generator failed.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("cannot draw a random swarm key: {0}")]
+pub struct KeyError(String);
 
 /// The 64-bit swarm identifier of a swarm name (the first 8 bytes of its
 /// SHA-256), carried in every header.
@@ -119,11 +142,14 @@ pub enum DropReason {
     Own,
     /// A sequence number already seen, too old, or an older epoch.
     Replayed,
+    /// An epoch further ahead of the receiver's clock than
+    /// [`MAX_EPOCH_AHEAD`].
+    FutureEpoch,
 }
 
 impl DropReason {
     /// Every reason, in a fixed order.
-    pub const ALL: [DropReason; 8] = [
+    pub const ALL: [DropReason; 9] = [
         DropReason::Oversized,
         DropReason::Malformed,
         DropReason::BadVersion,
@@ -132,6 +158,7 @@ impl DropReason {
         DropReason::Misaddressed,
         DropReason::Own,
         DropReason::Replayed,
+        DropReason::FutureEpoch,
     ];
 
     /// The snake-case name used in metrics (`net.dropped_<name>`).
@@ -145,6 +172,7 @@ impl DropReason {
             DropReason::Misaddressed => "misaddressed",
             DropReason::Own => "own",
             DropReason::Replayed => "replayed",
+            DropReason::FutureEpoch => "future_epoch",
         }
     }
 
@@ -155,7 +183,7 @@ impl DropReason {
 
 /// Dropped frames counted by reason.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct DropCounts([u64; 8]);
+pub struct DropCounts([u64; 9]);
 
 impl DropCounts {
     /// Frames dropped for `reason`.
@@ -363,6 +391,9 @@ pub struct Decoder {
     windows: HashMap<u32, Window>,
     drops: DropCounts,
     accepted: u64,
+    /// The receiver's epoch and when it was set: epochs beyond that plus
+    /// the time since plus [`MAX_EPOCH_AHEAD`] are refused (`None`: no bound).
+    clock: Option<(u64, std::time::Instant)>,
 }
 
 impl std::fmt::Debug for Decoder {
@@ -388,6 +419,7 @@ impl Decoder {
             windows: HashMap::new(),
             drops: DropCounts::default(),
             accepted: 0,
+            clock: None,
         }
     }
 
@@ -395,6 +427,22 @@ impl Decoder {
     pub fn with_max_frame(mut self, max: usize) -> Decoder {
         self.max_frame = max;
         self
+    }
+
+    /// Refuses epochs more than [`MAX_EPOCH_AHEAD`] ahead of `epoch` (the
+    /// receiver's own) plus the microseconds since this call, as
+    /// [`DropReason::FutureEpoch`]. [`SecureChannel::new`] sets it.
+    pub fn with_epoch_bound(mut self, epoch: u64) -> Decoder {
+        self.clock = Some((epoch, std::time::Instant::now()));
+        self
+    }
+
+    /// The largest epoch accepted now (`u64::MAX` without a bound).
+    fn epoch_limit(&self) -> u64 {
+        self.clock.map_or(u64::MAX, |(e, t)| {
+            let since = u64::try_from(t.elapsed().as_micros()).unwrap_or(u64::MAX);
+            e.saturating_add(since).saturating_add(MAX_EPOCH_AHEAD)
+        })
     }
 
     /// Decodes one frame, or says (and counts) why it was dropped.
@@ -440,6 +488,9 @@ impl Decoder {
         if !left.is_empty() {
             return Err(DropReason::Malformed);
         }
+        if header.epoch > self.epoch_limit() {
+            return Err(DropReason::FutureEpoch);
+        }
         let window = self.windows.entry(header.sender).or_insert(Window {
             epoch: header.epoch,
             highest: header.seq,
@@ -475,6 +526,16 @@ pub struct SecureChannel<T> {
     encoder: Encoder,
     decoder: Decoder,
     buf: Vec<u8>,
+    sent: SentFrames,
+}
+
+/// Frames a [`SecureChannel`] handed to its transport.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SentFrames {
+    /// Broadcast frames.
+    pub broadcast: u64,
+    /// Frames sent to one agent.
+    pub directed: u64,
 }
 
 impl<T: Transport> SecureChannel<T> {
@@ -485,9 +546,10 @@ impl<T: Transport> SecureChannel<T> {
         let me = transport.local_id();
         SecureChannel {
             encoder: Encoder::new(key, swarm, me, epoch),
-            decoder: Decoder::new(key, swarm, me),
+            decoder: Decoder::new(key, swarm, me).with_epoch_bound(epoch),
             transport,
             buf: Vec::new(),
+            sent: SentFrames::default(),
         }
     }
 
@@ -506,13 +568,17 @@ impl<T: Transport> SecureChannel<T> {
     /// Broadcasts `body` to every other agent.
     pub fn broadcast<P: Serialize>(&mut self, body: &P) -> Result<(), EncodeError> {
         self.encoder.encode_into(None, body, &mut self.buf)?;
-        Ok(self.transport.broadcast(&self.buf)?)
+        self.transport.broadcast(&self.buf)?;
+        self.sent.broadcast += 1;
+        Ok(())
     }
 
     /// Sends `body` to agent `to` only.
     pub fn send_to<P: Serialize>(&mut self, to: AgentId, body: &P) -> Result<(), EncodeError> {
         self.encoder.encode_into(Some(to), body, &mut self.buf)?;
-        Ok(self.transport.send_to(to, &self.buf)?)
+        self.transport.send_to(to, &self.buf)?;
+        self.sent.directed += 1;
+        Ok(())
     }
 
     /// The next good message, dropping (and counting) bad frames on the way;
@@ -529,6 +595,16 @@ impl<T: Transport> SecureChannel<T> {
     /// Drops counted so far.
     pub fn drops(&self) -> &DropCounts {
         self.decoder.drops()
+    }
+
+    /// This channel's epoch (as given to [`SecureChannel::new`]).
+    pub fn epoch(&self) -> u64 {
+        self.encoder.epoch
+    }
+
+    /// Frames handed to the transport so far.
+    pub fn sent(&self) -> SentFrames {
+        self.sent
     }
 
     /// Messages accepted so far.
@@ -611,12 +687,17 @@ mod tests {
         let mut me = Encoder::new(&k, swarm_id("s"), AgentId(2), 5);
         let f = me.encode(None, &1u32).unwrap();
         assert_eq!(d.decode::<u32>(&f), Err(DropReason::Own));
+        // from the future
+        let mut future = Encoder::new(&k, swarm_id("s"), AgentId(4), u64::MAX);
+        let f = future.encode(None, &1u32).unwrap();
+        let mut bounded = Decoder::new(&k, swarm_id("s"), AgentId(2)).with_epoch_bound(5);
+        assert_eq!(bounded.decode::<u32>(&f), Err(DropReason::FutureEpoch));
         // oversized
         let mut small = Decoder::new(&k, swarm_id("s"), AgentId(2)).with_max_frame(40);
         let f = e.encode(None, &vec![0u8; 64]).unwrap();
         assert_eq!(small.decode::<Vec<u8>>(&f), Err(DropReason::Oversized));
         for r in DropReason::ALL {
-            let c = d.drops().get(r) + small.drops().get(r);
+            let c = d.drops().get(r) + small.drops().get(r) + bounded.drops().get(r);
             let want = if matches!(r, DropReason::Malformed | DropReason::Unauthenticated) {
                 2
             } else {
@@ -644,6 +725,53 @@ mod tests {
             .collect();
         assert!(d.decode::<u32>(&later[99]).is_ok());
         assert_eq!(d.decode::<u32>(&later[0]), Err(DropReason::Replayed));
+    }
+
+    #[test]
+    fn an_epoch_far_in_the_future_is_refused_and_does_not_lock_the_sender_out() {
+        let k = SwarmKey::from_passphrase("test");
+        let s = swarm_id("s");
+        let mut d = Decoder::new(&k, s, AgentId(2)).with_epoch_bound(1_000);
+        let mut forged = Encoder::new(&k, s, AgentId(1), u64::MAX);
+        let f = forged.encode(None, &0u32).unwrap();
+        assert_eq!(d.decode::<u32>(&f), Err(DropReason::FutureEpoch));
+        let mut near = Encoder::new(&k, s, AgentId(1), 1_000 + MAX_EPOCH_AHEAD + 10_000_000);
+        let f = near.encode(None, &0u32).unwrap();
+        assert_eq!(d.decode::<u32>(&f), Err(DropReason::FutureEpoch));
+        assert_eq!(d.drops().get(DropReason::FutureEpoch), 2);
+        // The genuine sender, at a current epoch, still gets through.
+        let mut genuine = Encoder::new(&k, s, AgentId(1), 1_500);
+        assert!(d.decode::<u32>(&genuine.encode(None, &1u32).unwrap()).is_ok());
+        assert!(d.decode::<u32>(&genuine.encode(None, &2u32).unwrap()).is_ok());
+        // A channel bounds by its own epoch.
+        let bus = crate::LocalBus::new(
+            crate::FaultModel::perfect(),
+            armyant_core::SeedStreams::new(1).stream("bus"),
+        );
+        let mut a = SecureChannel::new(bus.endpoint(AgentId(0)), &k, s, 0);
+        let mut b = SecureChannel::new(bus.endpoint(AgentId(1)), &k, s, 0);
+        let mut intruder = bus.endpoint(AgentId(5));
+        let mut evil = Encoder::new(&k, s, AgentId(0), u64::MAX);
+        intruder
+            .send_to(AgentId(1), &evil.encode(None, &9u32).unwrap())
+            .unwrap();
+        bus.advance();
+        assert_eq!(b.poll::<u32>().unwrap(), None);
+        a.broadcast(&7u32).unwrap();
+        bus.advance();
+        assert_eq!(a.poll::<u32>().unwrap(), None);
+        assert_eq!(b.poll::<u32>().unwrap().map(|d| d.body), Some(7));
+        assert_eq!(b.drops().get(DropReason::FutureEpoch), 1);
+    }
+
+    #[test]
+    fn random_keys_differ_and_their_passphrases_derive_them() {
+        let (a, pa) = SwarmKey::random().unwrap();
+        let (b, pb) = SwarmKey::random().unwrap();
+        assert_ne!(pa, pb);
+        assert_eq!(pa.len(), 64);
+        assert_eq!(SwarmKey::from_passphrase(&pa).0, a.0);
+        assert_ne!(a.0, b.0);
     }
 
     #[test]

@@ -4,6 +4,21 @@
 //! parses the arguments, connects, spawns the processes and prints: the
 //! world one line per event and, last, its report as one JSON line; an
 //! agent its report as one JSON line.
+//!
+//! **The swarm key.** There is no default key. `armyant world` and
+//! `armyant agent` on their own (a swarm across hosts) take the scenario's
+//! `dlcs.swarm_key` or `ARMYANT_SWARM_KEY` and refuse to start without one.
+//! `armyant run --processes` and `armyant world --spawn` use the configured
+//! key, or else draw a random key for the run, and hand it to each child
+//! **on the child's standard input** (the hidden `--parent-stdin`), never on
+//! its command line: a command line is readable by every user of the
+//! machine (`ps`, `/proc/PID/cmdline`), and an environment variable stays
+//! readable (`/proc/PID/environ`) by the same user for the child's whole
+//! life and is inherited by anything it starts, while a pipe is read once
+//! by the one child it was made for. The same pipe carries the resolved
+//! scenario (so no copy is written to the temporary folder) and then stays
+//! open: its end means the parent is gone, and the child stops at once
+//! instead of waiting out its idle timeout.
 
 use crate::CliError;
 use anyhow::{Context, anyhow};
@@ -13,10 +28,11 @@ use armyant_scenario::family::dlcs::DlcsConfig;
 use armyant_swarm::{
     AgentOptions, AgentReport, Repetition, SwarmError, WorldOptions, WorldReport, zenoh,
 };
-use std::io::Write as _;
+use armyant_transport::SwarmKey;
+use std::io::{BufRead as _, Read as _, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
+use std::time::{Duration, Instant};
 
 /// `armyant agent`: run one DLCS agent as its own process.
 #[derive(Debug, clap::Args)]
@@ -38,6 +54,10 @@ pub struct AgentArgs {
     /// Give up when the world is silent this long (ms).
     #[arg(long, default_value_t = 30_000)]
     pub idle_timeout_ms: u64,
+    /// Started by another armyant process: the swarm key and the scenario
+    /// come on standard input (see the module docs).
+    #[arg(long, hide = true)]
+    pub parent_stdin: bool,
 }
 
 /// `armyant world`: serve the multi-agent animat to agent processes.
@@ -66,16 +86,148 @@ pub struct WorldArgs {
     /// Make every time step last at least this long (ms), to watch a run.
     #[arg(long, default_value_t = 0)]
     pub min_tick_ms: u64,
+    /// Started by another armyant process: the swarm key and the scenario
+    /// come on standard input (see the module docs).
+    #[arg(long, hide = true)]
+    pub parent_stdin: bool,
 }
 
-fn load(path: &Path) -> Result<(armyant_scenario::Scenario, DlcsConfig), CliError> {
-    let loaded =
-        armyant_scenario::load_file(path, &[]).map_err(|e| CliError::BadInput(anyhow!(e)))?;
+/// What a parent hands a child on its standard input: the swarm key's
+/// passphrase on one line, the resolved scenario's length in bytes on the
+/// next, then the scenario; the pipe then stays open until the parent ends.
+struct FromParent {
+    passphrase: String,
+    scenario: String,
+}
+
+/// Longest passphrase handed over a pipe.
+const MAX_PASSPHRASE: usize = 4096;
+
+fn read_line_capped(r: &mut impl std::io::BufRead, cap: usize) -> std::io::Result<String> {
+    let mut line = Vec::new();
+    r.take(cap as u64 + 1).read_until(b'\n', &mut line)?;
+    if line.last() != Some(&b'\n') || line.len() > cap {
+        return Err(std::io::Error::other("a line is missing or too long"));
+    }
+    line.pop();
+    String::from_utf8(line).map_err(std::io::Error::other)
+}
+
+/// Reads what the parent hands over, then watches the pipe: when it ends
+/// (the parent is gone, however it ended) this process stops.
+fn from_parent(who: String) -> Result<FromParent, CliError> {
+    let bad = |e: std::io::Error| {
+        CliError::Failed(anyhow!("{who}: cannot read the swarm key and scenario from the parent: {e}"))
+    };
+    let mut r = std::io::BufReader::new(std::io::stdin());
+    let passphrase = read_line_capped(&mut r, MAX_PASSPHRASE).map_err(bad)?;
+    let len: u64 = read_line_capped(&mut r, 32)
+        .map_err(bad)?
+        .parse()
+        .map_err(|e| bad(std::io::Error::other(format!("not a length: {e}"))))?;
+    if len > armyant_core::input::MAX_INPUT_BYTES {
+        return Err(bad(std::io::Error::other("the scenario is too large")));
+    }
+    let mut scenario = Vec::new();
+    (&mut r).take(len).read_to_end(&mut scenario).map_err(bad)?;
+    if scenario.len() as u64 != len {
+        return Err(bad(std::io::Error::other("the scenario ends early")));
+    }
+    let scenario = String::from_utf8(scenario).map_err(|e| bad(std::io::Error::other(e)))?;
+    std::thread::spawn(move || {
+        let _ = std::io::copy(&mut r, &mut std::io::sink());
+        // The binary, not a library: stopping the process is this thread's job.
+        eprintln!("{who}: the process that started this one is gone; stopping");
+        std::process::exit(1);
+    });
+    Ok(FromParent {
+        passphrase,
+        scenario,
+    })
+}
+
+/// Spawns `cmd` (which must take `--parent-stdin`) and hands it `key` and
+/// `scenario` on its standard input, keeping the pipe open in the child's
+/// handle (dropping or killing the [`Child`] closes it).
+fn spawn_child(cmd: &mut Command, key: &str, scenario: &str, what: &str) -> Result<Child, CliError> {
+    let mut child = cmd
+        .arg("--parent-stdin")
+        .stdin(Stdio::piped())
+        .spawn()
+        .with_context(|| format!("cannot start {what}"))
+        .map_err(CliError::Failed)?;
+    let handed = child.stdin.as_mut().map(|w| {
+        w.write_all(format!("{key}\n{}\n", scenario.len()).as_bytes())
+            .and_then(|()| w.write_all(scenario.as_bytes()))
+            .and_then(|()| w.flush())
+    });
+    if !matches!(handed, Some(Ok(()))) {
+        let _ = child.kill();
+        let _ = child.wait();
+        return Err(CliError::Failed(anyhow!("{what} did not take its swarm key")));
+    }
+    Ok(child)
+}
+
+/// The configured swarm key's passphrase: the scenario's `dlcs.swarm_key`,
+/// else `ARMYANT_SWARM_KEY`.
+fn configured_passphrase(config: &DlcsConfig) -> Option<String> {
+    config.swarm_key.clone().or_else(|| {
+        std::env::var(armyant_transport::SWARM_KEY_ENV)
+            .ok()
+            .filter(|s| !s.is_empty())
+    })
+}
+
+/// The configured passphrase, else a random one for this run only: for a
+/// parent that starts every member of the swarm itself.
+fn run_passphrase(config: &DlcsConfig) -> Result<String, CliError> {
+    match configured_passphrase(config) {
+        Some(p) if p.contains(['\n', '\r']) => Err(CliError::BadInput(anyhow!(
+            "the swarm key passphrase must be one line (it holds a line break)"
+        ))),
+        Some(p) => Ok(p),
+        None => Ok(SwarmKey::random()
+            .map_err(|e| CliError::Failed(e.into()))?
+            .1),
+    }
+}
+
+/// The error of a swarm across hosts started without a key.
+fn no_key(what: &str) -> CliError {
+    CliError::BadInput(anyhow!(
+        "{what}: no swarm key. A swarm across hosts must not speak with a known key: set \
+         `dlcs.swarm_key` in the scenario (`--set` does not reach the other hosts) or the \
+         environment variable {} to the same secret passphrase on every host{}",
+        armyant_transport::SWARM_KEY_ENV,
+        if what == "armyant world" {
+            " (or start the agents here with --spawn, which draws a key for the run)"
+        } else {
+            ""
+        }
+    ))
+}
+
+fn load(
+    path: &Path,
+    text: Option<&str>,
+) -> Result<(armyant_scenario::Scenario, DlcsConfig, String), CliError> {
+    let loaded = match text {
+        Some(t) => armyant_scenario::load_str(
+            t,
+            &path.display().to_string(),
+            path.parent().unwrap_or(Path::new(".")),
+            &[],
+        ),
+        None => armyant_scenario::load_file(path, &[]),
+    }
+    .map_err(|e| CliError::BadInput(anyhow!(e)))?;
+    let resolved = loaded.resolved_toml;
     let scenario = loaded.scenario;
     match &scenario.family {
         Family::Dlcs(c) => {
             let c = c.clone();
-            Ok((scenario, c))
+            Ok((scenario, c, resolved))
         }
         other => Err(CliError::BadInput(anyhow!(
             "{}: a `[dlcs]` scenario is needed, this is `{}`",
@@ -102,7 +254,17 @@ fn say(line: &str) {
 /// Runs one agent process until the world says `End` (or goes silent);
 /// prints its report, for `armyant run --processes`.
 pub fn agent(a: AgentArgs) -> Result<(), CliError> {
-    let (scenario, config) = load(&a.scenario)?;
+    let parent = if a.parent_stdin {
+        Some(from_parent(format!("agent {}", a.id))?)
+    } else {
+        None
+    };
+    let (scenario, config, _) = load(&a.scenario, parent.as_ref().map(|p| p.scenario.as_str()))?;
+    let passphrase = match parent {
+        Some(p) => p.passphrase,
+        None => configured_passphrase(&config).ok_or_else(|| no_key("armyant agent"))?,
+    };
+    let key = SwarmKey::from_passphrase(&passphrase);
     let id = a.id as usize;
     if id >= config.agents {
         return Err(failed(SwarmError::NoSuchAgent {
@@ -121,8 +283,8 @@ pub fn agent(a: AgentArgs) -> Result<(), CliError> {
     let epoch = armyant_swarm::clock_epoch();
     let (net, ctl) =
         zenoh::agent_transports(&config, id, &a.connect, opts.idle_timeout).map_err(failed)?;
-    let report =
-        armyant_swarm::run_agent(&config, at, id, epoch, net, ctl, &opts).map_err(failed)?;
+    let ctl = armyant_swarm::protocol::ctl_channel(&config, &key, ctl, epoch);
+    let report = armyant_swarm::run_agent(&config, &key, at, id, net, ctl, &opts).map_err(failed)?;
     say(&serde_json::to_string(&report).map_err(|e| CliError::Failed(e.into()))?);
     Ok(())
 }
@@ -142,12 +304,25 @@ impl Drop for Children {
 /// Serves one repetition of a `[dlcs]` scenario to agent processes; prints
 /// progress lines and, last, one JSON line with every agent's result.
 pub fn world(a: WorldArgs) -> Result<(), CliError> {
-    let (scenario, config) = load(&a.scenario)?;
+    let parent = if a.parent_stdin {
+        Some(from_parent("the world".into())?)
+    } else {
+        None
+    };
+    let (scenario, config, resolved) =
+        load(&a.scenario, parent.as_ref().map(|p| p.scenario.as_str()))?;
+    let passphrase = match parent {
+        Some(p) => p.passphrase,
+        None if a.spawn => run_passphrase(&config)?,
+        None => configured_passphrase(&config).ok_or_else(|| no_key("armyant world"))?,
+    };
+    let key = SwarmKey::from_passphrase(&passphrase);
     let at = Repetition {
         seed: a.seed.unwrap_or(scenario.seed),
         rep: a.rep,
     };
-    let (_router, ctl) = zenoh::world_transport(&config, &a.listen).map_err(failed)?;
+    let join = Duration::from_millis(a.join_timeout_ms);
+    let (_router, ctl) = zenoh::world_transport(&config, &a.listen, join).map_err(failed)?;
     let mut children = Children(Vec::new());
     if a.spawn {
         let exe = std::env::current_exe()
@@ -159,13 +334,13 @@ pub fn world(a: WorldArgs) -> Result<(), CliError> {
                 .arg(&a.scenario)
                 .args(["--id", &i.to_string(), "--connect", &a.listen])
                 .args(["--rep", &a.rep.to_string(), "--seed", &at.seed.to_string()])
-                .stdin(Stdio::null())
                 .stdout(Stdio::null());
-            children.0.push(
-                cmd.spawn()
-                    .context("cannot start an agent")
-                    .map_err(CliError::Failed)?,
-            );
+            children.0.push(spawn_child(
+                &mut cmd,
+                &passphrase,
+                &resolved,
+                &format!("agent {i}"),
+            )?);
         }
     }
     let opts = WorldOptions {
@@ -175,7 +350,8 @@ pub fn world(a: WorldArgs) -> Result<(), CliError> {
         ..WorldOptions::default()
     };
     let epoch = armyant_swarm::clock_epoch();
-    let report = armyant_swarm::run_world(&scenario, &config, at, epoch, ctl, &opts, &mut |e| {
+    let ctl = armyant_swarm::protocol::ctl_channel(&config, &key, ctl, epoch);
+    let report = armyant_swarm::run_world(&scenario, &config, at, ctl, &opts, &mut |e| {
         say(&e.to_string())
     })
     .map_err(failed)?;
@@ -197,15 +373,6 @@ pub fn world(a: WorldArgs) -> Result<(), CliError> {
 /// How long `armyant run --processes` waits for any line from a child
 /// before it gives up on the repetition.
 const SILENCE: Duration = Duration::from_secs(60);
-
-/// Deletes the scenario copy handed to the child processes.
-struct TempFile(PathBuf);
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
-}
 
 fn free_port() -> Result<u16, CliError> {
     std::net::TcpListener::bind("127.0.0.1:0")
@@ -249,10 +416,12 @@ fn who_name(who: Option<usize>) -> String {
 /// over Zenoh, one repetition after another. Returns the runs in the shape
 /// the in-process mode produces, for
 /// [`armyant_experiment::family::dlcs::run_with`]. The children get the
-/// resolved scenario (overrides applied) in a temporary file; every wait is
-/// bounded and the children are killed when this returns, however it
-/// returns. An agent the world reports gone, or a child that exits before
-/// its report, fails the run.
+/// swarm key (the configured one, else a random key for this run) and the
+/// resolved scenario (overrides applied) on their standard input (see the
+/// module docs: nothing is written to the temporary folder, and a child
+/// whose parent is gone stops); every wait is bounded and the children are
+/// killed when this returns, however it returns. An agent the world
+/// reports gone, or a child that exits before its report, fails the run.
 pub fn run_processes(
     loaded: &armyant_scenario::LoadedScenario,
     seed: u64,
@@ -268,38 +437,44 @@ pub fn run_processes(
     let exe = std::env::current_exe()
         .context("cannot find the armyant program")
         .map_err(CliError::Failed)?;
-    let nanos = SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let file = TempFile(std::env::temp_dir().join(format!(
-        "armyant-processes-{}-{nanos}.toml",
-        std::process::id()
-    )));
-    std::fs::write(&file.0, &loaded.resolved_toml)
-        .with_context(|| format!("cannot write {}", file.0.display()))
-        .map_err(CliError::Failed)?;
+    let member = Member {
+        exe,
+        name: PathBuf::from(&loaded.file),
+        resolved: loaded.resolved_toml.clone(),
+        passphrase: run_passphrase(config)?,
+    };
     (0..scenario.seeds)
-        .map(|rep| run_rep(&exe, &file.0, scenario, config, seed, rep))
+        .map(|rep| run_rep(&member, scenario, config, seed, rep))
         .collect()
 }
 
+/// What every child of `run --processes` is started with.
+struct Member {
+    exe: PathBuf,
+    /// The scenario's name in the children's messages.
+    name: PathBuf,
+    resolved: String,
+    passphrase: String,
+}
+
 fn run_rep(
-    exe: &Path,
-    file: &Path,
+    m: &Member,
     scenario: &armyant_scenario::Scenario,
     config: &DlcsConfig,
     seed: u64,
     rep: usize,
 ) -> Result<fam::ModeRun, CliError> {
+    let (exe, file) = (&m.exe, &m.name);
     let n = config.agents;
     let endpoint = format!("tcp/127.0.0.1:{}", free_port()?);
     let (seed_s, rep_s) = (seed.to_string(), rep.to_string());
     let spawn = |cmd: &mut Command, what: String| {
-        cmd.stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .spawn()
-            .with_context(|| format!("cannot start {what}"))
-            .map_err(CliError::Failed)
+        spawn_child(
+            cmd.stdout(Stdio::piped()),
+            &m.passphrase,
+            &m.resolved,
+            &what,
+        )
     };
     let (tx, rx) = std::sync::mpsc::channel::<Line>();
     let mut children = Children(Vec::with_capacity(n + 1));

@@ -10,6 +10,8 @@ use std::sync::mpsc;
 use std::time::Duration;
 
 const EXE: &str = env!("CARGO_BIN_EXE_armyant");
+/// The test swarm's key (a swarm across processes started by hand needs one).
+const KEY: &str = "multiprocess-test-secret";
 
 /// Kills every child on drop, so a failing test leaves no process behind.
 struct Procs(Vec<Child>);
@@ -38,7 +40,7 @@ fn scenario(dir: &Path, max_steps: u32, trials: u32) -> std::path::PathBuf {
             "[scenario]\nname = \"dlcs-four\"\ndescription = \"four agents\"\nseed = 3\n\
              seeds = 1\ntrials = {trials}\ntrajectory_reps = 0\n\n[dlcs]\nagents = 4\n\
              max_steps = {max_steps}\ncompare_isolated = false\nrun_faulty = false\n\
-             swarm = \"mp{}\"\n",
+             swarm = \"mp{}\"\nswarm_key = \"{KEY}\"\n",
             std::process::id()
         ),
     )

@@ -35,10 +35,6 @@ use std::path::{Path, PathBuf};
 
 family_run!(DlcsConfig => DlcsRecord);
 
-/// The passphrase used when neither the scenario nor the environment gives
-/// a swarm key: fine for a simulation in one process, never for a network.
-pub const SIMULATION_KEY: &str = "armyant-simulation-only";
-
 /// Largest frame an agent accepts: a DLCS message of the animat is under
 /// 100 bytes.
 pub const MAX_FRAME: usize = 4096;
@@ -139,19 +135,31 @@ pub struct DlcsRecord {
     pub goal_radius: Real,
 }
 
-/// The swarm key of a run: the scenario's `swarm_key`, else the passphrase
-/// in `ARMYANT_SWARM_KEY`, else [`SIMULATION_KEY`].
-pub fn swarm_key(config: &DlcsConfig) -> SwarmKey {
+/// The swarm key configured for a run: the scenario's `swarm_key`, else
+/// the passphrase in `ARMYANT_SWARM_KEY`; `None` when neither is set.
+/// There is no default key: a run in one process without one draws a
+/// random key of its own ([`run_key`]); a network needs one.
+pub fn configured_key(config: &DlcsConfig) -> Option<SwarmKey> {
     match &config.swarm_key {
-        Some(k) => SwarmKey::from_passphrase(k),
-        None => SwarmKey::from_env().unwrap_or_else(|| SwarmKey::from_passphrase(SIMULATION_KEY)),
+        Some(k) => Some(SwarmKey::from_passphrase(k)),
+        None => SwarmKey::from_env(),
+    }
+}
+
+/// The key of a run in one process: the configured one
+/// ([`configured_key`]), else a fresh random key for this run only (the
+/// results do not depend on the key's bytes).
+pub fn run_key(config: &DlcsConfig) -> Result<SwarmKey, ExperimentError> {
+    match configured_key(config) {
+        Some(k) => Ok(k),
+        None => Ok(SwarmKey::random()?.0),
     }
 }
 
 /// Frames an intruder without the key (or with a wrong swarm or version)
 /// sends every tick in the faulty mode: forged (a huge payment), wrong
 /// version, out-of-swarm, junk and oversized.
-fn intruder_frames(config: &DlcsConfig, tick: u64, encoder: &mut Encoder) -> Vec<Vec<u8>> {
+fn intruder_frames(key: &SwarmKey, tick: u64, encoder: &mut Encoder) -> Vec<Vec<u8>> {
     // A DLCS frame's body is a batch of messages.
     let rule = vec![armyant_dlcs::NetMessage::Payoff {
         rule: 0,
@@ -163,7 +171,7 @@ fn intruder_frames(config: &DlcsConfig, tick: u64, encoder: &mut Encoder) -> Vec
         out.push(f);
     }
     let mut other_swarm = Encoder::new(
-        &swarm_key(config),
+        key,
         swarm_id("not-this-swarm"),
         AgentId(u32::MAX),
         tick,
@@ -209,10 +217,12 @@ pub(crate) fn initial_rules(
     )
 }
 
-/// Agent `i` of a run over any transport, with rationing `net`; `epoch`
-/// must grow from one start of this agent to the next (0 in a simulation).
+/// Agent `i` of a run over any transport, with rationing `net`, speaking
+/// with `key`; `epoch` must grow from one start of this agent to the next
+/// (0 in a simulation).
 pub fn make_agent<T: Transport>(
     config: &DlcsConfig,
+    key: &SwarmKey,
     streams: &SeedStreams,
     i: usize,
     net: DlcsParams,
@@ -221,7 +231,7 @@ pub fn make_agent<T: Transport>(
 ) -> Result<DlcsAgent<T>, ExperimentError> {
     let channel = SecureChannel::new(
         transport,
-        &swarm_key(config),
+        key,
         swarm_id(&config.swarm),
         epoch,
     )
@@ -247,6 +257,7 @@ pub fn make_agent<T: Transport>(
 fn run_mode(
     scenario: &Scenario,
     config: &DlcsConfig,
+    key: &SwarmKey,
     seed: u64,
     rep: usize,
     mode: &'static str,
@@ -262,7 +273,7 @@ fn run_mode(
     let agents: Result<Vec<DlcsAgent<LocalEndpoint>>, _> = (0..config.agents)
         .map(|i| {
             let ep = bus.endpoint(AgentId(i as u32));
-            make_agent(config, &streams, i, net.clone(), ep, 0)
+            make_agent(config, key, &streams, i, net.clone(), ep, 0)
         })
         .collect();
     let mut agents = agents?;
@@ -337,7 +348,7 @@ fn run_mode(
                 }
             }
             if let Some(ep) = intruder_ep.as_mut() {
-                for f in intruder_frames(config, bus.now(), &mut forger) {
+                for f in intruder_frames(key, bus.now(), &mut forger) {
                     // The intruder's frames that the bus refuses (oversized)
                     // are refused: nothing to count on this side.
                     let _ = ep.broadcast(&f);
@@ -416,12 +427,13 @@ pub fn run_with(
         })
         .collect();
     let reps: Vec<usize> = (0..scenario.seeds).collect();
+    let key = run_key(config)?;
     let per_rep = par_map(opts.threads, &reps, progress, |&rep| {
         modes
             .iter()
             .map(|&m| match (m, outside.get(rep)) {
                 ("dlcs", Some(r)) => Ok(r.clone()),
-                _ => run_mode(scenario, config, seed, rep, m),
+                _ => run_mode(scenario, config, &key, seed, rep, m),
             })
             .collect::<Result<Vec<_>, _>>()
     })?;
@@ -906,6 +918,7 @@ mod tests {
             .map(|i| {
                 make_agent(
                     &c,
+                    &SwarmKey::from_passphrase("test"),
                     &streams,
                     i,
                     c.net.clone(),
