@@ -194,6 +194,16 @@ fn a_killed_agent_lets_the_others_go_on_and_a_restarted_one_rejoins() {
     }
     let tick = |l: &str| l["tick ".len()..].parse::<u64>().unwrap();
     assert!(tick(&back_at) > tick(&gone_at), "{gone_at} / {back_at}");
+    // The world's result says who went missing, and that it came back.
+    let v: serde_json::Value = serde_json::from_str(&last).unwrap();
+    let gone: Vec<u64> = v["gone"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| g["agent"].as_u64().unwrap())
+        .collect();
+    assert_eq!(gone, vec![3], "{}", v["gone"]);
+    assert_eq!(v["missing"], serde_json::json!([]));
     let status = procs.0[0].wait().unwrap();
     assert!(status.success());
 }
@@ -258,6 +268,15 @@ fn armyant_run_processes_writes_the_same_run_folder_as_in_process() {
     };
     let (sa, sb) = (summary(&a), summary(&b));
     assert_eq!(sa, sb);
+    // The frames sent and delivered too (they were 0 over processes).
+    let bus = |d: &Path| {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap())
+                .unwrap();
+        v["bus"]["dlcs"].clone()
+    };
+    assert_eq!(bus(&a), bus(&b));
+    assert!(bus(&b)["sent"].as_u64().unwrap() > 0, "{}", bus(&b));
     assert!(sa["dlcs.replaced_rules"].as_f64().unwrap() > 0.0, "{sa}");
     for f in [
         "metrics.csv",
@@ -282,4 +301,260 @@ fn armyant_run_processes_refuses_other_families() {
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("--processes runs `[dlcs]` scenarios only")
     );
+}
+
+/// A scenario without a swarm key: `agents` agents, `max_steps` steps.
+fn keyless(dir: &Path, agents: u32, max_steps: u32) -> std::path::PathBuf {
+    let p = dir.join("keyless.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "[scenario]\nname = \"dlcs-keyless\"\ndescription = \"no key\"\nseed = 3\n\
+             seeds = 1\ntrials = 1\ntrajectory_reps = 0\n\n[dlcs]\nagents = {agents}\n\
+             max_steps = {max_steps}\ncompare_isolated = false\nrun_faulty = false\n\
+             swarm = \"kl{}\"\n",
+            std::process::id()
+        ),
+    )
+    .unwrap();
+    p
+}
+
+/// `armyant ARGS` with `ARMYANT_SWARM_KEY` set to `key` (or removed).
+fn cmd(args: &[&OsStr], key: Option<&str>) -> Command {
+    let mut c = Command::new(EXE);
+    c.args(args);
+    match key {
+        Some(k) => c.env("ARMYANT_SWARM_KEY", k),
+        None => c.env_remove("ARMYANT_SWARM_KEY"),
+    };
+    c
+}
+
+use std::ffi::OsStr;
+
+#[test]
+fn a_swarm_across_hosts_without_a_key_refuses_to_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = keyless(dir.path(), 2, 10);
+    let port = free_port().to_string();
+    let ep = format!("tcp/127.0.0.1:{port}");
+    for args in [
+        vec![OsStr::new("world"), file.as_os_str(), "--listen".as_ref(), ep.as_ref()],
+        vec![
+            OsStr::new("agent"),
+            file.as_os_str(),
+            "--id".as_ref(),
+            "0".as_ref(),
+            "--connect".as_ref(),
+            ep.as_ref(),
+        ],
+    ] {
+        let o = cmd(&args, None).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("no swarm key"), "{err}");
+    }
+}
+
+#[test]
+fn an_agent_with_another_key_cannot_join_the_world() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = keyless(dir.path(), 1, 10);
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let world = cmd(
+        &[
+            OsStr::new("world"),
+            file.as_os_str(),
+            "--listen".as_ref(),
+            ep.as_ref(),
+            "--join-timeout-ms".as_ref(),
+            "4000".as_ref(),
+        ],
+        Some("the world's secret"),
+    )
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
+    let mut procs = Procs(vec![world]);
+    procs.0.push(
+        cmd(
+            &[
+                OsStr::new("agent"),
+                file.as_os_str(),
+                "--id".as_ref(),
+                "0".as_ref(),
+                "--connect".as_ref(),
+                ep.as_ref(),
+                "--idle-timeout-ms".as_ref(),
+                "6000".as_ref(),
+            ],
+            Some("a guess"),
+        )
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap(),
+    );
+    let w = procs.0.remove(0);
+    let o = w.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("did not join in time"), "{err}");
+}
+
+#[test]
+fn idle_tcp_connections_at_the_start_do_not_stop_the_world() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = keyless(dir.path(), 2, 20);
+    let port = free_port();
+    let ep = format!("tcp/127.0.0.1:{port}");
+    let mut procs = Procs(vec![
+        cmd(
+            &[
+                OsStr::new("world"),
+                file.as_os_str(),
+                "--listen".as_ref(),
+                ep.as_ref(),
+                "--join-timeout-ms".as_ref(),
+                "40000".as_ref(),
+            ],
+            Some(KEY),
+        )
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap(),
+    ]);
+    let rx = lines(&mut procs.0[0]);
+    // 150 connections that never speak, opened as the world starts.
+    let mut idle = Vec::new();
+    let end = std::time::Instant::now() + Duration::from_secs(10);
+    while idle.len() < 150 && std::time::Instant::now() < end {
+        match std::net::TcpStream::connect(("127.0.0.1", port)) {
+            Ok(c) => idle.push(c),
+            Err(_) => std::thread::sleep(Duration::from_millis(10)),
+        }
+    }
+    assert_eq!(idle.len(), 150);
+    for id in 0..2 {
+        procs.0.push(
+            cmd(
+                &[
+                    OsStr::new("agent"),
+                    file.as_os_str(),
+                    "--id".as_ref(),
+                    id.to_string().as_ref(),
+                    "--connect".as_ref(),
+                    ep.as_ref(),
+                ],
+                Some(KEY),
+            )
+            .stdout(Stdio::null())
+            .spawn()
+            .unwrap(),
+        );
+    }
+    let last = wait_for(&rx, 90, |l| l.starts_with('{'));
+    assert_eq!(results(&last).len(), 2);
+    assert!(procs.0[0].wait().unwrap().success());
+}
+
+/// Processes (other than this one) whose command line holds `needle`.
+fn processes_with(needle: &str) -> Vec<u32> {
+    let me = std::process::id();
+    std::fs::read_dir("/proc")
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().to_str()?.parse::<u32>().ok())
+        .filter(|&pid| pid != me)
+        .filter(|pid| {
+            std::fs::read(format!("/proc/{pid}/cmdline"))
+                .is_ok_and(|c| String::from_utf8_lossy(&c).contains(needle))
+        })
+        .collect()
+}
+
+/// Waits (bounded) until no process's command line holds `needle`.
+fn all_gone(needle: &str, secs: u64) -> Vec<u32> {
+    let end = std::time::Instant::now() + Duration::from_secs(secs);
+    loop {
+        let left = processes_with(needle);
+        if left.is_empty() || std::time::Instant::now() > end {
+            return left;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+#[test]
+fn a_killed_world_stops_the_agents_it_spawned_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = keyless(dir.path(), 2, 5000);
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let mut procs = Procs(vec![
+        cmd(
+            &[
+                OsStr::new("world"),
+                file.as_os_str(),
+                "--listen".as_ref(),
+                ep.as_ref(),
+                "--spawn".as_ref(),
+                "--min-tick-ms".as_ref(),
+                "20".as_ref(),
+            ],
+            None,
+        )
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap(),
+    ]);
+    let rx = lines(&mut procs.0[0]);
+    // Without a configured key, --spawn drew one and its agents joined.
+    wait_for(&rx, 60, |l| l == "tick 10");
+    let needle = file.to_string_lossy().into_owned();
+    assert_eq!(processes_with(&needle).len(), 3, "world and two agents");
+    procs.0[0].kill().unwrap();
+    procs.0[0].wait().unwrap();
+    // Agents wait 30 s for a silent world; the parent's pipe ends now.
+    let left = all_gone(&needle, 5);
+    assert!(left.is_empty(), "agents still running: {left:?}");
+}
+
+#[test]
+fn an_interrupted_run_processes_leaves_no_temp_copy_and_no_children() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = keyless(dir.path(), 2, 100_000);
+    let tmp = dir.path().join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    let mut run = cmd(
+        &[
+            OsStr::new("run"),
+            file.as_os_str(),
+            "--processes".as_ref(),
+            "--out".as_ref(),
+            dir.path().join("out").as_os_str(),
+        ],
+        None,
+    );
+    let mut procs = Procs(vec![
+        run.env("TMPDIR", &tmp)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    ]);
+    let needle = dir.path().to_string_lossy().into_owned();
+    let end = std::time::Instant::now() + Duration::from_secs(60);
+    // The run, its world and two agents.
+    while processes_with(&needle).len() < 4 {
+        assert!(std::time::Instant::now() < end, "the children did not start");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    procs.0[0].kill().unwrap();
+    procs.0[0].wait().unwrap();
+    let left = all_gone(&needle, 5);
+    assert!(left.is_empty(), "children still running: {left:?}");
+    let copies: Vec<_> = std::fs::read_dir(&tmp).unwrap().collect();
+    assert!(copies.is_empty(), "left in the temp folder: {copies:?}");
 }
