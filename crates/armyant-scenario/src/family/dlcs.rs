@@ -201,9 +201,11 @@ pub struct DlcsWire {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub swarm: Option<String>,
     /// The swarm key passphrase for HMAC authentication. When absent the
-    /// environment variable `ARMYANT_SWARM_KEY` is used at run time, and
-    /// failing that a fixed simulation key (fine in one process; a real
-    /// network run needs a secret).
+    /// environment variable `ARMYANT_SWARM_KEY` is used at run time; with
+    /// neither, a run draws a random key of its own (in one process, or
+    /// handed to the children of `run --processes`), and `armyant world` /
+    /// `armyant agent` across hosts refuse to start. There is no default
+    /// key. Never written to `scenario.resolved.toml`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub swarm_key: Option<String>,
 }
