@@ -47,6 +47,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod budget;
 pub mod controllers;
 pub mod family;
 pub mod figures;

@@ -75,6 +75,10 @@ pub struct RunArgs {
     /// into the run folder.
     #[arg(long)]
     pub report: bool,
+    /// Run even when the estimated work or memory is beyond the limit
+    /// (10^12 steps, 16 GiB).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `armyant sweep`.
@@ -188,6 +192,10 @@ pub struct ValidateArgs {
     /// Print the resolved scenario (every default spelt out).
     #[arg(long)]
     pub print: bool,
+    /// Accept a scenario whose estimated work or memory is beyond the run
+    /// limit (10^12 steps, 16 GiB).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `armyant rules …`.

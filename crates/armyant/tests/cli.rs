@@ -285,3 +285,67 @@ fn the_replay_page_of_a_run_is_the_same_bytes_every_time() {
         .collect();
     assert!(pages[0] == pages[1], "two runs gave different replay pages");
 }
+
+/// Issue 21 (defects 2, 4, 6): a run or a validation whose estimated work
+/// or memory is beyond the limit is refused at once (exit 2, nothing
+/// written, nothing large allocated) unless `--force`.
+#[test]
+fn huge_runs_are_refused_before_computing_unless_forced() {
+    let tmp = tempfile::tempdir().unwrap();
+    for sets in [
+        ["animat", "--set", "scenario.seeds=1000000000"],
+        ["dcs-ring", "--set", "dcs.points=1000000000"],
+        ["animat-qlcs", "--set", "controllers.qlcs_ga.population=1000000000"],
+        ["heartbeat", "--set", "heartbeat.dt=1e-7"],
+        ["mux6", "--set", "xcs.n=1000000000000"],
+    ] {
+        for cmd in ["validate", "run"] {
+            let mut args = vec![cmd];
+            args.extend(sets);
+            let o = armyant(&args, tmp.path());
+            assert_refused(&o, "too large to run");
+            assert!(text(&o.stderr).contains("--force"), "{}", text(&o.stderr));
+        }
+    }
+    assert!(!tmp.path().join("runs").exists(), "nothing may be written");
+    // `validate --force` accepts it (and allocates nothing large doing so).
+    let o = armyant(
+        &[
+            "validate",
+            "animat-qlcs",
+            "--set",
+            "controllers.qlcs_ga.population=1000000000",
+            "--force",
+        ],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("running anyway (--force)"));
+}
+
+/// Off a terminal, a run prints progress lines on stderr (at most one per
+/// `ARMYANT_PROGRESS_EVERY_MS`; every 10 s by default) and a last one.
+#[test]
+fn a_run_off_a_terminal_prints_progress_lines() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_armyant"))
+        .args(["run", "animat", "--set", "scenario.seeds=2"])
+        .args(["--set", "scenario.trials=2", "--threads", "1"])
+        .env("ARMYANT_PROGRESS_EVERY_MS", "0")
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let err = text(&o.stderr);
+    // Two seeds × four controllers: 8 runs.
+    assert!(err.contains("progress: animat: 1/8 runs"), "{err}");
+    assert!(err.contains("progress: animat: 8/8 runs"), "{err}");
+    assert!(err.lines().last().unwrap().ends_with(", done)"), "{err}");
+    // By default a short run stays quiet.
+    let o = armyant(
+        &["run", "animat", "--set", "scenario.seeds=2", "--set", "scenario.trials=2"],
+        tmp.path(),
+    );
+    assert!(o.status.success());
+    assert!(!text(&o.stderr).contains("progress:"), "{}", text(&o.stderr));
+}

@@ -150,9 +150,15 @@ pub(crate) fn check(
     };
     params.validate().map_err(rejected)?;
     // The engine's own check of the combination (e.g. a GA breeding the
-    // costliest rules of a cost-convention QLCS), with throwaway rules.
+    // costliest rules of a cost-convention QLCS), with throwaway rules: at
+    // most 256 of them, so that validating a huge population allocates
+    // nothing large (the run's size is estimated, and refused, before it
+    // starts: `armyant_experiment::budget`).
     armyant_lcs::ClassifierSystem::random(
-        params.clone(),
+        LcsParams {
+            population: params.population.min(256),
+            ..params.clone()
+        },
         credit.clone(),
         discovery.clone(),
         &mut armyant_core::SeedStreams::new(0).stream("validate"),

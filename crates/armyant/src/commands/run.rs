@@ -23,6 +23,8 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
     }
     let loaded = super::load(&a.scenario, &sets)?;
     let scenario = &loaded.scenario;
+    // Before claiming or computing anything: refuse what is too large.
+    super::check_budget(scenario, a.force)?;
     let opts = RunOptions {
         seed: a.seed,
         threads: a.threads,

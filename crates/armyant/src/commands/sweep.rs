@@ -5,7 +5,6 @@ use crate::args::{SweepArgs, SweepCollectArgs, SweepCommand, SweepRunOneArgs};
 use crate::{CliError, builtin};
 use anyhow::anyhow;
 use armyant_sweep::{Event, Manifest, RunEnv, SweepError};
-use indicatif::ProgressBar;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -36,11 +35,11 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     }
 }
 
-fn bar(total: usize, name: &str) -> Result<ProgressBar, CliError> {
+fn bar(total: usize, name: &str) -> Result<super::Progress, CliError> {
     super::progress_bar(total, name)
 }
 
-fn on_event<'a>(bar: &'a ProgressBar, name: &'a str) -> impl FnMut(Event) + 'a {
+fn on_event<'a>(bar: &'a super::Progress, name: &'a str) -> impl FnMut(Event) + 'a {
     move |e| match e {
         Event::Started { cell, label, seed } => {
             bar.set_message(format!("{name}: cell {cell} ({label}) seed {seed}"));

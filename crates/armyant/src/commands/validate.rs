@@ -8,6 +8,7 @@ use std::io::Write as _;
 pub fn validate(a: ValidateArgs) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     let loaded = super::load(&a.scenario, &a.set)?;
+    super::check_budget(&loaded.scenario, a.force)?;
     if a.print {
         write!(out, "{}", loaded.resolved_toml)?;
     } else {
