@@ -49,6 +49,8 @@ macro_rules! family_suite {
     ($($test:ident: $name:literal, sets $sets:expr, files $files:expr;)*) => {
         /// Every scenario the suite covers.
         const CASES: &[&str] = &[$($name),*];
+        /// Every scenario with its shortening overrides.
+        const SHORT: &[(&str, &[&str])] = &[$(($name, $sets)),*];
         $(
             #[test]
             fn $test() {
@@ -636,4 +638,207 @@ fn the_suite_s_matchers_mean_what_they_say() {
         },
     });
     assert_eq!(undocumented(&summary), ["catch.rate_qx", "lcs.mystery"]);
+}
+
+/// The boundary values every numeric key is set to (TOML spellings): zero,
+/// minus one, the smallest subnormal, 2³², 2⁶³−1, 1e308, NaN and infinity.
+const BOUNDARIES: &[&str] = &[
+    "0",
+    "-1",
+    "5e-324",
+    "4294967296",
+    "9223372036854775807",
+    "1e308",
+    "nan",
+    "inf",
+];
+
+/// Every numeric key of a resolved scenario (numbers, and arrays of
+/// numbers), as `--set` paths.
+fn numeric_keys(t: &toml::Table, prefix: &str, out: &mut Vec<(String, bool)>) {
+    for (k, v) in t {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        // A key that needs quoting in a path is left out (none today).
+        if !k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+            continue;
+        }
+        match v {
+            toml::Value::Integer(_) | toml::Value::Float(_) => out.push((path, false)),
+            toml::Value::Array(a)
+                if !a.is_empty()
+                    && a.iter()
+                        .all(|x| matches!(x, toml::Value::Integer(_) | toml::Value::Float(_))) =>
+            {
+                out.push((path, true))
+            }
+            toml::Value::Table(t) => numeric_keys(t, &path, out),
+            _ => {}
+        }
+    }
+}
+
+fn panic_text(e: &Box<dyn std::any::Any + Send>) -> String {
+    e.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_default()
+}
+
+/// Issue 21 (defect 2): every numeric key of every shipped scenario, set to
+/// each of [`BOUNDARIES`] on top of the suite's shortening overrides,
+/// either validates or is refused (never a panic); one that validates and
+/// fits the run budget gets a run (a bounded, deterministic sample of
+/// them, computed and written as `armyant run` writes it) that succeeds.
+#[test]
+fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
+    use armyant_experiment::budget::{Verdict, estimate};
+    use std::panic::{AssertUnwindSafe, catch_unwind};
+    // Runs are sampled until this much time is spent (debug build).
+    let run_time = std::time::Duration::from_secs(30);
+    // A run is only tried when its estimate is this small.
+    let small = 2e6;
+    type Found = (Vec<String>, usize, usize, Vec<(u64, &'static str, Vec<String>)>);
+    let check_one = |name: &'static str, sets: &[&str]| -> Found {
+        let mut failures = Vec::new();
+        let (mut tried, mut refused) = (0usize, 0usize);
+        let mut runnable = Vec::new();
+        let text = embedded(name);
+        let base = load(text, name, sets);
+        let table: toml::Table = toml::from_str(&base.resolved_toml).unwrap();
+        let mut keys = Vec::new();
+        numeric_keys(&table, "", &mut keys);
+        for (key, array) in &keys {
+            for v in BOUNDARIES {
+                let value = if *array { format!("[{v}, {v}]") } else { v.to_string() };
+                let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+                all.push(format!("{key}={value}"));
+                tried += 1;
+                let Ok(overrides) = all
+                    .iter()
+                    .map(|s| armyant_scenario::Override::parse(s))
+                    .collect::<Result<Vec<_>, _>>()
+                else {
+                    refused += 1;
+                    continue;
+                };
+                let got = catch_unwind(AssertUnwindSafe(|| {
+                    armyant_scenario::load_str(text, name, &scenarios_dir(), &overrides)
+                        .map(|l| estimate(&l.scenario))
+                }));
+                match got {
+                    Err(e) => failures.push(format!(
+                        "validate {name} --set {key}={value}: panicked: {}",
+                        panic_text(&e)
+                    )),
+                    Ok(Err(_)) => refused += 1,
+                    Ok(Ok(b)) if matches!(b.verdict(), Verdict::Refuse(_)) => refused += 1,
+                    Ok(Ok(b)) if b.work <= small && b.memory <= 1e9 => {
+                        // A fixed pseudo-random order (FNV-1a of the case).
+                        let h = format!("{name}|{key}|{value}").bytes().fold(
+                            0xcbf2_9ce4_8422_2325u64,
+                            |h, c| (h ^ u64::from(c)).wrapping_mul(0x100_0000_01b3),
+                        );
+                        runnable.push((h, name, all));
+                    }
+                    Ok(Ok(_)) => {}
+                }
+            }
+        }
+        (failures, tried, refused, runnable)
+    };
+    // Two workers, scenarios dealt out alternately.
+    let found: Vec<Found> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..2)
+            .map(|w| {
+                let check_one = &check_one;
+                sc.spawn(move || {
+                    SHORT
+                        .iter()
+                        .skip(w)
+                        .step_by(2)
+                        .map(|&(name, sets)| check_one(name, sets))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    let mut failures = Vec::new();
+    let (mut tried, mut refused) = (0usize, 0usize);
+    let mut runnable = Vec::new();
+    for (f, t, r, run) in found {
+        failures.extend(f);
+        tried += t;
+        refused += r;
+        runnable.extend(run);
+    }
+    runnable.sort();
+    let started = std::time::Instant::now();
+    let tmp = tempfile::tempdir().unwrap();
+    let mut ran = 0usize;
+    for (i, (_, name, all)) in runnable.iter().enumerate() {
+        if started.elapsed() > run_time {
+            break;
+        }
+        let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+        let loaded = load(embedded(name), name, &refs);
+        let out = tmp.path().join(format!("run-{i}"));
+        let got = catch_unwind(AssertUnwindSafe(|| {
+            let opts = armyant_experiment::RunOptions {
+                seed: None,
+                threads: Some(1),
+            };
+            let record = armyant_experiment::run(&loaded.scenario, &opts, &|_, _| {})
+                .map_err(|e| e.to_string())?;
+            // Every run's records; the whole folder, plots included (slow
+            // in a debug build), for the first few.
+            let rec = record.recorded();
+            let _ = (rec.summary(), rec.files(), rec.info());
+            if i >= 4 {
+                return Ok(out.clone());
+            }
+            let meta = armyant_experiment::Meta {
+                armyant_version: String::new(),
+                git_commit: None,
+                scenario: loaded.scenario.name.clone(),
+                scenario_file: name.to_string(),
+                seed: loaded.scenario.seed,
+                config_hash: String::new(),
+                started: String::new(),
+                threads: Some(1),
+                timing: Default::default(),
+            };
+            let claim = armyant_experiment::Claim::new(&out).map_err(|e| e.to_string())?;
+            armyant_experiment::output::write_run_folder(
+                &loaded.scenario,
+                &record,
+                &meta,
+                &loaded.resolved_toml,
+                claim,
+                |_| Ok(()),
+            )
+            .map_err(|e| e.to_string())
+        }));
+        ran += 1;
+        let what = format!("run {name} --set {}", all.join(" --set "));
+        match got {
+            Err(e) => failures.push(format!("{what}: panicked: {}", panic_text(&e))),
+            Ok(Err(e)) => failures.push(format!("{what}: failed: {e}")),
+            Ok(Ok(_)) => {}
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
+    eprintln!(
+        "boundary sweep: {tried} cases, {refused} refused, {} small enough to run, {ran} run",
+        runnable.len()
+    );
+    assert!(ran >= 10, "only {ran} runs in the time given");
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }
