@@ -18,6 +18,9 @@
 //! run never leaves a folder that looks complete.
 
 use crate::recorded::Recorded;
+use armyant_core::Real;
+use armyant_scenario::Scenario;
+use std::collections::BTreeMap;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
@@ -342,6 +345,14 @@ fn write(dir: &Path, name: &str, contents: &[u8]) -> Result<(), OutputError> {
 
 /// `summary.json`: `{"metrics": {...}, "metric_docs": {...}, ...}` plus the
 /// family's own fields.
+///
+/// JSON has no infinity or NaN (serde writes them as `null`), so a metric
+/// that is not a finite number is not put in `metrics` but listed in
+/// `non_finite` (present only when some metric is): `{"name": "inf" |
+/// "-inf" | "nan"}`: a value that overflowed stays visible instead of
+/// vanishing, and `metrics` stays all numbers for its readers (sweeps, the
+/// Python `load_run`). (Families leave out metrics that are undefined for
+/// want of data, such as a mean over no successes, rather than give NaN.)
 pub fn summary_json(record: &dyn Recorded, meta: &Meta) -> String {
     let docs: serde_json::Map<String, serde_json::Value> = record
         .metric_docs()
@@ -353,13 +364,33 @@ pub fn summary_json(record: &dyn Recorded, meta: &Meta) -> String {
             )
         })
         .collect();
+    let (finite, other): (BTreeMap<String, Real>, BTreeMap<String, Real>) =
+        record.summary().into_iter().partition(|(_, v)| v.is_finite());
     let mut v = serde_json::json!({
         "scenario": meta.scenario,
         "seed": meta.seed,
         "config_hash": meta.config_hash,
-        "metrics": record.summary(),
+        "metrics": finite,
         "metric_docs": docs,
     });
+    if !other.is_empty()
+        && let Some(obj) = v.as_object_mut()
+    {
+        let spelt: serde_json::Map<String, serde_json::Value> = other
+            .into_iter()
+            .map(|(k, x)| {
+                let s = if x.is_nan() {
+                    "nan"
+                } else if x > 0.0 {
+                    "inf"
+                } else {
+                    "-inf"
+                };
+                (k, serde_json::Value::String(s.into()))
+            })
+            .collect();
+        obj.insert("non_finite".into(), serde_json::Value::Object(spelt));
+    }
     if let (Some(obj), serde_json::Value::Object(extra)) = (v.as_object_mut(), record.info()) {
         for (k, x) in extra {
             obj.entry(k).or_insert(x);
@@ -473,6 +504,53 @@ mod tests {
             threads: None,
             timing: Default::default(),
         }
+    }
+
+    /// A record whose metrics are given.
+    struct Fixed(BTreeMap<String, Real>);
+
+    impl Recorded for Fixed {
+        fn summary(&self) -> BTreeMap<String, Real> {
+            self.0.clone()
+        }
+        fn metric_docs(&self) -> Vec<(&'static str, &'static str)> {
+            Vec::new()
+        }
+        fn files(&self) -> Vec<(String, Vec<u8>)> {
+            Vec::new()
+        }
+        fn render(
+            &self,
+            _: &Scenario,
+            _: &Path,
+        ) -> Result<Vec<std::path::PathBuf>, armyant_plot::PlotError> {
+            Ok(Vec::new())
+        }
+    }
+
+    #[test]
+    fn a_metric_that_overflowed_is_listed_not_lost() {
+        let m: BTreeMap<String, Real> = [
+            ("a", 1.5),
+            ("big", Real::INFINITY),
+            ("low", Real::NEG_INFINITY),
+            ("undefined", Real::NAN),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+        let v: serde_json::Value =
+            serde_json::from_str(&summary_json(&Fixed(m), &meta())).unwrap();
+        assert_eq!(v["metrics"], serde_json::json!({"a": 1.5}));
+        assert_eq!(
+            v["non_finite"],
+            serde_json::json!({"big": "inf", "low": "-inf", "undefined": "nan"})
+        );
+        // None: no `non_finite` at all.
+        let one: BTreeMap<String, Real> = [("a".to_string(), 1.0)].into();
+        let v: serde_json::Value =
+            serde_json::from_str(&summary_json(&Fixed(one), &meta())).unwrap();
+        assert!(v.get("non_finite").is_none());
     }
 
     #[test]

@@ -470,7 +470,7 @@ impl Recorded for LabmateRecord {
             .collect();
         m.insert("dcs.seeds_reaching_criterion".into(), reached.len() as Real);
         m.insert("dcs.trials_to_criterion".into(), median(reached));
-        m.retain(|_, v| v.is_finite());
+        m.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         m
     }
 

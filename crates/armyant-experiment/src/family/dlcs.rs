@@ -745,7 +745,7 @@ impl Recorded for DlcsRecord {
             s.insert("net.faulty_bus_lost".into(), b.lost as Real);
             s.insert("net.faulty_bus_duplicated".into(), b.duplicated as Real);
         }
-        s.retain(|_, v| v.is_finite());
+        s.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         s
     }
 

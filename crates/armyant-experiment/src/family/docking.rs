@@ -832,7 +832,7 @@ impl Recorded for DockingRecord {
             let docked = pass.iter().filter(|t| t.goal).count();
             m.insert("modular.pass_through_seeds_docked".into(), docked as Real);
         }
-        m.retain(|_, v| v.is_finite());
+        m.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         m
     }
 

@@ -381,7 +381,7 @@ impl Recorded for NavigationRecord {
         }
         // A mean over no runs (the time of completed runs when none
         // completed) is NaN: left out rather than reported as 0 s.
-        m.retain(|_, v| v.is_finite());
+        m.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         m
     }
 

@@ -372,7 +372,7 @@ impl Recorded for XcsRecord {
                 mean(self.reps.iter().filter_map(|r| r.optimal_share)),
             );
         }
-        m.retain(|_, v| v.is_finite());
+        m.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         m
     }
 

@@ -301,7 +301,7 @@ impl Recorded for CartPoleRecord {
             self.reps.iter().map(|r| r.units as Real).sum::<Real>()
                 / self.reps.len().max(1) as Real,
         );
-        m.retain(|_, v| v.is_finite());
+        m.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         m
     }
 

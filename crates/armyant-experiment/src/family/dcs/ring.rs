@@ -162,7 +162,7 @@ impl Recorded for RingRecord {
                 .min()
                 .unwrap_or(0) as Real,
         );
-        m.retain(|_, v| v.is_finite());
+        m.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         m
     }
 
