@@ -19,7 +19,6 @@
 
 use crate::recorded::Recorded;
 use armyant_core::Real;
-use armyant_scenario::Scenario;
 use std::collections::BTreeMap;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
@@ -491,6 +490,7 @@ pub fn rfc3339_utc(unix_secs: u64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use armyant_scenario::Scenario;
 
     fn meta() -> Meta {
         Meta {

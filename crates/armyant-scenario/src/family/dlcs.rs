@@ -431,9 +431,12 @@ impl FamilySpec for DlcsConfig {
                 },
             ));
         }
+        let agents = ctx.at_least_one(&key("agents"), w.agents, 2)?;
+        let spacing = ctx.non_negative_real(&key("spacing"), w.spacing, 200.0)?;
+        check_starts(ctx, &key("agents"), &map, &animat, agents, spacing)?;
         Ok(DlcsConfig {
-            agents: ctx.at_least_one(&key("agents"), w.agents, 2)?,
-            spacing: ctx.non_negative_real(&key("spacing"), w.spacing, 200.0)?,
+            agents,
+            spacing,
             map,
             animat,
             lcs,
@@ -503,6 +506,46 @@ impl FamilySpec for DlcsConfig {
     }
 }
 
+/// Every agent's nominal start (the map's start moved by `(i − mid) ×
+/// spacing` along x, as `MultiAnimat::new` places them) must be a start the
+/// animat accepts: inside the arena and clear of obstacles. The outermost
+/// two are checked first (so a swarm far too wide fails at once, whatever
+/// its size), then each agent for swarms of up to 10,000.
+fn check_starts(
+    ctx: &Ctx<'_>,
+    key: &str,
+    map: &armyant_envs::animat::AnimatMap,
+    params: &armyant_envs::animat::AnimatParams,
+    agents: usize,
+    spacing: f64,
+) -> Result<(), ScenarioError> {
+    let mid = (agents as f64 - 1.0) / 2.0;
+    let check = |i: usize| {
+        let mut m = map.clone();
+        m.start.x += (i as f64 - mid) * spacing;
+        armyant_envs::animat::Animat::new(params.clone(), m).map_err(|e| {
+            ctx.invalid(
+                key,
+                Violation::MustFit {
+                    expected: format!(
+                        "agents whose starts ({spacing} apart along x around the map's start) \
+                         the map allows: agent {i}: {e}"
+                    ),
+                    got: agents.to_string(),
+                },
+            )
+        })
+    };
+    check(0)?;
+    check(agents - 1)?;
+    if agents <= 10_000 {
+        for i in 1..agents.saturating_sub(1) {
+            check(i)?;
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use crate::config::Family;
@@ -518,6 +561,15 @@ mod tests {
             Family::Dlcs(c) => Ok(c),
             other => panic!("not dlcs: {}", other.name()),
         }
+    }
+
+    #[test]
+    fn a_swarm_whose_starts_leave_the_arena_is_refused_at_validation() {
+        // 51 agents 200 apart: the outermost start 5,000 from the middle.
+        let e = load("agents = 51\n").unwrap_err().to_string();
+        assert!(e.contains("dlcs.agents") && e.contains("agent 0"), "{e}");
+        assert!(load("agents = 1000000000\n").is_err());
+        assert_eq!(load("agents = 3\n").unwrap().agents, 3);
     }
 
     #[test]
