@@ -91,16 +91,19 @@ impl Budget {
     pub fn verdict(&self) -> Verdict {
         let work = format!("about {} steps ({})", count(self.work), self.formula);
         let mem = format!("about {} of memory", bytes(self.memory));
-        // `!(x <= limit)` also catches NaN.
-        let over_work = !(self.work <= WORK_LIMIT);
-        let over_mem = !(self.memory <= MEMORY_LIMIT);
+        // NaN counts as over.
+        let over_work = self.work.is_nan() || self.work > WORK_LIMIT;
+        let over_mem = self.memory.is_nan() || self.memory > MEMORY_LIMIT;
         if over_work || over_mem {
             let mut why = Vec::new();
             if over_work {
                 why.push(format!("{work}, beyond the limit of {}", count(WORK_LIMIT)));
             }
             if over_mem {
-                why.push(format!("{mem}, beyond the limit of {}", bytes(MEMORY_LIMIT)));
+                why.push(format!(
+                    "{mem}, beyond the limit of {}",
+                    bytes(MEMORY_LIMIT)
+                ));
             }
             return Verdict::Refuse(why.join("; "));
         }
@@ -141,7 +144,11 @@ pub fn estimate(s: &Scenario) -> Budget {
                 &c.environment;
             let steps = f64::from(params.max_steps);
             let units = n(c.controllers.len()).max(1.0);
-            let rules: f64 = c.controllers.iter().map(|k| controller_rules(&k.kind)).sum();
+            let rules: f64 = c
+                .controllers
+                .iter()
+                .map(|k| controller_rules(&k.kind))
+                .sum();
             Budget {
                 work: seeds * trials * steps * units,
                 // rules: one set per thread at a time and the kept final
@@ -151,7 +158,8 @@ pub fn estimate(s: &Scenario) -> Budget {
             }
         }
         Family::Dlcs(c) => {
-            let modes = 1.0 + f64::from(u8::from(c.compare_isolated)) + f64::from(u8::from(c.run_faulty));
+            let modes =
+                1.0 + f64::from(u8::from(c.compare_isolated)) + f64::from(u8::from(c.run_faulty));
             let agents = n(c.agents);
             let steps = f64::from(c.animat.max_steps);
             Budget {
@@ -247,8 +255,7 @@ pub fn estimate(s: &Scenario) -> Budget {
             // 10⁴ control steps a vehicle and trial.
             let units = n(c.vehicles.len()).max(1.0);
             Budget {
-                work: seeds * trials.max(1.0) * units * 1e4
-                    + seeds * n(c.lcs_training_caves) * 1e4,
+                work: seeds * trials.max(1.0) * units * 1e4 + seeds * n(c.lcs_training_caves) * 1e4,
                 memory: rows * units + traj * units * 1e4 * POINT,
                 formula: "seeds × trials × vehicles × 10⁴",
             }
@@ -281,15 +288,36 @@ mod tests {
     #[test]
     fn the_verdict_follows_the_thresholds() {
         assert_eq!(budget(1.0, 1.0).verdict(), Verdict::Fine);
-        assert!(matches!(budget(WORK_WARN * 2.0, 1.0).verdict(), Verdict::Warn(_)));
-        assert!(matches!(budget(1.0, MEMORY_WARN * 2.0).verdict(), Verdict::Warn(_)));
-        assert!(matches!(budget(WORK_LIMIT * 2.0, 1.0).verdict(), Verdict::Refuse(_)));
-        assert!(matches!(budget(1.0, MEMORY_LIMIT * 2.0).verdict(), Verdict::Refuse(_)));
-        assert!(matches!(budget(f64::INFINITY, 1.0).verdict(), Verdict::Refuse(_)));
-        assert!(matches!(budget(f64::NAN, 1.0).verdict(), Verdict::Refuse(_)));
+        assert!(matches!(
+            budget(WORK_WARN * 2.0, 1.0).verdict(),
+            Verdict::Warn(_)
+        ));
+        assert!(matches!(
+            budget(1.0, MEMORY_WARN * 2.0).verdict(),
+            Verdict::Warn(_)
+        ));
+        assert!(matches!(
+            budget(WORK_LIMIT * 2.0, 1.0).verdict(),
+            Verdict::Refuse(_)
+        ));
+        assert!(matches!(
+            budget(1.0, MEMORY_LIMIT * 2.0).verdict(),
+            Verdict::Refuse(_)
+        ));
+        assert!(matches!(
+            budget(f64::INFINITY, 1.0).verdict(),
+            Verdict::Refuse(_)
+        ));
+        assert!(matches!(
+            budget(f64::NAN, 1.0).verdict(),
+            Verdict::Refuse(_)
+        ));
         let Verdict::Refuse(m) = budget(2e12, 20.0 * GIB).verdict() else {
             panic!()
         };
-        assert!(m.contains("2.00e12 steps (test)") && m.contains("20.0 GiB"), "{m}");
+        assert!(
+            m.contains("2.00e12 steps (test)") && m.contains("20.0 GiB"),
+            "{m}"
+        );
     }
 }

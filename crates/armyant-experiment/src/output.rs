@@ -19,9 +19,9 @@
 
 use crate::recorded::Recorded;
 use armyant_core::Real;
-use std::collections::BTreeMap;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -363,8 +363,10 @@ pub fn summary_json(record: &dyn Recorded, meta: &Meta) -> String {
             )
         })
         .collect();
-    let (finite, other): (BTreeMap<String, Real>, BTreeMap<String, Real>) =
-        record.summary().into_iter().partition(|(_, v)| v.is_finite());
+    let (finite, other): (BTreeMap<String, Real>, BTreeMap<String, Real>) = record
+        .summary()
+        .into_iter()
+        .partition(|(_, v)| v.is_finite());
     let mut v = serde_json::json!({
         "scenario": meta.scenario,
         "seed": meta.seed,
@@ -539,8 +541,7 @@ mod tests {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
-        let v: serde_json::Value =
-            serde_json::from_str(&summary_json(&Fixed(m), &meta())).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&summary_json(&Fixed(m), &meta())).unwrap();
         assert_eq!(v["metrics"], serde_json::json!({"a": 1.5}));
         assert_eq!(
             v["non_finite"],

@@ -26,7 +26,11 @@ pub fn run_local_reports(
     let n = config.agents;
     let key = match fam_key(config) {
         Some(k) => k,
-        None => SwarmKey::random().map_err(armyant_experiment::ExperimentError::from)?.0,
+        None => {
+            SwarmKey::random()
+                .map_err(armyant_experiment::ExperimentError::from)?
+                .0
+        }
     };
     // The buses draw nothing when perfect; their streams are their own.
     let streams = SeedStreams::new(at.seed).child("swarm-local");

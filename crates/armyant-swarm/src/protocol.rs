@@ -72,10 +72,5 @@ pub fn ctl_channel<T: Transport>(
     transport: T,
     epoch: u64,
 ) -> SecureChannel<T> {
-    SecureChannel::new(
-        transport,
-        key,
-        swarm_id(&ctl_swarm(config)),
-        epoch,
-    )
+    SecureChannel::new(transport, key, swarm_id(&ctl_swarm(config)), epoch)
 }

@@ -741,8 +741,14 @@ mod tests {
         assert_eq!(d.drops().get(DropReason::FutureEpoch), 2);
         // The genuine sender, at a current epoch, still gets through.
         let mut genuine = Encoder::new(&k, s, AgentId(1), 1_500);
-        assert!(d.decode::<u32>(&genuine.encode(None, &1u32).unwrap()).is_ok());
-        assert!(d.decode::<u32>(&genuine.encode(None, &2u32).unwrap()).is_ok());
+        assert!(
+            d.decode::<u32>(&genuine.encode(None, &1u32).unwrap())
+                .is_ok()
+        );
+        assert!(
+            d.decode::<u32>(&genuine.encode(None, &2u32).unwrap())
+                .is_ok()
+        );
         // A channel bounds by its own epoch.
         let bus = crate::LocalBus::new(
             crate::FaultModel::perfect(),

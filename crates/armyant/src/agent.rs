@@ -117,7 +117,9 @@ fn read_line_capped(r: &mut impl std::io::BufRead, cap: usize) -> std::io::Resul
 /// (the parent is gone, however it ended) this process stops.
 fn from_parent(who: String) -> Result<FromParent, CliError> {
     let bad = |e: std::io::Error| {
-        CliError::Failed(anyhow!("{who}: cannot read the swarm key and scenario from the parent: {e}"))
+        CliError::Failed(anyhow!(
+            "{who}: cannot read the swarm key and scenario from the parent: {e}"
+        ))
     };
     let mut r = std::io::BufReader::new(std::io::stdin());
     let passphrase = read_line_capped(&mut r, MAX_PASSPHRASE).map_err(bad)?;
@@ -149,7 +151,12 @@ fn from_parent(who: String) -> Result<FromParent, CliError> {
 /// Spawns `cmd` (which must take `--parent-stdin`) and hands it `key` and
 /// `scenario` on its standard input, keeping the pipe open in the child's
 /// handle (dropping or killing the [`Child`] closes it).
-fn spawn_child(cmd: &mut Command, key: &str, scenario: &str, what: &str) -> Result<Child, CliError> {
+fn spawn_child(
+    cmd: &mut Command,
+    key: &str,
+    scenario: &str,
+    what: &str,
+) -> Result<Child, CliError> {
     let mut child = cmd
         .arg("--parent-stdin")
         .stdin(Stdio::piped())
@@ -164,7 +171,9 @@ fn spawn_child(cmd: &mut Command, key: &str, scenario: &str, what: &str) -> Resu
     if !matches!(handed, Some(Ok(()))) {
         let _ = child.kill();
         let _ = child.wait();
-        return Err(CliError::Failed(anyhow!("{what} did not take its swarm key")));
+        return Err(CliError::Failed(anyhow!(
+            "{what} did not take its swarm key"
+        )));
     }
     Ok(child)
 }
@@ -284,7 +293,8 @@ pub fn agent(a: AgentArgs) -> Result<(), CliError> {
     let (net, ctl) =
         zenoh::agent_transports(&config, id, &a.connect, opts.idle_timeout).map_err(failed)?;
     let ctl = armyant_swarm::protocol::ctl_channel(&config, &key, ctl, epoch);
-    let report = armyant_swarm::run_agent(&config, &key, at, id, net, ctl, &opts).map_err(failed)?;
+    let report =
+        armyant_swarm::run_agent(&config, &key, at, id, net, ctl, &opts).map_err(failed)?;
     say(&serde_json::to_string(&report).map_err(|e| CliError::Failed(e.into()))?);
     Ok(())
 }

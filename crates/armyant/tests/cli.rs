@@ -295,7 +295,11 @@ fn huge_runs_are_refused_before_computing_unless_forced() {
     for sets in [
         ["animat", "--set", "scenario.seeds=1000000000"],
         ["dcs-ring", "--set", "dcs.points=1000000000"],
-        ["animat-qlcs", "--set", "controllers.qlcs_ga.population=1000000000"],
+        [
+            "animat-qlcs",
+            "--set",
+            "controllers.qlcs_ga.population=1000000000",
+        ],
         ["heartbeat", "--set", "heartbeat.dt=1e-7"],
         ["mux6", "--set", "xcs.n=1000000000000"],
     ] {
@@ -343,9 +347,20 @@ fn a_run_off_a_terminal_prints_progress_lines() {
     assert!(err.lines().last().unwrap().ends_with(", done)"), "{err}");
     // By default a short run stays quiet.
     let o = armyant(
-        &["run", "animat", "--set", "scenario.seeds=2", "--set", "scenario.trials=2"],
+        &[
+            "run",
+            "animat",
+            "--set",
+            "scenario.seeds=2",
+            "--set",
+            "scenario.trials=2",
+        ],
         tmp.path(),
     );
     assert!(o.status.success());
-    assert!(!text(&o.stderr).contains("progress:"), "{}", text(&o.stderr));
+    assert!(
+        !text(&o.stderr).contains("progress:"),
+        "{}",
+        text(&o.stderr)
+    );
 }

@@ -663,7 +663,10 @@ fn numeric_keys(t: &toml::Table, prefix: &str, out: &mut Vec<(String, bool)>) {
             format!("{prefix}.{k}")
         };
         // A key that needs quoting in a path is left out (none today).
-        if !k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        if !k
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
             continue;
         }
         match v {
@@ -701,7 +704,12 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
     let run_time = std::time::Duration::from_secs(30);
     // A run is only tried when its estimate is this small.
     let small = 2e6;
-    type Found = (Vec<String>, usize, usize, Vec<(u64, &'static str, Vec<String>)>);
+    type Found = (
+        Vec<String>,
+        usize,
+        usize,
+        Vec<(u64, &'static str, Vec<String>)>,
+    );
     let check_one = |name: &'static str, sets: &[&str]| -> Found {
         let mut failures = Vec::new();
         let (mut tried, mut refused) = (0usize, 0usize);
@@ -713,7 +721,11 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
         numeric_keys(&table, "", &mut keys);
         for (key, array) in &keys {
             for v in BOUNDARIES {
-                let value = if *array { format!("[{v}, {v}]") } else { v.to_string() };
+                let value = if *array {
+                    format!("[{v}, {v}]")
+                } else {
+                    v.to_string()
+                };
                 let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
                 all.push(format!("{key}={value}"));
                 tried += 1;
@@ -738,10 +750,11 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
                     Ok(Ok(b)) if matches!(b.verdict(), Verdict::Refuse(_)) => refused += 1,
                     Ok(Ok(b)) if b.work <= small && b.memory <= 1e9 => {
                         // A fixed pseudo-random order (FNV-1a of the case).
-                        let h = format!("{name}|{key}|{value}").bytes().fold(
-                            0xcbf2_9ce4_8422_2325u64,
-                            |h, c| (h ^ u64::from(c)).wrapping_mul(0x100_0000_01b3),
-                        );
+                        let h = format!("{name}|{key}|{value}")
+                            .bytes()
+                            .fold(0xcbf2_9ce4_8422_2325u64, |h, c| {
+                                (h ^ u64::from(c)).wrapping_mul(0x100_0000_01b3)
+                            });
                         runnable.push((h, name, all));
                     }
                     Ok(Ok(_)) => {}
@@ -840,5 +853,10 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
         runnable.len()
     );
     assert!(ran >= 10, "only {ran} runs in the time given");
-    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

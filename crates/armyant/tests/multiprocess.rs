@@ -340,7 +340,12 @@ fn a_swarm_across_hosts_without_a_key_refuses_to_start() {
     let port = free_port().to_string();
     let ep = format!("tcp/127.0.0.1:{port}");
     for args in [
-        vec![OsStr::new("world"), file.as_os_str(), "--listen".as_ref(), ep.as_ref()],
+        vec![
+            OsStr::new("world"),
+            file.as_os_str(),
+            "--listen".as_ref(),
+            ep.as_ref(),
+        ],
         vec![
             OsStr::new("agent"),
             file.as_os_str(),
@@ -547,7 +552,10 @@ fn an_interrupted_run_processes_leaves_no_temp_copy_and_no_children() {
     let end = std::time::Instant::now() + Duration::from_secs(60);
     // The run, its world and two agents.
     while processes_with(&needle).len() < 4 {
-        assert!(std::time::Instant::now() < end, "the children did not start");
+        assert!(
+            std::time::Instant::now() < end,
+            "the children did not start"
+        );
         std::thread::sleep(Duration::from_millis(100));
     }
     std::thread::sleep(Duration::from_millis(500));

@@ -170,12 +170,7 @@ fn intruder_frames(key: &SwarmKey, tick: u64, encoder: &mut Encoder) -> Vec<Vec<
     if let Ok(f) = encoder.encode(None, &rule) {
         out.push(f);
     }
-    let mut other_swarm = Encoder::new(
-        key,
-        swarm_id("not-this-swarm"),
-        AgentId(u32::MAX),
-        tick,
-    );
+    let mut other_swarm = Encoder::new(key, swarm_id("not-this-swarm"), AgentId(u32::MAX), tick);
     if let Ok(f) = other_swarm.encode(None, &rule) {
         out.push(f);
     }
@@ -229,13 +224,8 @@ pub fn make_agent<T: Transport>(
     transport: T,
     epoch: u64,
 ) -> Result<DlcsAgent<T>, ExperimentError> {
-    let channel = SecureChannel::new(
-        transport,
-        key,
-        swarm_id(&config.swarm),
-        epoch,
-    )
-    .with_max_frame(MAX_FRAME);
+    let channel = SecureChannel::new(transport, key, swarm_id(&config.swarm), epoch)
+        .with_max_frame(MAX_FRAME);
     let mut agent = DlcsAgent::new(
         config.lcs.clone(),
         initial_rules(config, streams, i),
