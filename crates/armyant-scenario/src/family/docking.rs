@@ -377,11 +377,23 @@ impl FamilySpec for DockingConfig {
                 w.start_jitter_distance,
                 d.start_jitter_distance,
             )?,
-            start_jitter_bearing_deg: ctx.non_negative_real(
-                &key("start_jitter_bearing_deg"),
-                w.start_jitter_bearing_deg,
-                d.start_jitter_bearing_deg,
-            )?,
+            start_jitter_bearing_deg: {
+                let k = key("start_jitter_bearing_deg");
+                let jb =
+                    ctx.non_negative_real(&k, w.start_jitter_bearing_deg, d.start_jitter_bearing_deg)?;
+                // ±180° already covers every bearing; beyond it the draw's
+                // width can overflow (1e308 panicked the run).
+                if jb > 180.0 {
+                    return Err(ctx.invalid(
+                        &k,
+                        Violation::MustBeAtMost {
+                            max: 180.0,
+                            got: jb,
+                        },
+                    ));
+                }
+                jb
+            },
             approach_cost: ctx.non_negative_real(
                 &key("approach_cost"),
                 w.approach_cost,

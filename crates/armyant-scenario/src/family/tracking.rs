@@ -231,6 +231,26 @@ fn non_neg(ctx: &Ctx<'_>, key: &str, v: Option<f64>, default: f64) -> Result<f64
     ctx.non_negative_real(&format!("tracking.{key}"), v, default)
 }
 
+/// The largest processing-time jitter accepted (ms): the draw `u ±
+/// u_jitter` needs a finite width (1e308 panicked the run); 10⁹ ms, eleven
+/// days a frame, is far beyond any camera.
+const MAX_JITTER_MS: f64 = 1e9;
+
+/// A jitter (ms): not negative, at most [`MAX_JITTER_MS`].
+fn jitter(ctx: &Ctx<'_>, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
+    let j = non_neg(ctx, key, v, default)?;
+    if j > MAX_JITTER_MS {
+        return Err(ctx.invalid(
+            &format!("tracking.{key}"),
+            Violation::MustBeAtMost {
+                max: MAX_JITTER_MS,
+                got: j,
+            },
+        ));
+    }
+    Ok(j)
+}
+
 fn list(
     ctx: &Ctx<'_>,
     key: &str,
@@ -299,7 +319,7 @@ impl FamilySpec for TrackingConfig {
             s: pos(ctx, "s_ms", w.s_ms, seed.s)?,
             transfer: pos(ctx, "transfer_ms", w.transfer_ms, seed.transfer)?,
             u: pos(ctx, "u_ms", w.u_ms, seed.u)?,
-            u_jitter: non_neg(ctx, "u_jitter_ms", w.u_jitter_ms, seed.u_jitter)?,
+            u_jitter: jitter(ctx, "u_jitter_ms", w.u_jitter_ms, seed.u_jitter)?,
             display: pos(ctx, "display_ms", w.display_ms, seed.display)?,
             grabber: buffering,
             memory: buffering,
@@ -335,7 +355,13 @@ impl FamilySpec for TrackingConfig {
         let sweep = SweepAxes {
             speed_mm_s: list(ctx, "sweep.speed_mm_s", &sw.speed_mm_s, &[], false)?,
             extra_lag_ms: list(ctx, "sweep.extra_lag_ms", &sw.extra_lag_ms, &[], true)?,
-            u_jitter_ms: list(ctx, "sweep.u_jitter_ms", &sw.u_jitter_ms, &[], true)?,
+            u_jitter_ms: {
+                let xs = list(ctx, "sweep.u_jitter_ms", &sw.u_jitter_ms, &[], true)?;
+                for (i, &x) in xs.iter().enumerate() {
+                    jitter(ctx, &format!("sweep.u_jitter_ms[{i}]"), Some(x), 0.0)?;
+                }
+                xs
+            },
             q_ms: list(ctx, "sweep.q_ms", &sw.q_ms, &[], false)?,
             velocity_sd_mm_s: list(
                 ctx,
