@@ -375,6 +375,17 @@ fn validate_environment(
         sensors,
         payoff,
     };
+    // The robot must fit at the map's start (a huge radius validated, then
+    // failed the run).
+    if let Err(e) = animat::Animat::new(params.clone(), map.clone()) {
+        return Err(ctx.invalid(
+            &k("radius"),
+            Violation::MustFit {
+                expected: "a robot that fits at the map's start".into(),
+                got: e.to_string(),
+            },
+        ));
+    }
     Ok(EnvironmentConfig::Animat { map, params })
 }
 
