@@ -700,8 +700,14 @@ fn panic_text(e: &Box<dyn std::any::Any + Send>) -> String {
 fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
     use armyant_experiment::budget::{Verdict, estimate};
     use std::panic::{AssertUnwindSafe, catch_unwind};
-    // Runs are sampled until this much time is spent (debug build).
-    let run_time = std::time::Duration::from_secs(30);
+    // Runs are sampled until this much time is spent (debug build; set
+    // ARMYANT_SWEEP_RUN_SECS for a longer sweep by hand).
+    let run_time = std::time::Duration::from_secs(
+        std::env::var("ARMYANT_SWEEP_RUN_SECS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(30),
+    );
     // A run is only tried when its estimate is this small.
     let small = 2e6;
     type Found = (
