@@ -807,6 +807,10 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
             break;
         }
         let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+        eprintln!(
+            "boundary sweep run {i}: {name} --set {}",
+            all.join(" --set ")
+        );
         let loaded = load(embedded(name), name, &refs);
         let out = tmp.path().join(format!("run-{i}"));
         let got = catch_unwind(AssertUnwindSafe(|| {

@@ -379,8 +379,11 @@ impl FamilySpec for DockingConfig {
             )?,
             start_jitter_bearing_deg: {
                 let k = key("start_jitter_bearing_deg");
-                let jb =
-                    ctx.non_negative_real(&k, w.start_jitter_bearing_deg, d.start_jitter_bearing_deg)?;
+                let jb = ctx.non_negative_real(
+                    &k,
+                    w.start_jitter_bearing_deg,
+                    d.start_jitter_bearing_deg,
+                )?;
                 // ±180° already covers every bearing; beyond it the draw's
                 // width can overflow (1e308 panicked the run).
                 if jb > 180.0 {

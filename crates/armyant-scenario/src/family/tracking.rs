@@ -236,6 +236,25 @@ fn non_neg(ctx: &Ctx<'_>, key: &str, v: Option<f64>, default: f64) -> Result<f64
 /// days a frame, is far beyond any camera.
 const MAX_JITTER_MS: f64 = 1e9;
 
+/// The longest tracking period accepted (ms): one minute. The catch is
+/// simulated in sub-motion steps over periods, so a period of 2³² ms ran
+/// for minutes and took gigabytes (found by the boundary sweep); a tracker
+/// that looks once a minute catches nothing.
+const MAX_Q_MS: f64 = 60_000.0;
+
+/// Every value of the list at `key` is at most `max`.
+fn all_at_most(ctx: &Ctx<'_>, key: &str, xs: &[f64], max: f64) -> Result<(), ScenarioError> {
+    for (i, &x) in xs.iter().enumerate() {
+        if x > max {
+            return Err(ctx.invalid(
+                &format!("tracking.{key}[{i}]"),
+                Violation::MustBeAtMost { max, got: x },
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// A jitter (ms): not negative, at most [`MAX_JITTER_MS`].
 fn jitter(ctx: &Ctx<'_>, key: &str, v: Option<f64>, default: f64) -> Result<f64, ScenarioError> {
     let j = non_neg(ctx, key, v, default)?;
@@ -327,6 +346,7 @@ impl FamilySpec for TrackingConfig {
         };
         let frames = ctx.at_least_one("tracking.frames", w.frames, DEFAULT_FRAMES)?;
         let q_ms = list(ctx, "q_ms", &w.q_ms, &DEFAULT_Q_MS, false)?;
+        all_at_most(ctx, "q_ms", &q_ms, MAX_Q_MS)?;
         if q_ms.is_empty() {
             return Err(ctx.invalid("tracking.q_ms", Violation::MustBeAtLeastOne { got: 0 }));
         }
@@ -362,7 +382,11 @@ impl FamilySpec for TrackingConfig {
                 }
                 xs
             },
-            q_ms: list(ctx, "sweep.q_ms", &sw.q_ms, &[], false)?,
+            q_ms: {
+                let xs = list(ctx, "sweep.q_ms", &sw.q_ms, &[], false)?;
+                all_at_most(ctx, "sweep.q_ms", &xs, MAX_Q_MS)?;
+                xs
+            },
             velocity_sd_mm_s: list(
                 ctx,
                 "sweep.velocity_sd_mm_s",
