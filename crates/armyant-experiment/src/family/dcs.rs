@@ -633,7 +633,7 @@ impl Recorded for LabmateRecord {
             mean(reached.iter().copied()),
         );
         m.insert("dcs.trials_to_criterion".into(), median(reached));
-        m.retain(|_, v| v.is_finite());
+        m.retain(|_, v| !v.is_nan()); // undefined (no data): left out; overflow (±inf) is kept and written as `non_finite` (output::summary_json)
         m
     }
 
