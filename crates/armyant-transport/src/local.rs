@@ -301,7 +301,10 @@ mod tests {
 
     #[test]
     fn an_inbox_nobody_reads_is_bounded_and_counts_what_it_refused() {
-        let bus = LocalBus::new(FaultModel::perfect(), armyant_core::SeedStreams::new(1).stream("bus"));
+        let bus = LocalBus::new(
+            FaultModel::perfect(),
+            armyant_core::SeedStreams::new(1).stream("bus"),
+        );
         let (mut a, _b) = (bus.endpoint(AgentId(0)), bus.endpoint(AgentId(1)));
         let extra = 10;
         for _ in 0..INBOX_CAPACITY + extra {
