@@ -110,7 +110,11 @@ fn world_at(file: &Path, endpoint: &str, extra: &[&str]) -> Child {
         .unwrap()
 }
 
-fn results(json: &str) -> Vec<(u64, u64, bool, u64, u64, f64)> {
+/// One agent trial as the world reports it: trial, agent, reached, steps,
+/// crashes, payoff.
+type Row = (u64, u64, bool, u64, u64, f64);
+
+fn results(json: &str) -> Vec<Row> {
     let v: serde_json::Value = serde_json::from_str(json).unwrap();
     v["results"]
         .as_array()
@@ -153,7 +157,7 @@ fn a_world_and_four_agent_processes_reproduce_the_in_process_run() {
 
 /// The DLCS rows of `file` run in this process, as [`results`] reads them
 /// off the world, and how many rules classifier passing replaced.
-fn in_process(file: &Path) -> (Vec<(u64, u64, bool, u64, u64, f64)>, u64) {
+fn in_process(file: &Path) -> (Vec<Row>, u64) {
     let loaded = armyant_scenario::load_file(file, &[]).unwrap();
     let armyant_scenario::Family::Dlcs(cfg) = &loaded.scenario.family else {
         panic!("not a dlcs scenario")
