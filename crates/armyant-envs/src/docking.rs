@@ -669,7 +669,9 @@ impl Docking {
     /// `(inner, outer)` bearings in degrees (positive), a hair inside both
     /// edges so the start is seen by that detector alone.
     pub fn side_sector_deg(&self) -> (Real, Real) {
-        (self.params.ir_half_angle_deg + 1e-6, 90.0 - 1e-6)
+        let outer = 90.0 - 1e-6;
+        // A half-angle within a hair of 90° leaves no room: the edge itself.
+        ((self.params.ir_half_angle_deg + 1e-6).min(outer), outer)
     }
 
     /// The beacon's nominal start bearing (degrees, before jitter or the
@@ -742,7 +744,9 @@ impl Environment for Docking {
             bearing_deg = sign * b;
         }
         if self.task == DockingTask::Approach {
-            let half = p.ir_half_angle_deg - 1e-6;
+            // A hair inside the beam's edge (the edge itself for a beam
+            // narrower than the hair).
+            let half = (p.ir_half_angle_deg - 1e-6).max(0.0);
             bearing_deg = bearing_deg.clamp(-half, half);
         }
         // The robot on the +x axis at distance d; heading chosen so the

@@ -288,6 +288,10 @@ const MAX_JITTER_MS: f64 = 1e9;
 /// that looks once a minute catches nothing.
 const MAX_Q_MS: f64 = 60_000.0;
 
+/// The most camera frames one catch may simulate: the seed's workcell
+/// (s = 33 ms) follows for seconds, a few hundred frames.
+const MAX_CATCH_FRAMES: f64 = 1e7;
+
 /// Every value of the list at `key` is at most `max`.
 fn all_at_most(ctx: &Ctx<'_>, key: &str, xs: &[f64], max: f64) -> Result<(), ScenarioError> {
     for (i, &x) in xs.iter().enumerate() {
@@ -503,6 +507,31 @@ impl FamilySpec for TrackingConfig {
                 ));
             }
         }
+        let follow_ms = pos(ctx, "follow_ms", w.follow_ms, DEFAULT_FOLLOW_MS)?;
+        if experiment != Experiment::Timeline {
+            // A catch simulates the camera over follow + 4q + 2 s of frames
+            // (`armyant_tracking::catch::catch_run`): bound that count, or a
+            // tiny s_ms or a huge follow_ms runs for ever (found by the
+            // boundary sweep: s_ms = 5e-324 never finished).
+            let q = q_ms
+                .iter()
+                .chain(&sweep.q_ms)
+                .fold(0.0f64, |a, &b| a.max(b));
+            let frames = (follow_ms + 4.0 * q + 2000.0) / timing.s;
+            if !frames.is_finite() || frames > MAX_CATCH_FRAMES {
+                return Err(ctx.invalid(
+                    "tracking.s_ms",
+                    Violation::MustFit {
+                        expected: format!(
+                            "a period for which a catch simulates at most {MAX_CATCH_FRAMES:.0e} \
+                             camera frames ((follow_ms + 4·q_ms + 2000 ms) / s_ms); raise s_ms \
+                             or lower follow_ms"
+                        ),
+                        got: format!("{frames:.3e} frames"),
+                    },
+                ));
+            }
+        }
         Ok(TrackingConfig {
             experiment,
             timing,
@@ -531,7 +560,7 @@ impl FamilySpec for TrackingConfig {
             height_mm: pos(ctx, "height_mm", w.height_mm, 300.0)?,
             bowl_mm: pos(ctx, "bowl_mm", w.bowl_mm, 90.0)?,
             object_mm: pos(ctx, "object_mm", w.object_mm, 70.0)?,
-            follow_ms: pos(ctx, "follow_ms", w.follow_ms, DEFAULT_FOLLOW_MS)?,
+            follow_ms,
             kalman_q: pos(ctx, "kalman_q", w.kalman_q, DEFAULT_KALMAN_Q)?,
             kalman_r_mm: pos(ctx, "kalman_r_mm", w.kalman_r_mm, DEFAULT_KALMAN_R_MM)?,
             sweep,
