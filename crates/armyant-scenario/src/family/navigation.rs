@@ -26,6 +26,7 @@ use crate::family::FamilySpec;
 use crate::wire::ScenarioWire;
 use armyant_control::fuzzy::{Membership, NamedTerm, Rule, SsxRuleBase};
 use armyant_control::subsumption::vehicles::{AvoidTuning, EmergencyPathLayer};
+use crate::family::classifier::choice;
 use armyant_core::Choice;
 use armyant_envs::cave::RangeBiasModel;
 use armyant_envs::course::{BodyModel, GlareModel};
@@ -369,13 +370,8 @@ impl FamilySpec for NavigationConfig {
             glare_radius: ctx.positive("navigation.glare_radius", w.glare_radius, 0.25)?,
             sonar_noise: ctx
                 .probability("navigation.sonar_noise", w.sonar_noise.unwrap_or(0.02))?,
-            emergency_path: choice(
-                ctx,
-                "navigation.emergency_path",
-                w.emergency_path.as_deref(),
-                "emergency path layer",
-            )?,
-            bodies: choice(ctx, "navigation.bodies", w.bodies.as_deref(), "body model")?,
+            emergency_path: choice(ctx, "navigation.emergency_path", w.emergency_path.as_deref(), Default::default(), "emergency path layer")?,
+            bodies: choice(ctx, "navigation.bodies", w.bodies.as_deref(), Default::default(), "body model")?,
             bob_width_m: {
                 let v = ctx.positive("navigation.bob_width_m", w.bob_width_m, 0.9)?;
                 if v > 1.5 {
@@ -388,28 +384,13 @@ impl FamilySpec for NavigationConfig {
                 v
             },
             bob_wheelbase_m: ctx.positive("navigation.bob_wheelbase_m", w.bob_wheelbase_m, 1.0)?,
-            glare_model: choice(
-                ctx,
-                "navigation.glare_model",
-                w.glare_model.as_deref(),
-                "glare model",
-            )?,
-            avoid_tuning: choice(
-                ctx,
-                "navigation.avoid_tuning",
-                w.avoid_tuning.as_deref(),
-                "avoidance tuning",
-            )?,
+            glare_model: choice(ctx, "navigation.glare_model", w.glare_model.as_deref(), Default::default(), "glare model")?,
+            avoid_tuning: choice(ctx, "navigation.avoid_tuning", w.avoid_tuning.as_deref(), Default::default(), "avoidance tuning")?,
             tuning_layouts: ctx.at_least_one("navigation.tuning_layouts", w.tuning_layouts, 10)?,
             attempts: ctx.at_least_one("navigation.attempts", w.attempts, 3)?,
             range_noise: ctx.probability("navigation.range_noise", w.range_noise.unwrap_or(0.1))?,
             range_bias: ctx.finite("navigation.range_bias", w.range_bias, 0.0)?,
-            range_bias_model: choice(
-                ctx,
-                "navigation.range_bias_model",
-                w.range_bias_model.as_deref(),
-                "range bias model",
-            )?,
+            range_bias_model: choice(ctx, "navigation.range_bias_model", w.range_bias_model.as_deref(), Default::default(), "range bias model")?,
             bearing_noise_deg: ctx.positive(
                 "navigation.bearing_noise_deg",
                 w.bearing_noise_deg,
@@ -482,29 +463,6 @@ impl FamilySpec for NavigationConfig {
             fuzzy: (!course).then(|| fuzzy_wire(&c.rule_base)),
             lcs_training_caves: (c.task == Task::Compare).then_some(c.lcs_training_caves as i64),
         }
-    }
-}
-
-/// Checks a key naming one alternative of a [`Choice`]; its default when
-/// absent, else an error naming the alternatives.
-fn choice<C: Choice + Default>(
-    ctx: &Ctx<'_>,
-    key: &str,
-    given: Option<&str>,
-    what: &'static str,
-) -> Result<C, ScenarioError> {
-    match given {
-        None => Ok(C::default()),
-        Some(v) => C::from_name(v).ok_or_else(|| {
-            ctx.invalid(
-                key,
-                Violation::UnknownChoice {
-                    choice: what,
-                    got: v.to_string(),
-                    expected: C::names(),
-                },
-            )
-        }),
     }
 }
 
