@@ -569,6 +569,11 @@ impl Course {
         self.state.pose
     }
 
+    /// The bales and the ground around them, as the sonar sees them.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
     /// The forward camera (BOB's) and the two side cameras (CALVIN's, left
     /// then right) as mounted on this cart.
     pub fn cameras(&self) -> (GroundCamera, [GroundCamera; 2]) {

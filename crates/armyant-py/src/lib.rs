@@ -14,10 +14,12 @@
 
 mod animat;
 mod cartpole;
+mod dlcs;
 mod docking;
 mod labmate;
 mod lcs;
 mod multi;
+mod navigation;
 mod render;
 mod scenario;
 mod xcs;
@@ -64,10 +66,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<animat::AnimatVecCore>()?;
     m.add_class::<xcs::XcsCore>()?;
     m.add_class::<multi::MultiAnimatCore>()?;
+    m.add_class::<dlcs::DlcsSwarmCore>()?;
     m.add_class::<cartpole::CartPoleCore>()?;
     m.add_class::<labmate::LabmateCore>()?;
     m.add_class::<lcs::LcsCore>()?;
     m.add_class::<docking::DockingCore>()?;
+    m.add_class::<navigation::CaveCore>()?;
+    m.add_class::<navigation::CourseCore>()?;
     m.add_function(wrap_pyfunction!(scenario::validate, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::shipped, m)?)?;
     Ok(())

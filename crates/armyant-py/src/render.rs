@@ -153,3 +153,62 @@ pub fn animat(env: &Animat, world: &World, width: usize, height: usize) -> Vec<u
     );
     cv.px
 }
+
+/// A robot in a world seen from above: what [`scene`] draws.
+pub struct Scene<'a> {
+    /// The obstacles (drawn where [`World::contains_point`]).
+    pub world: &'a World,
+    /// The view `(min_x, min_y, max_x, max_y)`, fitted to the image.
+    pub view: (f64, f64, f64, f64),
+    /// Image columns.
+    pub width: usize,
+    /// Image rows.
+    pub height: usize,
+    /// The robot.
+    pub pose: armyant_sim::Pose,
+    /// Its radius (m).
+    pub radius: f64,
+    /// Its range sensors: `(x, y, angle, range, echoed)` in world
+    /// coordinates (red where they echo).
+    pub rays: &'a [(f64, f64, f64, f64, bool)],
+    /// A goal `(x, y, radius)`.
+    pub goal: Option<(f64, f64, f64)>,
+    /// Painted points (lane lines), drawn as small dots.
+    pub lines: &'a [(f64, f64)],
+}
+
+/// Draws `s`: obstacles, painted lines, goal, range rays, robot with a
+/// heading tick.
+pub fn scene(s: &Scene<'_>) -> Vec<u8> {
+    let mut cv = Canvas::new(s.width, s.height, s.view);
+    for row in 0..s.height {
+        for col in 0..s.width {
+            let (x, y) = cv.world(col, row);
+            if s.world.contains_point(x, y) {
+                cv.put(col as f64, row as f64, OBSTACLE);
+            }
+        }
+    }
+    for &(x, y) in s.lines {
+        cv.disc(x, y, 1.0, [200, 200, 60]);
+    }
+    if let Some((gx, gy, r)) = s.goal {
+        cv.disc(gx, gy, r * cv.scale, GOAL);
+    }
+    let p = s.pose;
+    for &(x, y, a, range, hit) in s.rays {
+        cv.line(
+            (x, y),
+            (x + range * a.cos(), y + range * a.sin()),
+            if hit { RAY_HIT } else { RAY_CLEAR },
+        );
+    }
+    cv.disc(p.x, p.y, (s.radius * cv.scale).max(3.0), ROBOT);
+    let tick = (s.radius * 1.5).max(6.0 / cv.scale);
+    cv.line(
+        (p.x, p.y),
+        (p.x + tick * p.theta.cos(), p.y + tick * p.theta.sin()),
+        [255, 255, 255],
+    );
+    cv.px
+}

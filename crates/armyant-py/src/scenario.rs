@@ -35,6 +35,15 @@ const SHIPPED: &[(&str, &str)] = &[
         "dlcs-animat",
         include_str!("../../../scenarios/dlcs-animat.toml"),
     ),
+    ("ssx-fuzzy", include_str!("../../../scenarios/ssx-fuzzy.toml")),
+    (
+        "course-calvin",
+        include_str!("../../../scenarios/course-calvin.toml"),
+    ),
+    (
+        "course-bob",
+        include_str!("../../../scenarios/course-bob.toml"),
+    ),
 ];
 
 /// Loads `scenario` (an existing path, else a shipped name) with

@@ -200,6 +200,24 @@ fn vehicle_params(c: &NavigationConfig, v: Vehicle, avoid: AvoidRules) -> Vehicl
     }
 }
 
+/// The caves of a `[navigation]` SSX scenario, as its runs build them.
+pub fn cave_params(config: &NavigationConfig) -> CaveParams {
+    CaveParams {
+        rocks: config.rocks,
+        range_noise: config.range_noise,
+        range_bias: config.range_bias,
+        bias_model: config.range_bias_model,
+        bearing_noise_deg: config.bearing_noise_deg,
+        ..CaveParams::default()
+    }
+}
+
+/// The course of vehicle `v` in a `[navigation]` course scenario, as its
+/// runs build it, with the scenario's glare and shadows when `glare`.
+pub fn course_params(c: &NavigationConfig, v: Vehicle, glare: bool) -> CourseParams {
+    params(c, v, glare)
+}
+
 fn params(c: &NavigationConfig, v: Vehicle, glare: bool) -> CourseParams {
     CourseParams {
         length: c.course_length_m,
@@ -400,14 +418,7 @@ fn run_caves(
     progress: &(dyn Fn(usize, usize) + Sync),
     streams: &SeedStreams,
 ) -> Result<NavigationRecord, ExperimentError> {
-    let base = CaveParams {
-        rocks: config.rocks,
-        range_noise: config.range_noise,
-        range_bias: config.range_bias,
-        bias_model: config.range_bias_model,
-        bearing_noise_deg: config.bearing_noise_deg,
-        ..CaveParams::default()
-    };
+    let base = cave_params(config);
     #[derive(Clone, Copy)]
     enum Kind {
         Fuzzy { tuning: bool },

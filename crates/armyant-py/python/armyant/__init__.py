@@ -56,6 +56,8 @@ _LAZY = {
     "DockingEnv": "armyant.envs",
     "LabmateEnv": "armyant.envs",
     "CartPoleEnv": "armyant.envs",
+    "CaveEnv": "armyant.envs",
+    "CourseEnv": "armyant.envs",
     "AnimatVectorEnv": "armyant.vector",
     "XCSClassifier": "armyant.sklearn",
     "XCS": "armyant.sklearn",
@@ -94,6 +96,12 @@ def _register():
     if "armyant/Labmate-v0" not in gymnasium.registry:
         gymnasium.register(id="armyant/Labmate-v0", entry_point="armyant.envs:LabmateEnv",
                            kwargs={"scenario": "labmate-ideal"})
+    if "armyant/Cave-v0" not in gymnasium.registry:
+        gymnasium.register(id="armyant/Cave-v0", entry_point="armyant.envs:CaveEnv",
+                           kwargs={"scenario": "ssx-fuzzy"})
+    for env_id, scenario in (("armyant/CourseCalvin-v0", "course-calvin"), ("armyant/CourseBob-v0", "course-bob")):
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point="armyant.envs:CourseEnv", kwargs={"scenario": scenario})
     for env_id, continuous in (("armyant/CartPole-v0", False), ("armyant/CartPoleContinuous-v0", True)):
         if env_id not in gymnasium.registry:
             gymnasium.register(

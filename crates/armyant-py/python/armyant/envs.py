@@ -190,3 +190,161 @@ class DockingEnv(gym.Env):
         obs, r, te, tr = self._core.step(a)
         self._steps += 1
         return np.asarray(obs, dtype=np.int64), r, te, tr, {"steps": self._steps}
+
+
+def _render_mode(cls, render_mode):
+    if render_mode is not None and render_mode not in cls.metadata["render_modes"]:
+        raise ValueError(
+            f"render_mode {render_mode!r} is not supported; use one of {cls.metadata['render_modes']} or None"
+        )
+    return render_mode
+
+
+def _two_numbers(action, what):
+    a = np.asarray(action)
+    if a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number) or a.shape != (2,):
+        raise ValueError(f"action must be 2 numbers ({what}), got {action!r}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"action must be finite ({what}), got {action!r}")
+    return float(a[0]), float(a[1])
+
+
+class CaveEnv(gym.Env):
+    """The SSX caves (SPEC §7, seed 000) of a ``[navigation]`` cave scenario
+    (default ``ssx-fuzzy``): random rock-strewn caves, always passable, heard
+    through an imprecise acoustic fan.
+
+    Observation ``Box(13)`` float64: the nearest echo's range (m, from the
+    rim, biased and noisy; the cut-off ``max_range`` when nothing echoes)
+    and bearing (rad, + left), the goal's bearing (rad) and distance (m),
+    then the nine raw beam ranges (m, right first, cut off at
+    ``max_range``). Action ``Box([0, -1], [1, 1])``: speed and turn as
+    shares of the top speed and turn rate, one 0.2 s step each.
+
+    Reward (not in the seed, whose score is per run): the progress toward
+    the goal as a share of a full-speed step, −1 on a bump — the payoff the
+    project's cave classifier system learns from. ``terminated`` at the goal
+    (within 0.5 m), ``truncated`` at the time limit. ``reset(seed=s)`` is
+    cave 0 of ``armyant run SCENARIO --seed s``; each later reset the next
+    cave. ``info``: ``reached_goal``, ``time``, ``collisions``, ``x``,
+    ``y``, ``theta``, ``range_bias``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
+
+    def __init__(self, scenario="ssx-fuzzy", overrides=None, render_mode=None, render_size=(400, 400)):
+        from armyant._native import CaveCore
+
+        self.render_mode = _render_mode(type(self), render_mode)
+        self._render_size = (int(render_size[0]), int(render_size[1]))
+        self._core = CaveCore(str(scenario), to_sets(overrides))
+        max_range, size, _, _, _, _ = self._core.limits()
+        low = np.array([0.0, -np.pi * 1.5, -np.pi, 0.0] + [0.0] * 9)
+        high = np.array([max_range * 4, np.pi * 1.5, np.pi, size * 1.5] + [max_range] * 9)
+        self.observation_space = spaces.Box(low, high, dtype=np.float64)
+        self.action_space = spaces.Box(np.array([0.0, -1.0], dtype=np.float32),
+                                       np.array([1.0, 1.0], dtype=np.float32), dtype=np.float32)
+
+    def _info(self):
+        reached, time, collisions, x, y, theta, bias = self._core.info()
+        return {"reached_goal": reached, "time": time, "collisions": collisions, "x": x, "y": y,
+                "theta": theta, "range_bias": bias, "steps": self._core.steps}
+
+    def _clip(self, obs):
+        # Noise can carry a bearing or range past the nominal bounds.
+        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+
+    def reset(self, *, seed=None, options=None):
+        seed = _checks.seed(seed)
+        super().reset(seed=seed)
+        return self._clip(self._core.reset(seed)), self._info()
+
+    def step(self, action):
+        speed, turn = _two_numbers(action, "speed, turn")
+        obs, r, te, tr = self._core.step(speed, turn)
+        return self._clip(obs), r, te, tr, self._info()
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        w, h = self._render_size
+        return self._core.render(w, h)
+
+
+class CourseEnv(gym.Env):
+    """The obstacle course (SPEC §5.5, seed 002) of CALVIN or BOB from a
+    ``[navigation]`` course scenario (default ``course-calvin``): a painted
+    lane with hay bales, driven by a cart with speed and steering.
+
+    Observation ``Dict``: ``ranges`` ``Box(5)`` (the ultrasonic ranges, m,
+    leftmost beam first), ``bumpers`` ``MultiBinary(3)`` (left, centre,
+    right banks pressed in the last step), ``line`` ``MultiBinary(2)`` (the
+    downward line detectors, left and right), ``cameras``
+    ``MultiBinary((n, rows, cols))`` — the vehicle's binarised ground
+    images: BOB's forward camera (n = 1) or CALVIN's left and right side
+    cameras (n = 2, both grabbed every step, where the real CALVIN's video
+    switch grabs one), with the scenario's glare and shadows when
+    ``glare`` (default: when the scenario has them). Action
+    ``Box([-1, -1], [1, 1])``: speed as a share of the speed limit
+    (negative backs up) and steering angle as a share of the cart's 0.5 rad
+    limit (+ left); ``max_speed`` and ``max_steer`` give the units.
+
+    Reward (not in the seed, which ranks whole runs by completion, time,
+    collisions and bales moved): metres of lane newly covered, −1 for each
+    new bumper contact. ``terminated`` at the lane's end or on leaving the
+    lane (the run ends, as in the competition), ``truncated`` at the time
+    limit. ``reset(seed=s)`` is layout 0 of ``armyant run SCENARIO --seed
+    s``; each later reset the next layout. ``info``: ``completed``,
+    ``out_of_bounds``, ``distance``, ``time``, ``collisions``,
+    ``obstacles_moved``, ``x``, ``y``, ``theta``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
+
+    def __init__(self, scenario="course-calvin", overrides=None, vehicle=None, glare=None, render_mode=None,
+                 render_size=(400, 400)):
+        from armyant._native import CourseCore
+
+        self.render_mode = _render_mode(type(self), render_mode)
+        self._render_size = (int(render_size[0]), int(render_size[1]))
+        self._core = CourseCore(str(scenario), to_sets(overrides), vehicle, glare)
+        v, steer, max_range, n, rows, cols, _ = self._core.limits()
+        self.observation_space = spaces.Dict({
+            "ranges": spaces.Box(0.0, max_range, shape=(5,), dtype=np.float64),
+            "bumpers": spaces.MultiBinary(3),
+            "line": spaces.MultiBinary(2),
+            "cameras": spaces.MultiBinary((n, rows, cols)),
+        })
+        self.max_speed, self.max_steer = v, steer
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+
+    def _obs(self, raw):
+        ranges, bumpers, line, cameras = raw
+        return {
+            "ranges": np.clip(np.asarray(ranges, dtype=np.float64), 0.0, self.observation_space["ranges"].high),
+            "bumpers": np.asarray(bumpers, dtype=np.int8),
+            "line": np.asarray(line, dtype=np.int8),
+            "cameras": cameras,
+        }
+
+    def _info(self):
+        completed, oob, distance, time, collisions, moved, x, y, theta = self._core.info()
+        return {"completed": completed, "out_of_bounds": oob, "distance": distance, "time": time,
+                "collisions": collisions, "obstacles_moved": moved, "x": x, "y": y, "theta": theta,
+                "steps": self._core.steps}
+
+    def reset(self, *, seed=None, options=None):
+        seed = _checks.seed(seed)
+        super().reset(seed=seed)
+        return self._obs(self._core.reset(seed)), self._info()
+
+    def step(self, action):
+        speed, steer = _two_numbers(action, "speed, steer as shares of their limits")
+        raw, r, te, tr = self._core.step(self.max_speed * speed, self.max_steer * steer)
+        return self._obs(raw), r, te, tr, self._info()
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        w, h = self._render_size
+        return self._core.render(w, h)
