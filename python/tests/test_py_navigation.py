@@ -89,12 +89,28 @@ def test_course_seeded_resets_repeat():
     assert a == b
 
 
-def test_renders_are_images():
-    for env in (armyant.CaveEnv(render_mode="rgb_array"), armyant.CourseEnv(render_mode="rgb_array")):
-        env.reset(seed=0)
-        img = env.render()
-        assert img.shape == (400, 400, 3) and img.dtype == np.uint8
-        assert len(np.unique(img.reshape(-1, 3), axis=0)) > 3  # obstacles, robot, rays
+@pytest.mark.parametrize("make", [
+    lambda: armyant.CaveEnv(render_mode="rgb_array", render_size=(320, 240)),
+    lambda: armyant.CourseEnv(render_mode="rgb_array", render_size=(320, 240)),
+    lambda: armyant.LabmateEnv(render_mode="rgb_array", render_size=(320, 240)),
+    lambda: armyant.DockingEnv(render_mode="rgb_array", render_size=(320, 240)),
+    lambda: armyant.CartPoleEnv(render_mode="rgb_array", render_size=(320, 240)),
+])
+def test_every_single_agent_env_renders_an_image_that_follows_the_robot(make):
+    env = make()
+    env.reset(seed=0)
+    img = env.render()
+    assert img.shape == (240, 320, 3) and img.dtype == np.uint8
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) >= 3  # background, world, robot
+    action = env.action_space.sample() if not isinstance(env.action_space, gymnasium.spaces.Discrete) else 1
+    for _ in range(15):
+        _, _, te, tr, _ = env.step(action)
+        if te or tr:
+            break
+    assert not np.array_equal(env.render(), img), "the image follows the robot"
+    none = type(env)()
+    none.reset(seed=0)
+    assert none.render() is None  # no render_mode: nothing drawn
 
 
 def test_bad_input_raises():

@@ -221,11 +221,7 @@ impl AnimatCore {
         width: usize,
         height: usize,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        if !(8..=4096).contains(&width) || !(8..=4096).contains(&height) {
-            return Err(PyValueError::new_err(
-                "render size must be 8..=4096 pixels a side",
-            ));
-        }
+        render::check_size(width, height)?;
         let img = render::animat(&self.env, &self.world, width, height);
         numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
     }

@@ -145,4 +145,26 @@ impl CartPoleCore {
     fn steps(&self) -> u32 {
         self.steps
     }
+
+    /// An RGB image `(height, width, 3)`: the track, the cart and the pole.
+    #[pyo3(signature = (width = 400, height = 200))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        width: usize,
+        height: usize,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
+        use numpy::PyArrayMethods;
+        crate::render::check_size(width, height)?;
+        if !self.started {
+            return Err(PyRuntimeError::new_err("call reset() before render()"));
+        }
+        let s = match &self.pole {
+            Pole::Discrete(e) => e.state(),
+            Pole::Continuous(e) => e.state(),
+        };
+        let p = &self.params;
+        let img = crate::render::cartpole(s.x, s.theta, p.x_threshold, p.half_length, width, height);
+        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+    }
 }

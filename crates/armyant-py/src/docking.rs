@@ -99,4 +99,60 @@ impl DockingCore {
             out.truncated,
         ))
     }
+
+    /// An RGB image `(height, width, 3)` of the scene from above: the
+    /// beacon (green, its contact distance), the arena wall when there is
+    /// one, the robot, and its IR field of view (red edges when a
+    /// detector sees the beacon).
+    #[pyo3(signature = (width = 400, height = 400))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        width: usize,
+        height: usize,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
+        use numpy::PyArrayMethods;
+        crate::render::check_size(width, height)?;
+        if !self.started {
+            return Err(PyRuntimeError::new_err("call reset() before render()"));
+        }
+        let p = self.env.params();
+        let (x, y, heading) = self.env.pose();
+        let wall = p.scene.radius();
+        let reach = if wall.is_finite() {
+            wall
+        } else {
+            (p.start_distance + p.start_jitter_distance).max(x.hypot(y)) + 1.0
+        };
+        let lines: Vec<(f64, f64)> = if wall.is_finite() {
+            (0..720)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / 720.0;
+                    (wall * a.cos(), wall * a.sin())
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let seen = self.env.sense().beacon_bits().iter().any(|&b| b);
+        let half = p.ir_half_angle_deg.to_radians();
+        let rays = [
+            (x, y, heading - half, reach, seen),
+            (x, y, heading + half, reach, seen),
+        ];
+        let world = armyant_sim::World::new(Vec::new())
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        let img = crate::render::scene(&crate::render::Scene {
+            world: &world,
+            view: (-reach, -reach, reach, reach),
+            width,
+            height,
+            pose: armyant_sim::Pose::new(x, y, heading),
+            radius: 0.3,
+            rays: &rays,
+            goal: Some((0.0, 0.0, p.contact)),
+            lines: &lines,
+        });
+        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+    }
 }

@@ -32,6 +32,8 @@ pub struct LabmateCore {
     started: bool,
     ended: bool,
     steps: u32,
+    /// The last sonar readings (for `render`).
+    last: Vec<f64>,
 }
 
 #[pymethods]
@@ -54,6 +56,7 @@ impl LabmateCore {
             started: false,
             ended: false,
             steps: 0,
+            last: Vec::new(),
         })
     }
 
@@ -77,6 +80,7 @@ impl LabmateCore {
         self.started = true;
         self.ended = false;
         self.steps = 0;
+        self.last = obs.clone();
         PyArray1::from_vec(py, obs)
     }
 
@@ -102,6 +106,7 @@ impl LabmateCore {
         let out = self.env.step(&[speed, turn], &mut self.rng);
         self.steps += 1;
         self.ended = out.done();
+        self.last = out.observation.clone();
         Ok((
             PyArray1::from_vec(py, out.observation),
             out.payoff,
@@ -113,5 +118,48 @@ impl LabmateCore {
     #[getter]
     fn steps(&self) -> u32 {
         self.steps
+    }
+
+    /// An RGB image `(height, width, 3)` of the floor, the Labmate and its
+    /// eight sonar readings (drawn from the rim, red where they echo).
+    #[pyo3(signature = (width = 400, height = 400))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        width: usize,
+        height: usize,
+    ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
+        use numpy::PyArrayMethods;
+        crate::render::check_size(width, height)?;
+        let pose = self
+            .env
+            .pose()
+            .filter(|_| self.started)
+            .ok_or_else(|| PyRuntimeError::new_err("call reset() before render()"))?;
+        let p = self.env.params();
+        let ring = self.env.sonar_ring();
+        let rays: Vec<_> = ring
+            .angles
+            .iter()
+            .zip(&self.last)
+            .map(|(&a, &d)| {
+                let a = pose.theta + a;
+                let (x, y) = (pose.x + p.radius * a.cos(), pose.y + p.radius * a.sin());
+                (x, y, a, d.max(0.0), d < p.max_range)
+            })
+            .collect();
+        let (w, h) = self.env.map().size;
+        let img = crate::render::scene(&crate::render::Scene {
+            world: self.env.world(),
+            view: (0.0, 0.0, w, h),
+            width,
+            height,
+            pose,
+            radius: p.radius,
+            rays: &rays,
+            goal: None,
+            lines: &[],
+        });
+        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
     }
 }

@@ -24,15 +24,6 @@ use numpy::{PyArray1, PyArray3, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-fn render_size(width: usize, height: usize) -> PyResult<()> {
-    if !(8..=4096).contains(&width) || !(8..=4096).contains(&height) {
-        return Err(PyValueError::new_err(
-            "render size must be 8..=4096 pixels a side",
-        ));
-    }
-    Ok(())
-}
-
 fn not_started() -> PyErr {
     PyRuntimeError::new_err("call reset() before step()")
 }
@@ -201,7 +192,7 @@ impl CaveCore {
         width: usize,
         height: usize,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        render_size(width, height)?;
+        render::check_size(width, height)?;
         let cave = self.cave.as_ref().ok_or_else(not_started)?;
         let r = self.last.as_ref().ok_or_else(not_started)?;
         let fan = armyant_envs::cave::cave_sonar(&self.p);
@@ -460,7 +451,7 @@ impl CourseCore {
         width: usize,
         height: usize,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        render_size(width, height)?;
+        render::check_size(width, height)?;
         let c = self.course.as_ref().ok_or_else(not_started)?;
         let s = self.senses.as_ref().ok_or_else(not_started)?;
         let pose = c.pose();

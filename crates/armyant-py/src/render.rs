@@ -154,6 +154,16 @@ pub fn animat(env: &Animat, world: &World, width: usize, height: usize) -> Vec<u
     cv.px
 }
 
+/// Refuses render sizes outside 8..=4096 pixels a side.
+pub fn check_size(width: usize, height: usize) -> pyo3::PyResult<()> {
+    if !(8..=4096).contains(&width) || !(8..=4096).contains(&height) {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "render size must be 8..=4096 pixels a side",
+        ));
+    }
+    Ok(())
+}
+
 /// A robot in a world seen from above: what [`scene`] draws.
 pub struct Scene<'a> {
     /// The obstacles (drawn where [`World::contains_point`]).
@@ -210,5 +220,24 @@ pub fn scene(s: &Scene<'_>) -> Vec<u8> {
         (p.x + tick * p.theta.cos(), p.y + tick * p.theta.sin()),
         [255, 255, 255],
     );
+    cv.px
+}
+
+/// The cart-pole: the track (to `±x_limit`), the cart at `x` and the pole
+/// at angle `theta` (rad from upright, + clockwise as in Gymnasium) of
+/// half-length `half_pole` (m).
+pub fn cartpole(x: f64, theta: f64, x_limit: f64, half_pole: f64, width: usize, height: usize) -> Vec<u8> {
+    let span = x_limit * 1.2;
+    let mut cv = Canvas::new(width, height, (-span, -span * 0.5, span, span * 0.5));
+    cv.line((-x_limit, 0.0), (x_limit, 0.0), OBSTACLE);
+    let (cw, ch) = (0.25, 0.15);
+    for k in 0..=20 {
+        let t = k as f64 / 20.0;
+        cv.line((x - cw, t * ch), (x + cw, t * ch), ROBOT);
+    }
+    let top = (x + 2.0 * half_pole * theta.sin(), ch + 2.0 * half_pole * theta.cos());
+    for dx in [-0.01, 0.0, 0.01] {
+        cv.line((x + dx, ch), (top.0 + dx, top.1), RAY_HIT);
+    }
     cv.px
 }

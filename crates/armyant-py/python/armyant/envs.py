@@ -9,7 +9,25 @@ from armyant._native import AnimatCore
 from armyant._overrides import to_sets
 
 
-class AnimatEnv(gym.Env):
+def _render_mode(cls, render_mode):
+    if render_mode is not None and render_mode not in cls.metadata["render_modes"]:
+        raise ValueError(
+            f"render_mode {render_mode!r} is not supported; use one of {cls.metadata['render_modes']} or None"
+        )
+    return render_mode
+
+
+class _Rendered:
+    """``render()`` for ``render_mode="rgb_array"``: the core's image."""
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        w, h = self._render_size
+        return self._core.render(w, h)
+
+
+class AnimatEnv(_Rendered, gym.Env):
     """The SPIE animat (SPEC §5.1) of an ``[environment]`` animat scenario.
 
     Observation ``MultiBinary(4)``: the detector bits ``s3 s2 s1 s0`` =
@@ -33,12 +51,8 @@ class AnimatEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
     def __init__(self, scenario="animat", overrides=None, render_mode=None, render_size=(400, 400)):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode {render_mode!r} is not supported; use one of {self.metadata['render_modes']} or None"
-            )
+        self.render_mode = _render_mode(type(self), render_mode)
         self._core = AnimatCore(str(scenario), to_sets(overrides))
-        self.render_mode = render_mode
         self._render_size = (int(render_size[0]), int(render_size[1]))
         self.observation_space = spaces.MultiBinary(4)
         self.action_space = spaces.Discrete(4)
@@ -59,14 +73,8 @@ class AnimatEnv(gym.Env):
         obs, reward, terminated, truncated = self._core.step(a)
         return obs, reward, terminated, truncated, self._core.info()
 
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        w, h = self._render_size
-        return self._core.render(w, h)
 
-
-class _CoreEnv(gym.Env):
+class _CoreEnv(_Rendered, gym.Env):
     """An environment whose native core starts each episode from a seed:
     ``reset`` returns the core's first observation and ``{"steps": 0}``."""
 
@@ -87,12 +95,14 @@ class CartPoleEnv(_CoreEnv):
     stream of repetition 0 of ``armyant run cartpole-qprs --seed s``.
     """
 
-    metadata = {"render_modes": [], "render_fps": 50}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
 
-    def __init__(self, scenario="cartpole-qprs", overrides=None, continuous=False, render_mode=None):
-        if render_mode is not None:
-            raise ValueError("CartPoleEnv does not render")
+    def __init__(self, scenario="cartpole-qprs", overrides=None, continuous=False, render_mode=None,
+                 render_size=(400, 200)):
         from armyant._native import CartPoleCore
+
+        self.render_mode = _render_mode(type(self), render_mode)
+        self._render_size = (int(render_size[0]), int(render_size[1]))
 
         self._core = CartPoleCore(str(scenario), to_sets(overrides), bool(continuous))
         self.continuous = bool(continuous)
@@ -103,7 +113,6 @@ class CartPoleEnv(_CoreEnv):
             self.action_space = spaces.Box(-force, force, shape=(1,), dtype=np.float32)
         else:
             self.action_space = spaces.Discrete(2)
-        self.render_mode = None
 
     def step(self, action):
         if self.continuous:
@@ -132,19 +141,19 @@ class LabmateEnv(_CoreEnv):
     trial ended, as the run's trials do.
     """
 
-    metadata = {"render_modes": [], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, scenario="labmate-ideal", overrides=None, render_mode=None):
-        if render_mode is not None:
-            raise ValueError("LabmateEnv does not render")
+    def __init__(self, scenario="labmate-ideal", overrides=None, render_mode=None, render_size=(400, 300)):
         from armyant._native import LabmateCore
+
+        self.render_mode = _render_mode(type(self), render_mode)
+        self._render_size = (int(render_size[0]), int(render_size[1]))
 
         self._core = LabmateCore(str(scenario), to_sets(overrides))
         radius, max_range = self._core.limits()
         self.observation_space = spaces.Box(-radius, max_range + radius, shape=(8,), dtype=np.float64)
         self.action_space = spaces.Box(np.array([0.0, -1.0], dtype=np.float32),
                                        np.array([1.0, 1.0], dtype=np.float32), dtype=np.float32)
-        self.render_mode = None
 
     def step(self, action):
         a = np.asarray(action)
@@ -154,7 +163,7 @@ class LabmateEnv(_CoreEnv):
         return obs, r, te, tr, {"steps": self._core.steps}
 
 
-class DockingEnv(gym.Env):
+class DockingEnv(_Rendered, gym.Env):
     """The docking task's whole *seek goal* (SPEC §4, armyant-envs
     ``docking``) of a ``[docking]`` scenario (default ``docking``).
     Observation ``MultiDiscrete([2, 2, 2, 8])``: the left, middle and right
@@ -166,17 +175,17 @@ class DockingEnv(gym.Env):
     run``; later resets continue its trial count.
     """
 
-    metadata = {"render_modes": [], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, scenario="docking", overrides=None, render_mode=None):
-        if render_mode is not None:
-            raise ValueError("DockingEnv does not render")
+    def __init__(self, scenario="docking", overrides=None, render_mode=None, render_size=(400, 400)):
         from armyant._native import DockingCore
+
+        self.render_mode = _render_mode(type(self), render_mode)
+        self._render_size = (int(render_size[0]), int(render_size[1]))
 
         self._core = DockingCore(str(scenario), to_sets(overrides))
         self.observation_space = spaces.MultiDiscrete([2, 2, 2, 8])
         self.action_space = spaces.Discrete(16)
-        self.render_mode = None
         self._steps = 0
 
     def reset(self, *, seed=None, options=None):
@@ -192,14 +201,6 @@ class DockingEnv(gym.Env):
         return np.asarray(obs, dtype=np.int64), r, te, tr, {"steps": self._steps}
 
 
-def _render_mode(cls, render_mode):
-    if render_mode is not None and render_mode not in cls.metadata["render_modes"]:
-        raise ValueError(
-            f"render_mode {render_mode!r} is not supported; use one of {cls.metadata['render_modes']} or None"
-        )
-    return render_mode
-
-
 def _two_numbers(action, what):
     a = np.asarray(action)
     if a.dtype == np.bool_ or not np.issubdtype(a.dtype, np.number) or a.shape != (2,):
@@ -209,7 +210,7 @@ def _two_numbers(action, what):
     return float(a[0]), float(a[1])
 
 
-class CaveEnv(gym.Env):
+class CaveEnv(_Rendered, gym.Env):
     """The SSX caves (SPEC §7, seed 000) of a ``[navigation]`` cave scenario
     (default ``ssx-fuzzy``): random rock-strewn caves, always passable, heard
     through an imprecise acoustic fan.
@@ -264,14 +265,8 @@ class CaveEnv(gym.Env):
         obs, r, te, tr = self._core.step(speed, turn)
         return self._clip(obs), r, te, tr, self._info()
 
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        w, h = self._render_size
-        return self._core.render(w, h)
 
-
-class CourseEnv(gym.Env):
+class CourseEnv(_Rendered, gym.Env):
     """The obstacle course (SPEC §5.5, seed 002) of CALVIN or BOB from a
     ``[navigation]`` course scenario (default ``course-calvin``): a painted
     lane with hay bales, driven by a cart with speed and steering.
@@ -342,9 +337,3 @@ class CourseEnv(gym.Env):
         speed, steer = _two_numbers(action, "speed, steer as shares of their limits")
         raw, r, te, tr = self._core.step(self.max_speed * speed, self.max_steer * steer)
         return self._obs(raw), r, te, tr, self._info()
-
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        w, h = self._render_size
-        return self._core.render(w, h)
