@@ -199,6 +199,15 @@ pub fn scene(s: &Scene<'_>) -> Vec<u8> {
             }
         }
     }
+    // Walls have no area: draw them as segments.
+    for shape in s.world.shapes() {
+        if let armyant_sim::Shape::Wall { x1, y1, x2, y2 } = *shape {
+            for d in [-0.5, 0.0, 0.5] {
+                let off = d / cv.scale;
+                cv.line((x1 + off, y1 + off), (x2 + off, y2 + off), OBSTACLE);
+            }
+        }
+    }
     for &(x, y) in s.lines {
         cv.disc(x, y, 1.0, [200, 200, 60]);
     }
