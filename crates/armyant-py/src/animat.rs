@@ -407,4 +407,14 @@ impl AnimatVecCore {
             self.envs.iter().map(|e| e.reached_goal()).collect(),
         )
     }
+
+    /// Per-world pose `(x, y, theta)`, as three lists.
+    #[allow(clippy::type_complexity)]
+    fn poses(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        (
+            self.envs.iter().map(|e| e.pose().x).collect(),
+            self.envs.iter().map(|e| e.pose().y).collect(),
+            self.envs.iter().map(|e| e.pose().theta).collect(),
+        )
+    }
 }

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The native animat vector env against a pure-numpy animat
+# (bench/py_numpy_animat.py), with the release build of the `armyant`
+# Python package installed into .venv-bench/ (gitignored), one thread. The
+# script fails unless both sides end in the same poses with the same
+# rewards and sensor bits.
+#
+# Usage: bench/py_numpy_ratio.sh [ENV_STEPS]   (default 1e6 per measurement)
+set -euo pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$repo"
+if [ ! -x .venv-bench/bin/python ]; then
+  python3 -m venv .venv-bench
+fi
+.venv-bench/bin/pip install -q maturin "gymnasium>=1.0" numpy
+PATH="$repo/.venv-bench/bin:$PATH" .venv-bench/bin/pip install -q --no-build-isolation --force-reinstall --no-deps ./crates/armyant-py
+OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 .venv-bench/bin/python bench/py_numpy_animat.py "${1:-1e6}"
