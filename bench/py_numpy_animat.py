@@ -222,7 +222,7 @@ def run_numpy(start, actions):
 
 
 def main():
-    budget = float(sys.argv[1]) if len(sys.argv) > 1 else 1e6
+    budget = float(sys.argv[1]) if len(sys.argv) > 1 else 2e5
     for n in (1, 64, 1024):
         steps = max(int(budget / n), 200)
         actions = np.random.default_rng(n).integers(0, 4, size=(steps, n))

@@ -5,7 +5,7 @@
 # script fails unless both sides end in the same poses with the same
 # rewards and sensor bits.
 #
-# Usage: bench/py_numpy_ratio.sh [ENV_STEPS]   (default 1e6 per measurement)
+# Usage: bench/py_numpy_ratio.sh [ENV_STEPS]   (default 2e5 per measurement; numpy at N = 1 runs ~1,000 steps a second)
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$repo"
@@ -14,4 +14,4 @@ if [ ! -x .venv-bench/bin/python ]; then
 fi
 .venv-bench/bin/pip install -q maturin "gymnasium>=1.0" numpy
 PATH="$repo/.venv-bench/bin:$PATH" .venv-bench/bin/pip install -q --no-build-isolation --force-reinstall --no-deps ./crates/armyant-py
-OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 .venv-bench/bin/python bench/py_numpy_animat.py "${1:-1e6}"
+OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 .venv-bench/bin/python bench/py_numpy_animat.py "${1:-2e5}"

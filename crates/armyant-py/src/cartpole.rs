@@ -164,7 +164,8 @@ impl CartPoleCore {
             Pole::Continuous(e) => e.state(),
         };
         let p = &self.params;
-        let img = crate::render::cartpole(s.x, s.theta, p.x_threshold, p.half_length, width, height);
+        let img =
+            crate::render::cartpole(s.x, s.theta, p.x_threshold, p.half_length, width, height);
         numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
     }
 }

@@ -235,7 +235,14 @@ pub fn scene(s: &Scene<'_>) -> Vec<u8> {
 /// The cart-pole: the track (to `±x_limit`), the cart at `x` and the pole
 /// at angle `theta` (rad from upright, + clockwise as in Gymnasium) of
 /// half-length `half_pole` (m).
-pub fn cartpole(x: f64, theta: f64, x_limit: f64, half_pole: f64, width: usize, height: usize) -> Vec<u8> {
+pub fn cartpole(
+    x: f64,
+    theta: f64,
+    x_limit: f64,
+    half_pole: f64,
+    width: usize,
+    height: usize,
+) -> Vec<u8> {
     let span = x_limit * 1.2;
     let mut cv = Canvas::new(width, height, (-span, -span * 0.5, span, span * 0.5));
     cv.line((-x_limit, 0.0), (x_limit, 0.0), OBSTACLE);
@@ -244,7 +251,10 @@ pub fn cartpole(x: f64, theta: f64, x_limit: f64, half_pole: f64, width: usize, 
         let t = k as f64 / 20.0;
         cv.line((x - cw, t * ch), (x + cw, t * ch), ROBOT);
     }
-    let top = (x + 2.0 * half_pole * theta.sin(), ch + 2.0 * half_pole * theta.cos());
+    let top = (
+        x + 2.0 * half_pole * theta.sin(),
+        ch + 2.0 * half_pole * theta.cos(),
+    );
     for dx in [-0.01, 0.0, 0.01] {
         cv.line((x + dx, ch), (top.0 + dx, top.1), RAY_HIT);
     }
