@@ -90,7 +90,7 @@ impl Choice for RangeBiasModel {
 }
 
 /// How one cave run went.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CaveScore {
     /// Reached the goal (within 0.5 m) in time.
     pub reached: bool,

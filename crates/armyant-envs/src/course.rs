@@ -309,7 +309,7 @@ impl Lane {
 }
 
 /// How one run went, scored like the competition.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CourseScore {
     /// Reached the end of the lane in bounds and in time.
     pub completed: bool,

@@ -81,7 +81,7 @@ pub const SIDE_PENALTY: Real = 12.5;
 pub const RANGE_PENALTY: Real = 10.0;
 
 /// A rotation command (2 bits).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Rotation {
     /// `00`: keep the heading.
     Hold,
@@ -111,7 +111,7 @@ impl Rotation {
 }
 
 /// A translation command (2 bits).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Translation {
     /// `00`: stand still.
     Stop,
@@ -141,7 +141,7 @@ impl Translation {
 }
 
 /// One command: rotation and translation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct DockingCommand {
     /// The rotation part.
     pub rotation: Rotation,
@@ -184,7 +184,7 @@ impl DockingCommand {
 }
 
 /// What the robot senses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct DockingSensors {
     /// The left IR beacon detector sees the beacon.
     pub left: bool,

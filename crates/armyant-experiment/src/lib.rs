@@ -53,13 +53,15 @@ pub mod family;
 pub mod figures;
 pub mod output;
 pub mod recorded;
+pub mod records;
 pub mod run;
 pub mod stats;
 pub mod trace;
 pub mod world;
 
 pub use family::trials::{TrajectoryRecord, TrialRow, TrialsRecord, run_trials};
-pub use family::{FamilyRun, RunResult, jobs, run};
+pub use family::{FamilyRun, RunResult, jobs, run, run_ctx};
 pub use output::{Claim, Meta, StagedRun, stage};
 pub use recorded::Recorded;
+pub use records::{Checkpoint, Invocation, JobStore, Shard};
 pub use run::{ExperimentError, RunCtx, RunOptions};

@@ -2,9 +2,12 @@
 //! deterministic parallel map every family uses.
 
 use crate::controllers::BuildError;
+use crate::records::JobStore;
 use armyant_envs::animat::AnimatError;
 use armyant_scenario::Scenario;
 use rayon::prelude::*;
+use serde::{Serialize, de::DeserializeOwned};
+use std::path::PathBuf;
 
 /// How to run (not what: that is the scenario).
 #[derive(Debug, Clone, Default)]
@@ -25,6 +28,9 @@ pub struct RunCtx<'a> {
     pub opts: &'a RunOptions,
     /// `progress(done, total)`, called as jobs finish, from worker threads.
     pub progress: &'a (dyn Fn(usize, usize) + Sync),
+    /// The job records (checkpoint, resume, shards; [`crate::records`]),
+    /// when the run keeps them.
+    pub store: Option<&'a JobStore>,
 }
 
 impl<'a> RunCtx<'a> {
@@ -38,6 +44,31 @@ impl<'a> RunCtx<'a> {
             scenario,
             opts,
             progress,
+            store: None,
+        }
+    }
+
+    /// The same run, keeping its job records in `store`.
+    pub fn with_store(self, store: &'a JobStore) -> Self {
+        RunCtx {
+            store: Some(store),
+            ..self
+        }
+    }
+
+    /// Maps `f` over the run's `items` (its repetitions, controllers or
+    /// cells) as [`par_map`] does, on the run's threads with its progress;
+    /// through the run's [`JobStore`] when it has one, so that each job's
+    /// result is recorded, or decoded from its record instead of computed.
+    /// Every family maps its jobs with this.
+    pub fn par_map<T: Sync, R: Send + Serialize + DeserializeOwned>(
+        &self,
+        items: &[T],
+        f: impl Fn(&T) -> Result<R, ExperimentError> + Sync + Send,
+    ) -> Result<Vec<R>, ExperimentError> {
+        match self.store {
+            Some(store) => store.par_map(self.opts.threads, items, self.progress, f),
+            None => par_map(self.opts.threads, items, self.progress, f),
         }
     }
 }
@@ -78,6 +109,22 @@ pub enum ExperimentError {
     /// No swarm key was configured and none could be drawn.
     #[error(transparent)]
     Key(#[from] armyant_transport::KeyError),
+    /// The run was stopped (SIGINT, SIGTERM) before every job ran; the
+    /// finished jobs are recorded.
+    #[error("interrupted before every job ran")]
+    Interrupted,
+    /// A shard's jobs are computed and recorded (not a failure: a shard
+    /// run ends here).
+    #[error("the shard's jobs are done")]
+    ShardDone,
+    /// A job record could not be written or read.
+    #[error("job record {path}: {reason}")]
+    Record {
+        /// The record or folder.
+        path: PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
     /// The worker pool could not start.
     #[error("cannot start {threads} worker threads: {reason}")]
     Threads {

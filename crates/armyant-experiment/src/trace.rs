@@ -24,7 +24,7 @@ use armyant_sim::Pose;
 use std::fmt::Write as _;
 
 /// One recorded step of an animat.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepSample {
     /// Pose after the step (after reset for step 0).
     pub pose: Pose,
@@ -56,7 +56,7 @@ impl StepSample {
 
 /// A recorded trial's steps. `who` is the controller (trials) or
 /// `mode` (dlcs); `agent` is set for the `[dlcs]` family.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepTrace {
     /// Controller or mode.
     pub who: String,

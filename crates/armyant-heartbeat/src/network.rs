@@ -37,7 +37,7 @@ pub enum Topology {
 /// `reference/heartbeat.md` shows that this literal form overflows at
 /// λ ≈ 0.65 for ω² = (1.2, 1.3, 1.4) and is bistable. The other forms are
 /// kept so the finding can be reproduced (see the crate docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum CouplingForm {
     /// `Σ_{j} λ_ij y_j` — the seed's summing junction, as written.
     #[default]

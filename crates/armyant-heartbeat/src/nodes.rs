@@ -28,7 +28,7 @@ use armyant_core::Real;
 pub const NODE_NAMES: [&str; 5] = ["x", "v", "x_over_omega", "junction", "coupling"];
 
 /// Peak |·| per agent of every node within a window.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct NodePeaks {
     window: (Real, Real),
     /// Peak |x| per agent.

@@ -21,7 +21,7 @@ pub const ESCAPE: Real = 5.0;
 pub const REFERENCE_LOCK_TOLERANCE: Real = 1e-6;
 
 /// What a run of a network over a measurement window showed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Measurement {
     /// ω per agent over the window (NaN: no oscillation there).
     pub omegas: Vec<Real>,

@@ -103,7 +103,7 @@ pub struct CatchParams {
 }
 
 /// What one run gave.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CatchOutcome {
     /// The bowl covered the object.
     pub caught: bool,

@@ -54,7 +54,7 @@ pub struct SingleStepOptions {
 }
 
 /// One point of a learning curve.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CurvePoint {
     /// Explore problems so far.
     pub problems: usize,

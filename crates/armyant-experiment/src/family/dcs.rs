@@ -17,7 +17,7 @@
 
 use crate::figures::map_shape;
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, DcsParams, FuzzyRule, Modulation, RuleSet};
@@ -42,7 +42,7 @@ pub const PRIOR_READING_M: Real = 5.0;
 const DRAWN_TEST_TRIALS: usize = 3;
 
 /// One training trial.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrialRow {
     /// Repetition.
     pub rep: usize,
@@ -65,7 +65,7 @@ pub struct TrialRow {
 }
 
 /// One repetition's outcome.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RepRecord {
     /// Training trials.
     pub trials: Vec<TrialRow>,
@@ -95,7 +95,7 @@ pub struct RepRecord {
 
 /// One recorded step of a Labmate test trial: the pose, the sonar readings
 /// the controller saw there, and the command it gave from there.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LabStep {
     /// Test trial (0-based).
     pub trial: usize,
@@ -352,10 +352,10 @@ pub(crate) fn run_labmate(
     ctx: &RunCtx<'_>,
     config: &DcsConfig,
 ) -> Result<LabmateRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
-    let reps = par_map(opts.threads, &reps, progress, |&r| {
+    let reps = ctx.par_map(&reps, |&r| {
         let mut rec = run_rep(config, scenario.trials, &streams.child(&format!("rep-{r}")))?;
         rec.trials.iter_mut().for_each(|t| t.rep = r);
         Ok(rec)

@@ -15,7 +15,7 @@
 use crate::controllers::BuildError;
 use crate::figures::map_shape;
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::{Spread, mean_sd, sign_test_p_value, two_proportion_p_value};
 use armyant_core::{AgentId, Real, SeedStreams};
 use armyant_dlcs::{DlcsAgent, DlcsParams, DlcsStats};
@@ -42,11 +42,26 @@ pub const MAX_FRAME: usize = 4096;
 /// The three ways the same agents are run.
 pub const MODES: [&str; 3] = ["dlcs", "lcs", "dlcs_faulty"];
 
+/// A mode's name (one of [`MODES`]); an alias, so that a job record reads
+/// it back with [`mode_name`] rather than borrowing it from the record.
+pub type Mode = &'static str;
+
+/// A mode's name read back from a job record: one of [`MODES`].
+fn mode_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Mode, D::Error> {
+    let name = <String as serde::Deserialize>::deserialize(d)?;
+    MODES
+        .iter()
+        .copied()
+        .find(|m| *m == name)
+        .ok_or_else(|| serde::de::Error::custom(format!("unknown mode {name}")))
+}
+
 /// One agent's trial.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AgentTrial {
     /// Mode name (one of [`MODES`]).
-    pub mode: &'static str,
+    #[serde(deserialize_with = "mode_name")]
+    pub mode: Mode,
     /// Repetition.
     pub rep: usize,
     /// Trial within the repetition.
@@ -64,10 +79,11 @@ pub struct AgentTrial {
 }
 
 /// One agent's recorded path.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AgentPath {
     /// Mode name.
-    pub mode: &'static str,
+    #[serde(deserialize_with = "mode_name")]
+    pub mode: Mode,
     /// Repetition.
     pub rep: usize,
     /// Trial.
@@ -81,9 +97,25 @@ pub struct AgentPath {
 }
 
 /// What one mode of one repetition produced. [`run_with`] takes the
+/// [`DropCounts`] in a job record, as its `(reason, count)` pairs.
+mod drop_counts {
+    use super::DropCounts;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(d: &DropCounts, s: S) -> Result<S::Ok, S::Error> {
+        d.iter().collect::<Vec<_>>().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<DropCounts, D::Error> {
+        let pairs: Vec<(String, u64)> = Vec::deserialize(d)?;
+        DropCounts::from_names(pairs.iter().map(|(k, n)| (k.as_str(), *n)))
+            .ok_or_else(|| serde::de::Error::custom("unknown drop reason"))
+    }
+}
+
 /// `dlcs` mode's runs from outside (the CLI's `armyant run --processes`,
 /// which runs it as separate processes over Zenoh) in this shape.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct ModeRun {
     /// Every agent trial, trials in order and agents in order within one.
     pub trials: Vec<AgentTrial>,
@@ -93,6 +125,7 @@ pub struct ModeRun {
     /// The agents' network counters, summed.
     pub stats: DlcsStats,
     /// Frames the agents' decoders dropped, summed.
+    #[serde(with = "drop_counts")]
     pub drops: DropCounts,
     /// What the bus did (left zero when there is no [`LocalBus`]).
     pub bus: BusStats,
@@ -404,7 +437,7 @@ pub fn run_with(
     config: &DlcsConfig,
     dlcs_runs: Option<Vec<ModeRun>>,
 ) -> Result<DlcsRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let outside = dlcs_runs.unwrap_or_default();
     let seed = run_seed(scenario, opts);
     let modes: Vec<&'static str> = MODES
@@ -418,7 +451,7 @@ pub fn run_with(
         .collect();
     let reps: Vec<usize> = (0..scenario.seeds).collect();
     let key = run_key(config)?;
-    let per_rep = par_map(opts.threads, &reps, progress, |&rep| {
+    let per_rep = ctx.par_map(&reps, |&rep| {
         modes
             .iter()
             .map(|&m| match (m, outside.get(rep)) {

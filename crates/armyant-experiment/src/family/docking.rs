@@ -33,7 +33,7 @@
 //! depend on the thread count.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::{Spread, mean, mean_sd, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_dol::distributed::{BusDol, Parts};
@@ -59,7 +59,7 @@ pub const RANGE_BITS: [usize; 3] = [3, 4, 5];
 pub const BEACON_BITS: [usize; 3] = [0, 1, 2];
 
 /// One trial.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrialRow {
     /// Steps taken (the limit when the goal was not reached).
     pub steps: u32,
@@ -70,7 +70,7 @@ pub struct TrialRow {
 }
 
 /// One variant's trials in one repetition.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct VariantRun {
     /// Learning trials, in order.
     pub trials: Vec<TrialRow>,
@@ -83,7 +83,7 @@ pub struct VariantRun {
 /// One recorded step of a docking trial: the pose after it (after reset
 /// for step 0), the readings there, and the command and cost of the step
 /// (`None` for step 0).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DockStep {
     /// Position `(x, y)` (range units, the dock at the origin) and heading (rad).
     pub pose: (Real, Real, Real),
@@ -96,7 +96,7 @@ pub struct DockStep {
 }
 
 /// One repetition: the variants it ran.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct RepRecord {
     /// Per variant.
     pub variants: BTreeMap<DockingVariant, VariantRun>,
@@ -503,10 +503,10 @@ fn scheme_name(config: &DockingConfig, c: &CreditParams) -> Result<String, Exper
 
 /// Runs a `[docking]` scenario.
 pub fn run(ctx: &RunCtx<'_>, config: &DockingConfig) -> Result<DockingRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
-    let reps = par_map(opts.threads, &reps, progress, |&r| {
+    let reps = ctx.par_map(&reps, |&r| {
         run_rep(config, scenario.trials, &streams.child(&format!("rep-{r}")))
     })?;
     let mut variants: Vec<DockingVariant> = reps

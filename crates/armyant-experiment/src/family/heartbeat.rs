@@ -11,7 +11,7 @@
 //! results do not depend on the number of threads.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, in_pool, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::mean;
 
 family_run!(HeartbeatConfig => HeartbeatRecord);
@@ -35,7 +35,6 @@ use load_error::load_error;
 use pallet::pallet;
 pub(crate) use pallet::{ROBOT_RADIUS, pallet_wall};
 use rand::Rng as _;
-use rayon::prelude::*;
 use speed::speed_control;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -75,7 +74,7 @@ pub struct Wave {
 }
 
 /// One point of a coupling sweep.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SweepRow {
     /// Coupling form.
     pub form: CouplingForm,
@@ -116,7 +115,7 @@ pub fn run(ctx: &RunCtx<'_>, config: &HeartbeatConfig) -> Result<HeartbeatRecord
     let streams = SeedStreams::new(seed);
     let record = match config.experiment {
         Experiment::Entrainment => entrainment(config, &streams)?,
-        Experiment::CouplingSweep => in_pool(opts.threads, || sweep(config, &streams))?,
+        Experiment::CouplingSweep => sweep(ctx, config, &streams)?,
         Experiment::SpeedControl => speed_control(config, &streams)?,
         Experiment::LoadError => load_error(config, &streams)?,
         Experiment::Pallet => pallet(config, &streams)?,

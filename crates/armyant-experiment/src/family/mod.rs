@@ -81,9 +81,13 @@ macro_rules! define_run_result {
             opts: &RunOptions,
             progress: &(dyn Fn(usize, usize) + Sync),
         ) -> Result<RunResult, ExperimentError> {
-            let ctx = RunCtx::new(scenario, opts, progress);
-            Ok(match &scenario.family {
-                $( Family::$variant(c) => RunResult::$variant(c.run(&ctx)?), )*
+            run_ctx(&RunCtx::new(scenario, opts, progress))
+        }
+
+        /// Runs the scenario of `ctx` (with its job store, when it has one).
+        pub fn run_ctx(ctx: &RunCtx<'_>) -> Result<RunResult, ExperimentError> {
+            Ok(match &ctx.scenario.family {
+                $( Family::$variant(c) => RunResult::$variant(c.run(ctx)?), )*
             })
         }
 

@@ -19,7 +19,7 @@
 pub mod drive;
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, RunOptions, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::mean;
 use armyant_control::fuzzy::{SelfTuner, Ssx, SsxParams};
 use armyant_control::learned::{LcsNavParams, LcsNavigator};
@@ -246,8 +246,7 @@ fn tune(
     config: &NavigationConfig,
     lighting: &[bool],
     streams: &SeedStreams,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
+    ctx: &RunCtx<'_>,
 ) -> Result<Vec<(Vec<TuningRow>, AvoidRules)>, ExperimentError> {
     let grid = AvoidRules::grid();
     let n = config.tuning_layouts;
@@ -258,7 +257,7 @@ fn tune(
             })
         })
         .collect();
-    let outs = par_map(opts.threads, &tasks, progress, |&(v, g, k, glare)| {
+    let outs = ctx.par_map(&tasks, |&(v, g, k, glare)| {
         let vehicle = config.vehicles[v];
         let p = params(config, vehicle, glare);
         let o = run_course(
@@ -300,10 +299,10 @@ pub fn run(
     ctx: &RunCtx<'_>,
     config: &NavigationConfig,
 ) -> Result<NavigationRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     if config.task != Task::Course {
-        return run_caves(scenario, config, opts, progress, &streams);
+        return run_caves(ctx, config, &streams);
     }
     let lighting: Vec<bool> = if config.has_glare() {
         vec![false, true]
@@ -317,7 +316,7 @@ pub fn run(
                 vec![AvoidRules::default(); config.vehicles.len()],
             ),
             AvoidTuning::TrainingLayouts => {
-                let t = tune(config, &lighting, &streams, opts, progress)?;
+                let t = tune(config, &lighting, &streams, ctx)?;
                 let chosen = t.iter().map(|(_, b)| *b).collect();
                 let rows = config
                     .vehicles
@@ -340,7 +339,7 @@ pub fn run(
     let tasks: Vec<(usize, usize, usize)> = (0..conds.len())
         .flat_map(|c| (0..seeds).flat_map(move |k| (0..attempts).map(move |a| (c, k, a))))
         .collect();
-    let outs = par_map(opts.threads, &tasks, progress, |&(c, k, a)| {
+    let outs = ctx.par_map(&tasks, |&(c, k, a)| {
         let (_, i, glare) = conds[c];
         let v = config.vehicles[i];
         let mut out = run_course(
@@ -394,12 +393,11 @@ pub fn run(
 }
 
 fn run_caves(
-    scenario: &Scenario,
+    ctx: &RunCtx<'_>,
     config: &NavigationConfig,
-    opts: &RunOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
     streams: &SeedStreams,
 ) -> Result<NavigationRecord, ExperimentError> {
+    let scenario = ctx.scenario;
     let base = CaveParams {
         rocks: config.rocks,
         range_noise: config.range_noise,
@@ -458,7 +456,7 @@ fn run_caves(
     let tasks: Vec<(usize, usize)> = (0..conds.len())
         .flat_map(|c| (0..maps).map(move |k| (c, k)))
         .collect();
-    let outs = par_map(opts.threads, &tasks, progress, |&(c, k)| {
+    let outs = ctx.par_map(&tasks, |&(c, k)| {
         let cave = streams.child(&format!("cave/{k}"));
         let mut driver = match conds[c].1 {
             Kind::Fuzzy { tuning } => CaveDriver::Fuzzy(Box::new(

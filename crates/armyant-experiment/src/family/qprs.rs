@@ -19,7 +19,7 @@
 //! does not depend on the thread count.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::{mean, median};
 use armyant_core::{Environment, Real, SeedStreams};
 use armyant_envs::cartpole::{CartPole, CartPoleParams, CartPoleReward, Push};
@@ -44,7 +44,7 @@ pub const LEARNERS: [(&str, Representation); 2] = [
 const CURVE_WINDOW: usize = 20;
 
 /// One learner's run on one seed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LearnerRun {
     /// Steps of each training episode, in order.
     pub episode_steps: Vec<u32>,
@@ -206,12 +206,12 @@ pub(crate) fn run_learner(
 
 /// Runs a `[qprs]` scenario.
 pub fn run(ctx: &RunCtx<'_>, config: &QprsConfig) -> Result<QprsRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let jobs: Vec<(usize, usize)> = (0..scenario.seeds)
         .flat_map(|r| (0..LEARNERS.len()).map(move |l| (r, l)))
         .collect();
-    let runs = par_map(opts.threads, &jobs, progress, |&(r, l)| {
+    let runs = ctx.par_map(&jobs, |&(r, l)| {
         let (name, rep) = LEARNERS[l];
         run_learner(
             config,

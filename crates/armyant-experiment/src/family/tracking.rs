@@ -9,7 +9,7 @@
 //! of threads.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
 use armyant_plot::{Bar, Lane, LearningCurve, PlotError, Series, TimelinePlot};
@@ -34,7 +34,7 @@ const MOTION_DRAWS: usize = 1000;
 const BREAK_RATE: f64 = 0.9;
 
 /// One catch run and where it sits in the table or sweep.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CatchRow {
     /// `catch` or the sweep axis.
     pub group: String,
@@ -245,7 +245,7 @@ pub fn run(ctx: &RunCtx<'_>, config: &TrackingConfig) -> Result<TrackingRecord, 
     let tasks: Vec<(usize, usize)> = (0..jobs.len())
         .flat_map(|j| (0..runs).map(move |r| (j, r)))
         .collect();
-    let catches = par_map(opts.threads, &tasks, progress, |&(j, r)| {
+    let catches = ctx.par_map(&tasks, |&(j, r)| {
         let (group, value, q, speed, p, child) = &jobs[j];
         let mut rng = streams.child(child).stream(&format!("run-{r}"));
         let outcome = catch_run(p, &mut rng);

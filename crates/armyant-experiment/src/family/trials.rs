@@ -9,7 +9,7 @@ pub use record::{FinalRules, FirstTrialWindows, TrajectoryRecord, TrialRow, Tria
 
 use crate::controllers::AnimatController;
 use crate::family::FamilyRun;
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use armyant_core::{Controller, Environment, SeedStreams};
 use armyant_envs::animat::Animat;
 use armyant_scenario::{EnvironmentConfig, Scenario, TrialsConfig};
@@ -27,6 +27,7 @@ impl FamilyRun for TrialsConfig {
 }
 
 /// One job's output.
+#[derive(serde::Serialize, serde::Deserialize)]
 struct JobOutput {
     rows: Vec<TrialRow>,
     paths: Vec<TrajectoryRecord>,
@@ -47,14 +48,12 @@ pub fn run_trials(
     ctx: &RunCtx<'_>,
     trials: &TrialsConfig,
 ) -> Result<TrialsRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let seed = run_seed(scenario, opts);
     let jobs: Vec<(usize, usize)> = (0..trials.controllers.len())
         .flat_map(|c| (0..scenario.seeds).map(move |r| (c, r)))
         .collect();
-    let outputs = par_map(opts.threads, &jobs, progress, |&(c, r)| {
-        run_job(scenario, trials, seed, c, r)
-    })?;
+    let outputs = ctx.par_map(&jobs, |&(c, r)| run_job(scenario, trials, seed, c, r))?;
     let mut record = TrialsRecord {
         controllers: trials.controllers.iter().map(|c| c.name.clone()).collect(),
         trials: scenario.trials,

@@ -11,7 +11,7 @@
 //! to `meta.json`, not `summary.json`.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, Rng, SeedStreams};
 use armyant_envs::multiplexer::Multiplexer;
@@ -67,7 +67,7 @@ impl MultiStepTask for WoodsTask {
 }
 
 /// One seed's outcome.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct XcsRep {
     /// Repetition (0-based).
     pub rep: usize,
@@ -222,10 +222,10 @@ fn run_rep(
 /// Runs a `[xcs]` scenario: `scenario.seeds` seeds of `scenario.trials`
 /// explore problems each (plus as many exploit problems).
 pub fn run(ctx: &RunCtx<'_>, config: &XcsConfig) -> Result<XcsRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
-    let out = par_map(opts.threads, &reps, progress, |&r| {
+    let out = ctx.par_map(&reps, |&r| {
         run_rep(
             config,
             scenario.trials,

@@ -18,7 +18,7 @@
 //! deterministic).
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::median;
 use armyant_core::{Environment, Real, Rng, SeedStreams};
 use armyant_dcs::{ActorCritic, ActorCriticParams, AseAce, AseAceParams, DcsParams, FuzzyRule};
@@ -39,7 +39,7 @@ const FORCE: Real = 10.0;
 const SCALE: [Real; 4] = [2.4, 1.0, 0.2094, 1.5];
 
 /// One learner's run on one seed.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Learning {
     /// Steps of every trial, the last one the balancing one if any.
     pub trial_steps: Vec<u32>,
@@ -49,7 +49,7 @@ pub struct Learning {
 }
 
 /// One seed: both learners.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CartPoleRep {
     /// The DCS actor-critic.
     pub dcs: Learning,
@@ -233,10 +233,10 @@ pub fn run(
     config: &DcsConfig,
     (max_failures, balance_steps, prior_boxes): (usize, usize, bool),
 ) -> Result<CartPoleRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
-    let reps = par_map(opts.threads, &reps, progress, |&r| {
+    let reps = ctx.par_map(&reps, |&r| {
         let s = streams.child(&format!("rep-{r}"));
         let ase = ase(max_failures, balance_steps, &mut s.stream("cartpole/ase"));
         let (dcs, units) = dcs(

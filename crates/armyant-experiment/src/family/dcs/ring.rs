@@ -9,7 +9,7 @@
 //! `ring/data`, `ring/kmeans`, `blobs/data`.
 
 use crate::recorded::{Recorded, doc_table};
-use crate::run::{ExperimentError, RunCtx, par_map, run_seed};
+use crate::run::{ExperimentError, RunCtx, run_seed};
 use crate::stats::mean;
 use armyant_core::{Real, SeedStreams};
 use armyant_dcs::Forgetting;
@@ -31,7 +31,7 @@ const BLOB_UNITS: usize = 20;
 const BLOB_PASSES: usize = 2;
 
 /// One seed's measures.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RingRep {
     /// DCS quantisation error on the ring data.
     pub msqe: Real,
@@ -107,10 +107,10 @@ pub fn run(
     config: &DcsConfig,
     points: usize,
 ) -> Result<RingRecord, ExperimentError> {
-    let (scenario, opts, progress) = (ctx.scenario, ctx.opts, ctx.progress);
+    let (scenario, opts) = (ctx.scenario, ctx.opts);
     let streams = SeedStreams::new(run_seed(scenario, opts));
     let reps: Vec<usize> = (0..scenario.seeds).collect();
-    let reps = par_map(opts.threads, &reps, progress, |&r| {
+    let reps = ctx.par_map(&reps, |&r| {
         Ok(rep(config, points, &streams.child(&format!("rep-{r}"))))
     })?;
     Ok(RingRecord { reps })

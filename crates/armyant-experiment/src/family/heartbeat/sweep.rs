@@ -9,7 +9,7 @@ use armyant_heartbeat::nodes::NODE_NAMES;
 /// range of the μ = 1 limit cycle.
 const RANDOM_START_SPAN: Real = 2.0;
 
-pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
+pub(super) fn sweep(ctx: &RunCtx<'_>, c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
     let n = c.omega2.len();
     let free = natural(c);
     let natural_mean = mean(free.iter().copied());
@@ -41,27 +41,24 @@ pub(super) fn sweep(c: &HeartbeatConfig, streams: &SeedStreams) -> Made {
         .iter()
         .flat_map(|&f| (0..starts.len()).flat_map(move |s| c.sweep.iter().map(move |&l| (f, s, l))))
         .collect();
-    let rows: Vec<SweepRow> = jobs
-        .par_iter()
-        .map(|&(form, s, lambda)| {
-            let mut net = network(c, form, lambda, &starts[s].1)?;
-            with_channel(
-                &mut net,
-                c,
-                streams,
-                &format!("{}/{}/{lambda}", form_name(form), starts[s].0),
-            );
-            let m = measure(&mut net, c.dt, c.duration, c.window, &mut |_| {});
-            let locked = m.locked(c.lock_tolerance);
-            Ok(SweepRow {
-                form,
-                start: starts[s].0.clone(),
-                coupling: lambda,
-                measurement: m,
-                locked,
-            })
+    let rows: Vec<SweepRow> = ctx.par_map(&jobs, |&(form, s, lambda)| {
+        let mut net = network(c, form, lambda, &starts[s].1)?;
+        with_channel(
+            &mut net,
+            c,
+            streams,
+            &format!("{}/{}/{lambda}", form_name(form), starts[s].0),
+        );
+        let m = measure(&mut net, c.dt, c.duration, c.window, &mut |_| {});
+        let locked = m.locked(c.lock_tolerance);
+        Ok(SweepRow {
+            form,
+            start: starts[s].0.clone(),
+            coupling: lambda,
+            measurement: m,
+            locked,
         })
-        .collect::<Result<_, ExperimentError>>()?;
+    })?;
     let mut metrics = BTreeMap::new();
     let mut table = Vec::new();
     for r in &rows {

@@ -30,7 +30,7 @@ pub enum Driver {
 }
 
 /// One step of a recorded trajectory.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrackPoint {
     /// Position of the mid-body (m).
     pub x: Real,
@@ -41,7 +41,7 @@ pub struct TrackPoint {
 }
 
 /// How one vehicle's run down the course went.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CourseOutcome {
     /// The competition score.
     pub score: CourseScore,
@@ -58,7 +58,7 @@ pub struct CourseOutcome {
 /// One control step of a course run beside its [`TrackPoint`]: the
 /// heading, the five sonar ranges, bumpers and line detectors read at that
 /// point, and the command the network gave.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CourseStep {
     /// Heading (rad).
     pub theta: Real,
@@ -157,7 +157,7 @@ pub enum CaveDriver {
 }
 
 /// How one cave run went.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CaveRun {
     /// The score, with the path.
     pub score: CaveScore,

@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// One trial of one controller in one repetition: a row of `metrics.csv`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrialRow {
     /// Controller name.
     pub controller: String,
@@ -31,7 +31,7 @@ pub struct TrialRow {
 }
 
 /// A recorded path: a row group of `trajectories.csv`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrajectoryRecord {
     /// Controller name.
     pub controller: String,
@@ -46,7 +46,7 @@ pub struct TrajectoryRecord {
 }
 
 /// The final rule base of a classifier-system controller in one repetition.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FinalRules {
     /// Controller name.
     pub controller: String,
@@ -65,7 +65,7 @@ pub const WINDOW: u32 = 50;
 /// of [`WINDOW`] steps: where learning shows inside one trial (issue 14:
 /// at 2,000 steps the LCS reaches the goal in most first trials, so a
 /// per-trial curve alone is flat).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FirstTrialWindows {
     /// Controller name.
     pub controller: String,
