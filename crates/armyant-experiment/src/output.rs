@@ -154,6 +154,50 @@ impl Claim {
         &self.dest
     }
 
+    /// The private staging folder (a run's job records go under its
+    /// `records/` while it computes; [`StagedRun::commit`] removes them).
+    pub fn staging(&self) -> &Path {
+        &self.partial
+    }
+
+    /// Keeps the staging folder, with its job records, for `armyant run
+    /// --resume` (an interrupted run) and releases the destination. The
+    /// stale sweep never removes a folder with records
+    /// ([`crate::records::is_resumable`]).
+    pub fn keep(mut self) -> PathBuf {
+        std::mem::take(&mut self.partial)
+    }
+
+    /// Claims `dest` again for a run resumed from `kept`, the staging
+    /// folder an interrupted run left ([`Claim::keep`]): `dest` is reserved
+    /// as by [`Claim::new`] and `kept` becomes this run's staging folder,
+    /// renamed to this process's name (so the stale sweep sees a live run).
+    pub fn resume(dest: &Path, kept: &Path) -> Result<Self, OutputError> {
+        let mut claim = Claim::new(dest)?;
+        let own = std::mem::take(&mut claim.partial);
+        let _ = std::fs::remove_dir(&own);
+        std::fs::rename(kept, &own).map_err(io(kept))?;
+        claim.partial = own;
+        Ok(claim)
+    }
+
+    /// Renames the staging folder, records and all, into place (a shard
+    /// folder of `armyant run --shard I/N`) and releases the claim.
+    pub fn commit_with_records(mut self) -> Result<PathBuf, OutputError> {
+        if self.dest.is_dir() {
+            let _ = std::fs::remove_dir(&self.dest);
+        }
+        if let Err(source) = std::fs::rename(&self.partial, &self.dest) {
+            return Err(OutputError::NotMoved {
+                kept: std::mem::take(&mut self.partial),
+                dest: self.dest.clone(),
+                source,
+            });
+        }
+        self.partial = PathBuf::new();
+        Ok(self.dest.clone())
+    }
+
     /// Writes everything but the plots into the private staging folder.
     pub fn stage(
         self,
@@ -212,7 +256,9 @@ fn sweep_stale(parent: &Path) {
                 .rsplit_once('.')
                 .and_then(|(_, tag)| tag.split_once('-'))
                 .and_then(|(pid, _)| pid.parse::<u32>().ok());
-            if pid.is_some_and(process_is_gone) {
+            // A folder with job records is an interrupted run that
+            // `armyant run --resume` continues: never swept.
+            if pid.is_some_and(process_is_gone) && !crate::records::is_resumable(&path) {
                 let _ = std::fs::remove_dir_all(&path);
             }
         }
@@ -261,6 +307,11 @@ impl StagedRun {
             .claim
             .take()
             .expect("a StagedRun holds its claim until commit");
+        // The job records are the run's checkpoint, not part of its folder.
+        let records = claim.partial.join(crate::records::RECORDS_DIR);
+        if records.exists() {
+            std::fs::remove_dir_all(&records).map_err(io(&records))?;
+        }
         // An empty destination made by the user (`--out DIR`) is replaced.
         if claim.dest.is_dir() {
             let _ = std::fs::remove_dir(&claim.dest);
@@ -425,6 +476,14 @@ pub enum RunFolderError {
     /// A figure could not be drawn.
     #[error("cannot draw the plots: {0}")]
     Plots(armyant_plot::PlotError),
+    /// Drawing a figure panicked (a bug); nothing was left behind.
+    #[error("drawing the plots panicked: {message}; the plots drawn before it: {drawn}")]
+    PlotPanic {
+        /// The panic's message.
+        message: String,
+        /// The figures already in `plots/` (the panicking one is the next).
+        drawn: String,
+    },
     /// The caller's extra files could not be written.
     #[error("{0}")]
     Extra(String),
@@ -452,10 +511,19 @@ pub fn write_run_folder(
             std::fs::write(staged.path().join("world.json"), world)
                 .map_err(RunFolderError::World)?;
         }
-        record
-            .recorded()
-            .render(scenario, &staged.path().join("plots"))
-            .map_err(RunFolderError::Plots)?;
+        let plots = staged.path().join("plots");
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            record.recorded().render(scenario, &plots)
+        }))
+        .map_err(|payload| RunFolderError::PlotPanic {
+            message: payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "(no message)".into()),
+            drawn: drawn(&plots),
+        })?
+        .map_err(RunFolderError::Plots)?;
         extra(staged.path()).map_err(RunFolderError::Extra)
     })();
     match result {
@@ -464,6 +532,23 @@ pub fn write_run_folder(
             staged.abandon();
             Err(e)
         }
+    }
+}
+
+/// The figures in `plots`, sorted, comma-separated (`none` when empty).
+fn drawn(plots: &Path) -> String {
+    let mut names: Vec<String> = std::fs::read_dir(plots)
+        .map(|d| {
+            d.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
     }
 }
 

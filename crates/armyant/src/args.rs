@@ -16,8 +16,10 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scenario and write its run folder.
+    /// Run a scenario and write its run folder (or one shard of it, or resume an interrupted run).
     Run(RunArgs),
+    /// Rebuild a run folder from the shard folders of `armyant run --shard I/N`.
+    Merge(MergeArgs),
     /// Check a scenario (and overrides) without running it.
     Validate(ValidateArgs),
     /// Plan a parameter sweep (cells × seeds) and run it here (--local) or as a Slurm job array (--slurm).
@@ -51,9 +53,16 @@ pub enum Command {
 
 /// `armyant run`.
 #[derive(Debug, Args)]
+#[command(after_help = "Every finished job (repetition, controller, cell) is recorded while the \
+run computes. On SIGINT or SIGTERM no new job starts, running jobs finish, \
+the folder with their records is kept and the command says how to continue: \
+`armyant run --resume DIR` (exit 130). `--shard I/N` computes shard I's jobs \
+into a shard folder; `armyant merge` rebuilds the run from all N.")]
 pub struct RunArgs {
     /// A scenario file, or the name of a shipped scenario (see `armyant list`).
-    pub scenario: String,
+    /// Optional with --resume (then it must be the run's own).
+    #[arg(required_unless_present = "resume")]
+    pub scenario: Option<String>,
     /// Replace the scenario's run seed.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -81,6 +90,33 @@ pub struct RunArgs {
     /// (10^12 steps, 16 GiB).
     #[arg(long)]
     pub force: bool,
+    /// Compute only shard I of N (jobs i with i % N == I of the run's first
+    /// job map) into a shard folder of job records; `armyant merge` joins
+    /// the N shard folders into the run folder.
+    #[arg(long, value_name = "I/N", conflicts_with_all = ["resume", "processes", "report"])]
+    pub shard: Option<String>,
+    /// Continue an interrupted run from the folder it kept (named in its
+    /// message): recorded jobs are not computed again, and the run folder
+    /// is the one an uninterrupted run writes.
+    #[arg(long, value_name = "DIR", conflicts_with = "processes")]
+    pub resume: Option<PathBuf>,
+}
+
+/// `armyant merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard folders of one run (`armyant run … --shard I/N`, every I of N once).
+    #[arg(required = true, num_args = 1..)]
+    pub shards: Vec<PathBuf>,
+    /// The run folder to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Worker threads for jobs not in the shards (default: every core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Also write report.html (and replay.html) into the run folder.
+    #[arg(long)]
+    pub report: bool,
 }
 
 /// `armyant sweep`.

@@ -18,6 +18,9 @@ pub enum CliError {
     BadInput(anyhow::Error),
     /// The run itself failed (exit 1).
     Failed(anyhow::Error),
+    /// The run was stopped by SIGINT or SIGTERM (exit 130); the message
+    /// says how to resume.
+    Interrupted(anyhow::Error),
 }
 
 impl From<std::io::Error> for CliError {
@@ -32,6 +35,7 @@ impl CliError {
         match self {
             CliError::BadInput(_) => 2,
             CliError::Failed(_) => 1,
+            CliError::Interrupted(_) => 130,
         }
     }
 }
@@ -40,6 +44,7 @@ fn main() -> ExitCode {
     let cli = args::Cli::parse();
     let result = match cli.command {
         args::Command::Run(a) => commands::run::run(a),
+        args::Command::Merge(a) => commands::run::merge(a),
         args::Command::Validate(a) => commands::validate::validate(a),
         args::Command::Sweep(a) => commands::sweep::sweep(a),
         args::Command::List => commands::list::list(),
@@ -64,7 +69,8 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            let (CliError::BadInput(err) | CliError::Failed(err)) = &e;
+            let (CliError::BadInput(err) | CliError::Failed(err) | CliError::Interrupted(err)) =
+                &e;
             eprintln!("error: {}", describe(err));
             ExitCode::from(e.code())
         }
