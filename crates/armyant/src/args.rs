@@ -53,11 +53,13 @@ pub enum Command {
 
 /// `armyant run`.
 #[derive(Debug, Args)]
-#[command(after_help = "Every finished job (repetition, controller, cell) is recorded while the \
+#[command(
+    after_help = "Every finished job (repetition, controller, cell) is recorded while the \
 run computes. On SIGINT or SIGTERM no new job starts, running jobs finish, \
 the folder with their records is kept and the command says how to continue: \
 `armyant run --resume DIR` (exit 130). `--shard I/N` computes shard I's jobs \
-into a shard folder; `armyant merge` rebuilds the run from all N.")]
+into a shard folder; `armyant merge` rebuilds the run from all N."
+)]
 pub struct RunArgs {
     /// A scenario file, or the name of a shipped scenario (see `armyant list`).
     /// Optional with --resume (then it must be the run's own).

@@ -69,8 +69,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            let (CliError::BadInput(err) | CliError::Failed(err) | CliError::Interrupted(err)) =
-                &e;
+            let (CliError::BadInput(err) | CliError::Failed(err) | CliError::Interrupted(err)) = &e;
             eprintln!("error: {}", describe(err));
             ExitCode::from(e.code())
         }

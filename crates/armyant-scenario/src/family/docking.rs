@@ -133,7 +133,9 @@ impl DockingTransport {
 }
 
 /// One learning variant of the docking experiment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum DockingVariant {
     /// One classifier system over the whole input and output (Figure 3).
     Monolithic,

@@ -7,7 +7,9 @@
 use crate::CliError;
 use crate::args::{MergeArgs, RunArgs};
 use anyhow::anyhow;
-use armyant_experiment::{Checkpoint, Claim, Invocation, JobStore, Meta, RunOptions, Shard, output};
+use armyant_experiment::{
+    Checkpoint, Claim, Invocation, JobStore, Meta, RunOptions, Shard, output,
+};
 use armyant_scenario::LoadedScenario;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -150,7 +152,9 @@ fn stop_flag() -> Arc<AtomicBool> {
         if flag.swap(true, Ordering::SeqCst) {
             std::process::exit(130);
         }
-        eprintln!("\nstopping: no new job starts; waiting for the running ones to finish and be recorded (signal again to exit now)");
+        eprintln!(
+            "\nstopping: no new job starts; waiting for the running ones to finish and be recorded (signal again to exit now)"
+        );
     });
     stop
 }
@@ -295,7 +299,10 @@ fn write_shard(
 ) -> Result<(), CliError> {
     let scenario = &loaded.scenario;
     let shard = checkpoint.shard.expect("a shard run has its shard");
-    let bar = super::progress_bar(armyant_experiment::jobs(scenario) / shard.count, &scenario.name)?;
+    let bar = super::progress_bar(
+        armyant_experiment::jobs(scenario) / shard.count,
+        &scenario.name,
+    )?;
     let progress = |done: usize, total: usize| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
@@ -326,8 +333,9 @@ fn write_shard(
     };
     let dir = claim.staging().to_path_buf();
     let write = |name: &str, text: &str| {
-        armyant_core::input::write_atomic(&dir.join(name), text.as_bytes())
-            .map_err(|e| CliError::Failed(anyhow!("cannot write {}: {e}", dir.join(name).display())))
+        armyant_core::input::write_atomic(&dir.join(name), text.as_bytes()).map_err(|e| {
+            CliError::Failed(anyhow!("cannot write {}: {e}", dir.join(name).display()))
+        })
     };
     write(
         "meta.json",
@@ -396,7 +404,12 @@ fn resume(a: &RunArgs, dir: &Path) -> Result<(), CliError> {
         .out
         .clone()
         .or_else(|| cp.invocation.destination.clone())
-        .ok_or_else(|| CliError::BadInput(anyhow!("{}: no destination recorded; give --out", dir.display())))?;
+        .ok_or_else(|| {
+            CliError::BadInput(anyhow!(
+                "{}: no destination recorded; give --out",
+                dir.display()
+            ))
+        })?;
     let claim = Claim::resume(&dest, dir).map_err(claim_error)?;
     let mut store = JobStore::new(stop_flag()).with_sink(claim.staging());
     store
