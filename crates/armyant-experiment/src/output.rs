@@ -753,4 +753,32 @@ mod tests {
         ));
         drop(claim);
     }
+
+    #[test]
+    fn the_sweep_keeps_a_killed_run_with_records_and_removes_one_without() {
+        let dir = tempfile::tempdir().unwrap();
+        let dead = 4_194_998u32;
+        let with = dir.path().join(format!(".a.{dead}-1.partial"));
+        let without = dir.path().join(format!(".b.{dead}-2.partial"));
+        for d in [&with, &without] {
+            std::fs::create_dir_all(d.join("records/m0-n2")).unwrap();
+            std::fs::write(d.join("records/checkpoint.json"), "{}").unwrap();
+        }
+        std::fs::write(with.join("records/m0-n2/0.rec"), [1u8]).unwrap();
+        assert!(crate::records::is_resumable(&with));
+        assert!(!crate::records::is_resumable(&without));
+        let claim = Claim::new(&dir.path().join("c")).unwrap();
+        if cfg!(target_os = "linux") {
+            assert!(with.exists(), "a resumable folder is never swept");
+            assert!(!without.exists(), "a dead run without records is swept");
+        }
+        // Resuming adopts the kept folder as the new run's staging folder.
+        drop(claim);
+        let resumed = Claim::resume(&dir.path().join("a"), &with).unwrap();
+        assert!(!with.exists());
+        assert!(resumed.staging().join("records/m0-n2/0.rec").is_file());
+        let kept = resumed.keep();
+        assert!(kept.join("records/m0-n2/0.rec").is_file());
+        assert!(!dir.path().join(".a.claim").exists(), "keep releases the lock");
+    }
 }

@@ -33,6 +33,7 @@ fn help_of_the_program_and_of_every_subcommand() {
     for (name, args) in [
         ("help", &["--help"][..]),
         ("help_run", &["run", "--help"]),
+        ("help_merge", &["merge", "--help"]),
         ("help_validate", &["validate", "--help"]),
         ("help_sweep", &["sweep", "--help"]),
         ("help_sweep_run_one", &["sweep", "run-one", "--help"]),
