@@ -512,18 +512,7 @@ pub fn write_run_folder(
                 .map_err(RunFolderError::World)?;
         }
         let plots = staged.path().join("plots");
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            record.recorded().render(scenario, &plots)
-        }))
-        .map_err(|payload| RunFolderError::PlotPanic {
-            message: payload
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "(no message)".into()),
-            drawn: drawn(&plots),
-        })?
-        .map_err(RunFolderError::Plots)?;
+        draw_guarded(&plots, || record.recorded().render(scenario, &plots))?;
         extra(staged.path()).map_err(RunFolderError::Extra)
     })();
     match result {
@@ -533,6 +522,25 @@ pub fn write_run_folder(
             Err(e)
         }
     }
+}
+
+/// Runs `draw` (a record's `render` into `plots`), turning a panic into
+/// [`RunFolderError::PlotPanic`], which names the figures drawn before it,
+/// so that the caller removes the staging folder and reports an error.
+fn draw_guarded<T>(
+    plots: &Path,
+    draw: impl FnOnce() -> Result<T, armyant_plot::PlotError>,
+) -> Result<T, RunFolderError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(draw))
+        .map_err(|payload| RunFolderError::PlotPanic {
+            message: payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "(no message)".into()),
+            drawn: drawn(plots),
+        })?
+        .map_err(RunFolderError::Plots)
 }
 
 /// The figures in `plots`, sorted, comma-separated (`none` when empty).
@@ -779,6 +787,28 @@ mod tests {
         assert!(resumed.staging().join("records/m0-n2/0.rec").is_file());
         let kept = resumed.keep();
         assert!(kept.join("records/m0-n2/0.rec").is_file());
-        assert!(!dir.path().join(".a.claim").exists(), "keep releases the lock");
+        assert!(
+            !dir.path().join(".a.claim").exists(),
+            "keep releases the lock"
+        );
+    }
+
+    #[test]
+    fn a_panic_while_drawing_is_an_error_naming_the_figures_drawn_before_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let dest = dir.path().join("run");
+        let staged = stage(&crate::TrialsRecord::default(), &meta(), "", &dest).unwrap();
+        let plots = staged.path().join("plots");
+        let err = draw_guarded(&plots, || -> Result<(), armyant_plot::PlotError> {
+            std::fs::write(plots.join("first.svg"), "x").unwrap();
+            panic!("axis range is empty");
+        })
+        .unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("axis range is empty"), "{msg}");
+        assert!(msg.contains("first.svg"), "{msg}");
+        staged.abandon();
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert!(left.is_empty(), "nothing left behind: {left:?}");
     }
 }

@@ -102,6 +102,10 @@ pub struct RunArgs {
     /// is the one an uninterrupted run writes.
     #[arg(long, value_name = "DIR", conflicts_with = "processes")]
     pub resume: Option<PathBuf>,
+    /// Do not record finished jobs (no checkpoint I/O; a signal then keeps
+    /// nothing to resume).
+    #[arg(long, conflicts_with_all = ["shard", "resume"])]
+    pub no_checkpoint: bool,
 }
 
 /// `armyant merge`.

@@ -74,10 +74,25 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
             destination: Some(absolute(claim.destination())),
         },
     };
-    checkpoint
-        .write(claim.staging())
-        .map_err(|e| CliError::Failed(e.into()))?;
-    let store = JobStore::new(stop_flag()).with_sink(claim.staging());
+    let record = !a.no_checkpoint;
+    if record {
+        checkpoint
+            .write(claim.staging())
+            .map_err(|e| CliError::Failed(e.into()))?;
+    }
+    // `--processes` runs its agents outside the job map: a signal there
+    // stops the run (and its children) at once, as before.
+    let stop = if a.processes {
+        Arc::new(AtomicBool::new(false))
+    } else {
+        stop_flag()
+    };
+    let store = JobStore::new(stop);
+    let store = if record {
+        store.with_sink(claim.staging())
+    } else {
+        store
+    };
     match shard {
         Some(s) => write_shard(&loaded, &opts, claim, store.with_shard(s), &checkpoint),
         None => execute(
@@ -88,7 +103,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
                 scenario_file: loaded.file.clone(),
                 report: a.report,
                 processes: a.processes,
-                resumable: true,
+                resumable: record,
             },
             claim,
             &store,
