@@ -326,11 +326,12 @@ impl JobStore {
                 })
                 .collect::<Result<Vec<_>, ExperimentError>>()
         })?;
+        let owned = |i: usize| self.shard.is_none_or(|s| s.owns(i));
+        if out.iter().enumerate().any(|(i, r)| owned(i) && r.is_none()) {
+            return Err(ExperimentError::Interrupted);
+        }
         if self.shard.is_some() {
             return Err(ExperimentError::ShardDone);
-        }
-        if out.iter().any(Option::is_none) {
-            return Err(ExperimentError::Interrupted);
         }
         Ok(out.into_iter().flatten().collect())
     }
@@ -419,6 +420,15 @@ mod tests {
             .unwrap();
         assert_eq!(whole, rebuilt);
         assert_eq!(merged.reused(), 10);
+    }
+
+    #[test]
+    fn a_stopped_shard_is_interrupted_not_done() {
+        let stop = Arc::new(AtomicBool::new(true));
+        let items: Vec<u64> = (0..6).collect();
+        let s = JobStore::new(stop).with_shard(Shard { index: 1, count: 2 });
+        let r = s.par_map(Some(1), &items, &|_, _| {}, square);
+        assert!(matches!(r, Err(ExperimentError::Interrupted)), "{r:?}");
     }
 
     #[test]

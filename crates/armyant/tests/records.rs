@@ -205,26 +205,19 @@ fn has_record(dir: &Path) -> bool {
         })
 }
 
-#[test]
-fn a_run_stopped_by_sigint_resumes_to_the_uninterrupted_bytes() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let sets = ["scenario.seeds=10", "scenario.trials=2"];
-    let mut a = run_args("animat", &sets);
-    a[3] = "1"; // one thread: many jobs left when the signal comes
-    a.extend(["--runs-dir", "runs"]);
+/// Starts `args` in `d`, sends SIGINT once the first job record appears
+/// under `d/runs` (within 60 s), and returns the folder the run kept, as its
+/// message names it, after checking it exited 130.
+fn interrupt(d: &Path, args: &[&str]) -> String {
     let child = Command::new(env!("CARGO_BIN_EXE_armyant"))
-        .args(&a)
+        .args(args)
         .current_dir(d)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     let start = Instant::now();
-    loop {
-        if partials(&d.join("runs")).iter().any(|p| has_record(p)) {
-            break;
-        }
+    while !partials(&d.join("runs")).iter().any(|p| has_record(p)) {
         assert!(
             start.elapsed() < Duration::from_secs(60),
             "no record within 60 s"
@@ -247,6 +240,26 @@ fn a_run_stopped_by_sigint_resumes_to_the_uninterrupted_bytes() {
         .trim()
         .to_string();
     assert!(d.join(&kept).join("records/checkpoint.json").is_file());
+    kept
+}
+
+const RESUMED: &[&str] = &["scenario.seeds=10", "scenario.trials=2"];
+
+/// `run animat` with [`RESUMED`] on one thread (many jobs left when the
+/// signal comes) into `--runs-dir runs`, plus `more`.
+fn one_thread<'a>(more: &[&'a str]) -> Vec<&'a str> {
+    let mut a = run_args("animat", RESUMED);
+    a[3] = "1";
+    a.extend(["--runs-dir", "runs"]);
+    a.extend(more);
+    a
+}
+
+#[test]
+fn a_run_stopped_by_sigint_resumes_to_the_uninterrupted_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let kept = interrupt(d, &one_thread(&[]));
     // Nothing looks like a finished run.
     let finished: Vec<_> = std::fs::read_dir(d.join("runs/animat"))
         .unwrap()
@@ -271,7 +284,7 @@ fn a_run_stopped_by_sigint_resumes_to_the_uninterrupted_bytes() {
         .unwrap()
         .trim()
         .to_string();
-    let mut whole = run_args("animat", &sets);
+    let mut whole = run_args("animat", RESUMED);
     whole.extend(["--out", "whole"]);
     ok(&armyant(&whole, d));
     assert_same_run(&d.join("whole"), &d.join(resumed));
@@ -279,4 +292,28 @@ fn a_run_stopped_by_sigint_resumes_to_the_uninterrupted_bytes() {
         partials(&d.join("runs")).is_empty(),
         "no staging folder left"
     );
+}
+
+#[test]
+fn an_interrupted_shard_resumes_and_merges_to_the_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let kept = interrupt(
+        d,
+        &one_thread(&["--shard", "0/2", "--out", "runs/animat/s0"]),
+    );
+    let o = armyant(&["run", "--resume", &kept, "--threads", "2"], d);
+    ok(&o);
+    assert!(d.join("runs/animat/s0/meta.json").is_file());
+    let mut s1 = run_args("animat", RESUMED);
+    s1.extend(["--shard", "1/2", "--out", "s1"]);
+    ok(&armyant(&s1, d));
+    ok(&armyant(
+        &["merge", "runs/animat/s0", "s1", "--out", "merged"],
+        d,
+    ));
+    let mut whole = run_args("animat", RESUMED);
+    whole.extend(["--out", "whole"]);
+    ok(&armyant(&whole, d));
+    assert_same_run(&d.join("whole"), &d.join("merged"));
 }

@@ -329,8 +329,9 @@ fn write_shard(
         // A family without a job map runs whole; its result is made again
         // by `merge`.
         Ok(_) | Err(armyant_experiment::ExperimentError::ShardDone) => {}
+        // A preempted shard (Slurm sends SIGTERM) resumes like a run.
         Err(armyant_experiment::ExperimentError::Interrupted) => {
-            return Err(interrupted(claim, &store, false));
+            return Err(interrupted(claim, &store, true));
         }
         Err(e) => return Err(CliError::Failed(e.into())),
     }
@@ -366,7 +367,7 @@ fn write_shard(
         out,
         "shard {shard} of scenario `{}`: {} jobs recorded; when all {} shards are done: armyant merge SHARD_DIR… --out RUN_DIR",
         scenario.name,
-        store.computed(),
+        store.recorded(),
         shard.count
     )?;
     Ok(())
@@ -380,9 +381,13 @@ fn resume(a: &RunArgs, dir: &Path) -> Result<(), CliError> {
             dir.display()
         ))
     })?;
-    if let Some(s) = cp.shard {
+    // A finished shard folder has its meta.json; an interrupted shard's
+    // staging folder not yet.
+    if let Some(s) = cp.shard
+        && dir.join("meta.json").exists()
+    {
         return Err(CliError::BadInput(anyhow!(
-            "{} is shard {s}, not an interrupted run: join the shards with `armyant merge`",
+            "{} is shard {s}, finished, not an interrupted run: join the shards with `armyant merge`",
             dir.display()
         )));
     }
@@ -430,6 +435,9 @@ fn resume(a: &RunArgs, dir: &Path) -> Result<(), CliError> {
     store
         .load(claim.staging())
         .map_err(|e| CliError::Failed(e.into()))?;
+    if let Some(s) = cp.shard {
+        return write_shard(&loaded, &opts, claim, store.with_shard(s), &cp);
+    }
     execute(
         Exec {
             loaded: &loaded,
