@@ -97,9 +97,9 @@ pub struct RunArgs {
     /// the N shard folders into the run folder.
     #[arg(long, value_name = "I/N", conflicts_with_all = ["resume", "processes", "report"])]
     pub shard: Option<String>,
-    /// Continue an interrupted run from the folder it kept (named in its
-    /// message): recorded jobs are not computed again, and the run folder
-    /// is the one an uninterrupted run writes.
+    /// Continue an interrupted run (or shard) from the folder it kept
+    /// (named in its message): recorded jobs are not computed again, and
+    /// the run folder is the one an uninterrupted run writes.
     #[arg(long, value_name = "DIR", conflicts_with = "processes")]
     pub resume: Option<PathBuf>,
     /// Do not record finished jobs (no checkpoint I/O; a signal then keeps
