@@ -157,6 +157,14 @@ fn merge_refuses_mixed_missing_and_duplicated_shards() {
     let o = armyant(&["merge", "a0", "a1", "a1", "--out", "m"], d);
     assert_refused(&o, "shard 1/3 is given twice");
     shard(d, 2, 3, "1", "a2");
+    // The same run recorded by another armyant version.
+    let cp = d.join("a2/records/checkpoint.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&cp).unwrap()).unwrap();
+    v["armyant_version"] = "0.0.0-other".into();
+    std::fs::create_dir_all(d.join("old/records")).unwrap();
+    std::fs::write(d.join("old/records/checkpoint.json"), v.to_string()).unwrap();
+    let o = armyant(&["merge", "a0", "a1", "old", "--out", "m"], d);
+    assert_refused(&o, "armyant 0.0.0-other");
     let o = armyant(&["merge", "a0", "a1", "a2", "a0", "--out", "m"], d);
     assert_refused(&o, "shard 0/3 is given twice");
     let o = armyant(&["merge", "a0", "nowhere", "--out", "m"], d);
