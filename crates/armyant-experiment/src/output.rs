@@ -154,6 +154,50 @@ impl Claim {
         &self.dest
     }
 
+    /// The private staging folder (a run's job records go under its
+    /// `records/` while it computes; [`StagedRun::commit`] removes them).
+    pub fn staging(&self) -> &Path {
+        &self.partial
+    }
+
+    /// Keeps the staging folder, with its job records, for `armyant run
+    /// --resume` (an interrupted run) and releases the destination. The
+    /// stale sweep never removes a folder with records
+    /// ([`crate::records::is_resumable`]).
+    pub fn keep(mut self) -> PathBuf {
+        std::mem::take(&mut self.partial)
+    }
+
+    /// Claims `dest` again for a run resumed from `kept`, the staging
+    /// folder an interrupted run left ([`Claim::keep`]): `dest` is reserved
+    /// as by [`Claim::new`] and `kept` becomes this run's staging folder,
+    /// renamed to this process's name (so the stale sweep sees a live run).
+    pub fn resume(dest: &Path, kept: &Path) -> Result<Self, OutputError> {
+        let mut claim = Claim::new(dest)?;
+        let own = std::mem::take(&mut claim.partial);
+        let _ = std::fs::remove_dir(&own);
+        std::fs::rename(kept, &own).map_err(io(kept))?;
+        claim.partial = own;
+        Ok(claim)
+    }
+
+    /// Renames the staging folder, records and all, into place (a shard
+    /// folder of `armyant run --shard I/N`) and releases the claim.
+    pub fn commit_with_records(mut self) -> Result<PathBuf, OutputError> {
+        if self.dest.is_dir() {
+            let _ = std::fs::remove_dir(&self.dest);
+        }
+        if let Err(source) = std::fs::rename(&self.partial, &self.dest) {
+            return Err(OutputError::NotMoved {
+                kept: std::mem::take(&mut self.partial),
+                dest: self.dest.clone(),
+                source,
+            });
+        }
+        self.partial = PathBuf::new();
+        Ok(self.dest.clone())
+    }
+
     /// Writes everything but the plots into the private staging folder.
     pub fn stage(
         self,
@@ -212,7 +256,9 @@ fn sweep_stale(parent: &Path) {
                 .rsplit_once('.')
                 .and_then(|(_, tag)| tag.split_once('-'))
                 .and_then(|(pid, _)| pid.parse::<u32>().ok());
-            if pid.is_some_and(process_is_gone) {
+            // A folder with job records is an interrupted run that
+            // `armyant run --resume` continues: never swept.
+            if pid.is_some_and(process_is_gone) && !crate::records::is_resumable(&path) {
                 let _ = std::fs::remove_dir_all(&path);
             }
         }
@@ -261,6 +307,11 @@ impl StagedRun {
             .claim
             .take()
             .expect("a StagedRun holds its claim until commit");
+        // The job records are the run's checkpoint, not part of its folder.
+        let records = claim.partial.join(crate::records::RECORDS_DIR);
+        if records.exists() {
+            std::fs::remove_dir_all(&records).map_err(io(&records))?;
+        }
         // An empty destination made by the user (`--out DIR`) is replaced.
         if claim.dest.is_dir() {
             let _ = std::fs::remove_dir(&claim.dest);
@@ -425,6 +476,14 @@ pub enum RunFolderError {
     /// A figure could not be drawn.
     #[error("cannot draw the plots: {0}")]
     Plots(armyant_plot::PlotError),
+    /// Drawing a figure panicked (a bug); nothing was left behind.
+    #[error("drawing the plots panicked: {message}; the plots drawn before it: {drawn}")]
+    PlotPanic {
+        /// The panic's message.
+        message: String,
+        /// The figures already in `plots/` (the panicking one is the next).
+        drawn: String,
+    },
     /// The caller's extra files could not be written.
     #[error("{0}")]
     Extra(String),
@@ -452,10 +511,8 @@ pub fn write_run_folder(
             std::fs::write(staged.path().join("world.json"), world)
                 .map_err(RunFolderError::World)?;
         }
-        record
-            .recorded()
-            .render(scenario, &staged.path().join("plots"))
-            .map_err(RunFolderError::Plots)?;
+        let plots = staged.path().join("plots");
+        draw_guarded(&plots, || record.recorded().render(scenario, &plots))?;
         extra(staged.path()).map_err(RunFolderError::Extra)
     })();
     match result {
@@ -464,6 +521,42 @@ pub fn write_run_folder(
             staged.abandon();
             Err(e)
         }
+    }
+}
+
+/// Runs `draw` (a record's `render` into `plots`), turning a panic into
+/// [`RunFolderError::PlotPanic`], which names the figures drawn before it,
+/// so that the caller removes the staging folder and reports an error.
+fn draw_guarded<T>(
+    plots: &Path,
+    draw: impl FnOnce() -> Result<T, armyant_plot::PlotError>,
+) -> Result<T, RunFolderError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(draw))
+        .map_err(|payload| RunFolderError::PlotPanic {
+            message: payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "(no message)".into()),
+            drawn: drawn(plots),
+        })?
+        .map_err(RunFolderError::Plots)
+}
+
+/// The figures in `plots`, sorted, comma-separated (`none` when empty).
+fn drawn(plots: &Path) -> String {
+    let mut names: Vec<String> = std::fs::read_dir(plots)
+        .map(|d| {
+            d.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
     }
 }
 
@@ -667,5 +760,55 @@ mod tests {
             Err(OutputError::Busy(_))
         ));
         drop(claim);
+    }
+
+    #[test]
+    fn the_sweep_keeps_a_killed_run_with_records_and_removes_one_without() {
+        let dir = tempfile::tempdir().unwrap();
+        let dead = 4_194_998u32;
+        let with = dir.path().join(format!(".a.{dead}-1.partial"));
+        let without = dir.path().join(format!(".b.{dead}-2.partial"));
+        for d in [&with, &without] {
+            std::fs::create_dir_all(d.join("records/m0-n2")).unwrap();
+            std::fs::write(d.join("records/checkpoint.json"), "{}").unwrap();
+        }
+        std::fs::write(with.join("records/m0-n2/0.rec"), [1u8]).unwrap();
+        assert!(crate::records::is_resumable(&with));
+        assert!(!crate::records::is_resumable(&without));
+        let claim = Claim::new(&dir.path().join("c")).unwrap();
+        if cfg!(target_os = "linux") {
+            assert!(with.exists(), "a resumable folder is never swept");
+            assert!(!without.exists(), "a dead run without records is swept");
+        }
+        // Resuming adopts the kept folder as the new run's staging folder.
+        drop(claim);
+        let resumed = Claim::resume(&dir.path().join("a"), &with).unwrap();
+        assert!(!with.exists());
+        assert!(resumed.staging().join("records/m0-n2/0.rec").is_file());
+        let kept = resumed.keep();
+        assert!(kept.join("records/m0-n2/0.rec").is_file());
+        assert!(
+            !dir.path().join(".a.claim").exists(),
+            "keep releases the lock"
+        );
+    }
+
+    #[test]
+    fn a_panic_while_drawing_is_an_error_naming_the_figures_drawn_before_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let dest = dir.path().join("run");
+        let staged = stage(&crate::TrialsRecord::default(), &meta(), "", &dest).unwrap();
+        let plots = staged.path().join("plots");
+        let err = draw_guarded(&plots, || -> Result<(), armyant_plot::PlotError> {
+            std::fs::write(plots.join("first.svg"), "x").unwrap();
+            panic!("axis range is empty");
+        })
+        .unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("axis range is empty"), "{msg}");
+        assert!(msg.contains("first.svg"), "{msg}");
+        staged.abandon();
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert!(left.is_empty(), "nothing left behind: {left:?}");
     }
 }
