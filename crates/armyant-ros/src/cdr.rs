@@ -39,6 +39,16 @@ pub enum CdrError {
     /// A string that is not UTF-8.
     #[error("string at byte {0} is not UTF-8")]
     NotUtf8(usize),
+    /// A declared size over the largest armyant accepts.
+    #[error("{what} of {size} elements is over the limit of {max}")]
+    TooLarge {
+        /// What was being read.
+        what: &'static str,
+        /// The declared size.
+        size: u64,
+        /// The limit.
+        max: u64,
+    },
     /// Bytes left over after the last field.
     #[error("{0} bytes left after the last field")]
     Trailing(usize),
@@ -88,6 +98,12 @@ impl CdrWriter {
         for &x in v {
             self.f32(x);
         }
+    }
+
+    /// A `uint8[]` sequence: its count, then the bytes.
+    pub fn u8_seq(&mut self, v: &[u8]) {
+        self.u32(v.len() as u32);
+        self.buf.extend_from_slice(v);
     }
 
     /// The payload.
@@ -182,6 +198,22 @@ impl<'a> CdrReader<'a> {
             });
         }
         (0..n).map(|_| self.f32()).collect()
+    }
+
+    /// A `uint8[]` sequence; its count is checked against the bytes left
+    /// before anything is allocated.
+    pub fn u8_seq(&mut self) -> Result<Vec<u8>, CdrError> {
+        let n = self.u32()? as usize;
+        if n > self.buf.len() - self.pos {
+            return Err(CdrError::Truncated {
+                what: "uint8[] sequence",
+                at: self.pos,
+                len: self.buf.len(),
+            });
+        }
+        let out = self.buf[self.pos..self.pos + n].to_vec();
+        self.pos += n;
+        Ok(out)
     }
 
     /// Bytes not read yet.

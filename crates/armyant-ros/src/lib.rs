@@ -6,7 +6,7 @@
 //!
 //! - [`cdr`]: the CDR payload format (XCDR1), written little-endian, read
 //!   either way, never panicking on hostile input;
-//! - [`msg`]: `Twist`, `LaserScan`, `Range`, `Odometry` and their RIHS01
+//! - [`msg`]: `Twist`, `LaserScan`, `Range`, `Odometry`, `Image` and their RIHS01
 //!   type hashes;
 //! - [`keys`]: data keys and liveliness tokens;
 //! - [`attachment`]: the 33-byte attachment on every rmw_zenoh sample;
@@ -20,6 +20,9 @@
 //! - [`labmate`]: the Labmate's sonar fan read from a laser scan (or one
 //!   `Range` per sonar) with the simulator's sonar ring, its jog-mode drive
 //!   as a `Twist`, and the simulated Labmate as a ROS robot;
+//! - [`course`]: the obstacle-course vehicles (CALVIN, BOB): camera
+//!   `Image`s binarised into the network's images, one `Range` per sonar,
+//!   Ackermann speed and steering as a `Twist`, and the simulated course;
 //! - [`sim`]: what the simulated robots share (a body that publishes scans
 //!   and odometry and obeys `Twist`s).
 //!
@@ -31,6 +34,7 @@ pub mod animat;
 pub mod attachment;
 pub mod cave;
 pub mod cdr;
+pub mod course;
 pub mod drive;
 pub mod keys;
 pub mod labmate;
@@ -42,9 +46,10 @@ pub use animat::{AnimatRobot, AnimatSim, ScanGrid, ScanView};
 pub use attachment::{ATTACHMENT_LEN, Attachment, AttachmentError};
 pub use cave::{CaveRobot, CaveSenses, CaveSim};
 pub use cdr::{CdrError, CdrReader, CdrWriter};
+pub use course::{Cameras, CourseSim};
 pub use drive::{Control, Drive, DriveError, DriveOptions, Event, Reading, Summary};
 pub use keys::{KeyStyle, NodeIdentity};
 pub use labmate::{LabmateRobot, LabmateSim};
-pub use msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
+pub use msg::{Image, LaserScan, Odometry, Range, RosMessage, Time, Twist};
 pub use node::{NodeError, NodeOptions, Received, RosNode, RosPublisher, RosSubscriber};
 pub use sim::{SimBody, SimRobot};

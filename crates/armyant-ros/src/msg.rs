@@ -483,13 +483,174 @@ ros_message!(Odometry in "nav_msgs", "RIHS01_3cc97dc7fb7502f8714462c526d369e35b6
     }
 });
 
+/// The most pixels an [`Image`] may have (`width · height`): 4096 × 4096.
+/// A larger header is refused before its data is read.
+pub const MAX_IMAGE_PIXELS: u64 = 4096 * 4096;
+
+/// `sensor_msgs/msg/Image`: an uncompressed image, row-major, row 0 at
+/// the top, `step` bytes per row.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Image {
+    /// Header (acquisition time, camera optical frame).
+    pub header: Header,
+    /// Rows.
+    pub height: u32,
+    /// Columns.
+    pub width: u32,
+    /// Pixel encoding (`mono8`, `mono16`, `rgb8`, `bgr8`, …).
+    pub encoding: String,
+    /// 1 when multi-byte pixels are big-endian.
+    pub is_bigendian: u8,
+    /// Bytes per row.
+    pub step: u32,
+    /// `step · height` bytes.
+    pub data: Vec<u8>,
+}
+
+/// Why an [`Image`] cannot be read as brightness.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ImageError {
+    /// An encoding other than `mono8`, `mono16`, `rgb8`, `bgr8`.
+    #[error("image encoding `{0}` is not mono8, mono16, rgb8 or bgr8")]
+    Encoding(String),
+    /// No pixels, or more than [`MAX_IMAGE_PIXELS`].
+    #[error("image of {width} × {height} pixels (want 1 to {MAX_IMAGE_PIXELS})")]
+    Size {
+        /// Columns.
+        width: u32,
+        /// Rows.
+        height: u32,
+    },
+    /// `step` too short for the row, or `data` not `step · height` bytes.
+    #[error(
+        "image rows of {step} bytes and {len} data bytes do not hold {width} × {height} {encoding} pixels"
+    )]
+    Layout {
+        /// Columns.
+        width: u32,
+        /// Rows.
+        height: u32,
+        /// Bytes per row.
+        step: u32,
+        /// Data bytes.
+        len: usize,
+        /// Encoding.
+        encoding: String,
+    },
+}
+
+impl Image {
+    /// A `mono8` image of `width × height` from row-major bytes.
+    pub fn mono8(header: Header, width: u32, height: u32, data: Vec<u8>) -> Image {
+        Image {
+            header,
+            height,
+            width,
+            encoding: "mono8".into(),
+            is_bigendian: 0,
+            step: width,
+            data,
+        }
+    }
+
+    /// Bytes per pixel of a readable encoding.
+    fn bytes_per_pixel(&self) -> Result<usize, ImageError> {
+        match self.encoding.as_str() {
+            "mono8" => Ok(1),
+            "mono16" => Ok(2),
+            "rgb8" | "bgr8" => Ok(3),
+            other => Err(ImageError::Encoding(other.to_string())),
+        }
+    }
+
+    /// The brightness of every pixel, 0–255, row-major (`width · height`):
+    /// `mono8` as is, `mono16` its high byte, `rgb8`/`bgr8` the luma
+    /// `(299 R + 587 G + 114 B) / 1000` (ITU-R BT.601), rounded down.
+    pub fn gray8(&self) -> Result<Vec<u8>, ImageError> {
+        let bpp = self.bytes_per_pixel()?;
+        let (w, h) = (self.width as usize, self.height as usize);
+        if w == 0 || h == 0 || (w as u64) * (h as u64) > MAX_IMAGE_PIXELS {
+            return Err(ImageError::Size {
+                width: self.width,
+                height: self.height,
+            });
+        }
+        let step = self.step as usize;
+        if step < w * bpp || Some(self.data.len()) != step.checked_mul(h) {
+            return Err(ImageError::Layout {
+                width: self.width,
+                height: self.height,
+                step: self.step,
+                len: self.data.len(),
+                encoding: self.encoding.clone(),
+            });
+        }
+        let mut out = Vec::with_capacity(w * h);
+        for row in self.data.chunks_exact(step) {
+            for px in row[..w * bpp].chunks_exact(bpp) {
+                out.push(match (self.encoding.as_str(), px) {
+                    ("mono16", &[a, b]) => {
+                        if self.is_bigendian != 0 {
+                            a
+                        } else {
+                            b
+                        }
+                    }
+                    ("rgb8", &[r, g, b]) | ("bgr8", &[b, g, r]) => {
+                        ((299 * r as u32 + 587 * g as u32 + 114 * b as u32) / 1000) as u8
+                    }
+                    (_, p) => p[0],
+                });
+            }
+        }
+        Ok(out)
+    }
+}
+
+ros_message!(Image in "sensor_msgs", "RIHS01_d31d41a9a4c4bc8eae9be757b0beed306564f7526c88ea6a4588fb9582527d47", {
+    fn write(&self, w: &mut CdrWriter) {
+        self.header.put(w);
+        w.u32(self.height);
+        w.u32(self.width);
+        w.string(&self.encoding);
+        w.u8(self.is_bigendian);
+        w.u32(self.step);
+        w.u8_seq(&self.data);
+    }
+
+    /// Refuses more than [`MAX_IMAGE_PIXELS`] pixels, or a data sequence
+    /// longer than the payload, before allocating it.
+    fn read(r: &mut CdrReader<'_>) -> Result<Self, CdrError> {
+        let header = Header::get(r)?;
+        let height = r.u32()?;
+        let width = r.u32()?;
+        if (width as u64) * (height as u64) > MAX_IMAGE_PIXELS {
+            return Err(CdrError::TooLarge {
+                what: "sensor_msgs/msg/Image",
+                size: (width as u64) * (height as u64),
+                max: MAX_IMAGE_PIXELS,
+            });
+        }
+        Ok(Image {
+            header,
+            height,
+            width,
+            encoding: r.string()?,
+            is_bigendian: r.u8()?,
+            step: r.u32()?,
+            data: r.u8_seq()?,
+        })
+    }
+});
+
 /// The message types by short name, for the CLI (`Twist`, `LaserScan`,
-/// `Range`, `Odometry`).
-pub const TYPES: [(&str, &str, &str); 4] = [
+/// `Range`, `Odometry`, `Image`).
+pub const TYPES: [(&str, &str, &str); 5] = [
     ("Twist", Twist::ROS_TYPE, Twist::TYPE_HASH),
     ("LaserScan", LaserScan::ROS_TYPE, LaserScan::TYPE_HASH),
     ("Range", Range::ROS_TYPE, Range::TYPE_HASH),
     ("Odometry", Odometry::ROS_TYPE, Odometry::TYPE_HASH),
+    ("Image", Image::ROS_TYPE, Image::TYPE_HASH),
 ];
 
 #[cfg(test)]
@@ -564,6 +725,43 @@ mod tests {
         for n in 0..scan.len() {
             assert!(LaserScan::decode(&scan[..n]).is_err(), "prefix of {n}");
         }
+    }
+
+    #[test]
+    fn an_image_round_trips_and_every_truncation_is_an_error() {
+        let img = Image::mono8(
+            Header {
+                stamp: Time { sec: 1, nanosec: 2 },
+                frame_id: "cam".into(),
+            },
+            3,
+            2,
+            vec![0, 1, 2, 3, 4, 5],
+        );
+        let b = img.encode();
+        assert_eq!(Image::decode(&b).unwrap(), img);
+        assert_eq!(img.gray8().unwrap(), vec![0, 1, 2, 3, 4, 5]);
+        for n in 0..b.len() {
+            assert!(Image::decode(&b[..n]).is_err(), "prefix of {n}");
+        }
+    }
+
+    #[test]
+    fn an_oversized_or_inconsistent_image_is_refused() {
+        let mut huge = Image::mono8(Header::default(), 1, 1, vec![7]);
+        huge.width = 70_000;
+        huge.height = 70_000;
+        assert!(matches!(
+            Image::decode(&huge.encode()),
+            Err(CdrError::TooLarge { .. })
+        ));
+        let mut short = Image::mono8(Header::default(), 4, 4, vec![0; 15]);
+        assert!(matches!(short.gray8(), Err(ImageError::Layout { .. })));
+        short.data.push(0);
+        short.step = 3;
+        assert!(matches!(short.gray8(), Err(ImageError::Layout { .. })));
+        let empty = Image::mono8(Header::default(), 0, 4, vec![]);
+        assert!(matches!(empty.gray8(), Err(ImageError::Size { .. })));
     }
 
     #[test]
