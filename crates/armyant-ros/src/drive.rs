@@ -1,13 +1,14 @@
 //! The control loop of `armyant robot`, shared by every controller: a
 //! [`Control`] turns each new reading (a `LaserScan` with the newest
-//! `Odometry`, or one `Range` per sonar) into a `Twist`.
+//! `Odometry`, or one `Range` per sonar, with one `Image` per camera) into
+//! a `Twist`.
 //!
 //! Safety: no valid reading (or odometry) for the stale time publishes a
 //! zero `Twist`; so does a message that does not decode; the loop's end
 //! (Ctrl-C, `steps`, idle) publishes a zero `Twist`. Nothing is printed:
 //! what happens is reported as [`Event`]s and the [`Summary`].
 
-use crate::msg::{LaserScan, Odometry, Range, RosMessage, Time, Twist};
+use crate::msg::{Image, LaserScan, Odometry, Range, RosMessage, Time, Twist};
 use crate::node::{NodeError, NodeOptions, Received, RosNode, RosPublisher, RosSubscriber};
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -24,6 +25,9 @@ pub struct Reading<'a> {
     pub odometry: Option<&'a Odometry>,
     /// One `Range` per sonar, in topic order, when reading `Range`s.
     pub ranges: &'a [Range],
+    /// One `Image` per camera, in topic order, when reading images (each
+    /// has passed [`Image::gray8`]).
+    pub images: &'a [Image],
 }
 
 /// A controller the loop drives.
@@ -53,6 +57,10 @@ pub struct DriveOptions {
     pub odom_topic: Option<String>,
     /// One `Range` topic per sonar instead of the laser scan.
     pub range_topics: Option<Vec<String>>,
+    /// One `Image` topic per camera (no laser scan then): a reading is a
+    /// complete set of the images and the ranges, all of one stamp in
+    /// lock-step, all arrived within the stale time in real time.
+    pub image_topics: Vec<String>,
     /// No valid reading (or odometry) for this long (ms) stops the robot.
     pub stale_ms: u64,
     /// At most one decision per period (unless `lockstep`).
@@ -78,6 +86,14 @@ pub enum Event {
     UndecodableRange {
         /// The sonar, from 1.
         sonar: usize,
+        /// Why.
+        error: String,
+    },
+    /// A camera's `Image` (numbered from 1) did not decode, or holds no
+    /// brightness armyant can read (zero `Twist` sent).
+    UndecodableImage {
+        /// The camera, from 1.
+        camera: usize,
         /// Why.
         error: String,
     },
@@ -129,6 +145,12 @@ pub struct Summary {
     pub bad_scans: u64,
     /// Undecodable `Range`s.
     pub bad_ranges: u64,
+    /// `Image` messages decoded.
+    pub images: u64,
+    /// Undecodable or unreadable `Image`s.
+    pub bad_images: u64,
+    /// `Image`s dropped from full queues.
+    pub dropped_images: u64,
     /// Undecodable or non-finite odometry.
     pub bad_odometry: u64,
     /// Lock-step readings skipped for repeating the last stamp.
@@ -156,6 +178,7 @@ pub struct Drive {
     scans: Option<RosSubscriber>,
     odoms: Option<RosSubscriber>,
     ranges: Vec<RosSubscriber>,
+    images: Vec<RosSubscriber>,
     opts: DriveOptions,
 }
 
@@ -175,9 +198,9 @@ impl Drive {
         let cmd = node
             .publisher::<Twist>(&opts.cmd_topic)
             .map_err(DriveError::Topic)?;
-        let scans = match opts.range_topics {
-            Some(_) => None,
-            None => Some(
+        let scans = match (&opts.range_topics, opts.image_topics.is_empty()) {
+            (Some(_), _) | (_, false) => None,
+            (None, true) => Some(
                 node.subscriber::<LaserScan>(&opts.scan_topic, 64)
                     .map_err(DriveError::Topic)?,
             ),
@@ -193,12 +216,17 @@ impl Drive {
         for t in opts.range_topics.iter().flatten() {
             ranges.push(node.subscriber::<Range>(t, 64).map_err(DriveError::Topic)?);
         }
+        let mut images = Vec::new();
+        for t in &opts.image_topics {
+            images.push(node.subscriber::<Image>(t, 64).map_err(DriveError::Topic)?);
+        }
         Ok(Drive {
             _node: node,
             cmd,
             scans,
             odoms,
             ranges,
+            images,
             opts,
         })
     }
@@ -211,6 +239,16 @@ impl Drive {
     /// The `LaserScan` key, when reading scans.
     pub fn scan_key(&self) -> Option<&str> {
         self.scans.as_ref().map(|s| s.key())
+    }
+
+    /// The `Image` keys, in camera order.
+    pub fn image_keys(&self) -> Vec<&str> {
+        self.images.iter().map(|s| s.key()).collect()
+    }
+
+    /// The `Range` keys, in sonar order.
+    pub fn range_keys(&self) -> Vec<&str> {
+        self.ranges.iter().map(|s| s.key()).collect()
     }
 
     /// The `Odometry` key, when subscribed.
@@ -237,6 +275,7 @@ impl Drive {
         let mut s = Summary::default();
         let mut odom: Option<Odometry> = None;
         let mut sonars: Vec<Option<(Range, Instant)>> = vec![None; self.ranges.len()];
+        let mut frames: Vec<Option<(Image, Instant)>> = vec![None; self.images.len()];
         let mut last_input = Instant::now();
         let mut last_odom = Instant::now();
         let mut last_any = Instant::now();
@@ -286,8 +325,34 @@ impl Drive {
             // One reading: (stamp, arrival of its newest part).
             let mut reading: Option<(Time, Instant)> = None;
             let mut parts: Vec<Range> = Vec::new();
-            if !self.ranges.is_empty() {
+            let mut pictures: Vec<Image> = Vec::new();
+            if !self.ranges.is_empty() || !self.images.is_empty() {
                 let mut fresh = false;
+                for (i, sub) in self.images.iter().enumerate() {
+                    for r in sub.drain()? {
+                        last_any = r.at;
+                        let m = Image::decode(&r.payload)
+                            .map_err(|e| e.to_string())
+                            .and_then(|m| m.gray8().map(|_| m).map_err(|e| e.to_string()));
+                        match m {
+                            Ok(m) => {
+                                s.images += 1;
+                                frames[i] = Some((m, r.at));
+                                fresh = true;
+                            }
+                            Err(error) => {
+                                s.bad_images += 1;
+                                on(Event::UndecodableImage {
+                                    camera: i + 1,
+                                    error,
+                                });
+                                frames[i] = None;
+                                self.cmd.publish(&zero)?;
+                                stopped = true;
+                            }
+                        }
+                    }
+                }
                 for (i, sub) in self.ranges.iter().enumerate() {
                     for r in sub.drain()? {
                         last_any = r.at;
@@ -312,12 +377,22 @@ impl Drive {
                 if !fresh {
                     std::thread::sleep(Duration::from_millis(2));
                 }
-                if fresh && sonars.iter().all(Option::is_some) {
+                if fresh
+                    && sonars.iter().all(Option::is_some)
+                    && frames.iter().all(Option::is_some)
+                {
                     let all: Vec<&(Range, Instant)> = sonars.iter().flatten().collect();
-                    let stamp = all[0].0.header.stamp;
-                    let newest = all.iter().map(|p| p.1).max().unwrap_or_else(Instant::now);
-                    let oldest = all.iter().map(|p| p.1).min().unwrap_or_else(Instant::now);
-                    let same = all.iter().all(|p| p.0.header.stamp == stamp);
+                    let cams: Vec<&(Image, Instant)> = frames.iter().flatten().collect();
+                    // (stamp, arrival) of every part, the cameras first.
+                    let times: Vec<(Time, Instant)> = cams
+                        .iter()
+                        .map(|p| (p.0.header.stamp, p.1))
+                        .chain(all.iter().map(|p| (p.0.header.stamp, p.1)))
+                        .collect();
+                    let stamp = times[0].0;
+                    let newest = times.iter().map(|p| p.1).max().unwrap_or_else(Instant::now);
+                    let oldest = times.iter().map(|p| p.1).min().unwrap_or_else(Instant::now);
+                    let same = times.iter().all(|p| p.0 == stamp);
                     // Lock-step: a complete set of one step; real time: all fresh.
                     let complete = if o.lockstep {
                         same
@@ -326,6 +401,7 @@ impl Drive {
                     };
                     if complete {
                         parts = all.iter().map(|p| p.0.clone()).collect();
+                        pictures = cams.iter().map(|p| p.0.clone()).collect();
                         reading = Some((stamp, newest));
                     }
                 }
@@ -409,6 +485,7 @@ impl Drive {
                 scan: scan.as_ref(),
                 odometry,
                 ranges: &parts,
+                images: &pictures,
             });
             self.cmd.publish(&twist)?;
             let latency = at.elapsed().as_micros() as u64;
@@ -439,6 +516,7 @@ impl Drive {
         s.dropped_scans = self.scans.iter().map(|r| r.dropped()).sum();
         s.dropped_odometry = self.odoms.iter().map(|r| r.dropped()).sum();
         s.dropped_ranges = self.ranges.iter().map(|r| r.dropped()).sum();
+        s.dropped_images = self.images.iter().map(|r| r.dropped()).sum();
         s.interrupted = stop.load(Ordering::SeqCst);
         Ok(s)
     }

@@ -6,6 +6,7 @@ pub mod replay;
 pub mod report;
 pub mod robot;
 pub mod robot_cave;
+pub mod robot_course;
 pub mod robot_labmate;
 pub mod ros;
 pub mod rules;

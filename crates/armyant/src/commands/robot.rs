@@ -74,6 +74,15 @@ pub struct RosArgs {
     /// Velocity command topic.
     #[arg(long, default_value = "cmd_vel")]
     pub cmd_topic: String,
+    /// Course (CALVIN, BOB): the vehicle of the scenario to drive or serve (default: its first).
+    #[arg(long)]
+    pub vehicle: Option<String>,
+    /// Course: the scenario's glare and shadows on the camera images (default: the clear condition).
+    #[arg(long)]
+    pub glare: bool,
+    /// Course: the attempt at the layout (`--rep` is the layout), as in `armyant run`.
+    #[arg(long, default_value_t = 0)]
+    pub attempt: usize,
     /// Labmate: the built-in map of the world (`test`, the unseen one, or `training`).
     #[arg(long, default_value = "test")]
     pub map: String,
@@ -143,6 +152,9 @@ pub struct RobotArgs {
     /// Cave (SSX) scenarios: the goal, `X,Y` metres in the odometry frame (default: the simulated cave's goal seen from its start, 24.04 m straight ahead).
     #[arg(long, value_name = "X,Y")]
     pub goal: Option<String>,
+    /// Course: the avoidance rules' settings, `RANGE,GAIN,CURVE` (m, scale, rad; `inf` = no curve rule), e.g. the tuned ones a run reports as `<vehicle>.avoid_*` (default: the untuned 3.5,1,0.05).
+    #[arg(long, value_name = "RANGE,GAIN,CURVE")]
+    pub avoid: Option<String>,
     /// Stop the robot when no valid scan has arrived for this long (ms).
     #[arg(long, default_value_t = 1000)]
     pub stale_ms: u64,
@@ -315,19 +327,14 @@ pub fn refuse_unmapped(scenario: &str, family: &Family) -> Result<(), CliError> 
         Family::Xcs(_) => {
             "XCS runs only the multiplexer and Woods (`[xcs]`), which read no range sensor, so an XCS population has nothing on a ROS robot to map to; no spatial XCS task exists yet".to_string()
         }
-        Family::Navigation(_) if super::robot_cave::cave_config(family).is_some() => {
-            return Ok(());
-        }
-        Family::Navigation(_) => {
-            "the obstacle-course vehicles (CALVIN and BOB subsumption) steer by their path-following layers, which read side and forward cameras and downward line detectors: a LaserScan cannot give painted lines, so they do not run on a robot (their ultrasonic obstacle layer alone would be an untested controller); the SSX fuzzy navigator and the cave's subsumption network do (ssx-fuzzy, navigation-compare)".to_string()
-        }
+        Family::Navigation(_) => return Ok(()),
         other => format!(
             "a `[{}]` scenario has no robot to drive",
             other.name()
         ),
     };
     Err(bad(anyhow!(
-        "{scenario}: {why}. `armyant robot` runs the animat's rule-based controllers (animat, animat-lab, animat-qlcs; --rules), the Labmate's DCS model (labmate-*; --model) and the cave navigators (ssx-fuzzy, navigation-compare; --controller fuzzy|subsumption)"
+        "{scenario}: {why}. `armyant robot` runs the animat's rule-based controllers (animat, animat-lab, animat-qlcs; --rules), the Labmate's DCS model (labmate-*; --model) and the cave navigators (ssx-fuzzy, navigation-compare; --controller fuzzy|subsumption) and the course vehicles (course-calvin, course-bob; --vehicle)"
     )))
 }
 
@@ -336,6 +343,10 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
     a.ros.check()?;
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
+    if let Some(c) = super::robot_course::course_config(&loaded.scenario.family) {
+        let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+        return super::robot_course::robot(&a, c, seed);
+    }
     if let Some(c) = super::robot_cave::cave_config(&loaded.scenario.family) {
         let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
         return super::robot_cave::robot(&a, c, seed);
@@ -504,6 +515,7 @@ pub(crate) fn drive_options(a: &RobotArgs) -> DriveOptions {
         scan_topic: a.ros.scan_topic.clone(),
         odom_topic: None,
         range_topics: None,
+        image_topics: Vec::new(),
         stale_ms: a.stale_ms,
         period: Duration::from_secs_f64(1.0 / a.ros.hz),
         lockstep: a.lockstep,
@@ -545,6 +557,9 @@ pub(crate) fn say_common(e: &Event, stale_ms: u64, input: &str, again: &str) {
             eprintln!("robot: no Odometry for {stale_ms} ms: stopping (zero Twist)")
         }
         Event::IdleExit(d) => eprintln!("robot: nothing arrived for {d:?}: exiting"),
+        Event::UndecodableImage { camera, error } => {
+            eprintln!("robot: undecodable Image from camera {camera} ({error}): stopping")
+        }
         _ => {}
     }
 }
@@ -558,6 +573,8 @@ pub(crate) enum Loop {
     Cave,
     /// The Labmate.
     Labmate,
+    /// The course vehicles (CALVIN, BOB).
+    Course,
 }
 
 /// Prints the loop's summary line on stdout and the stop on stderr, and
@@ -590,6 +607,17 @@ pub(crate) fn finish(run: Result<drive::Summary, DriveError>, kind: Loop) -> Res
             "scans": n.scans,
             "odometry": n.odometry,
             "undecodable": {"scan": n.bad_scans, "odometry": n.bad_odometry},
+            "stale_stops": n.stale_stops,
+            "latency_us": latency,
+            "interrupted": n.interrupted,
+        }),
+        Loop::Course => serde_json::json!({
+            "decisions": n.decisions,
+            "images": n.images,
+            "ranges": n.ranges,
+            "undecodable": {"image": n.bad_images, "range": n.bad_ranges},
+            "dropped": {"image": n.dropped_images, "range": n.dropped_ranges},
+            "duplicate_readings": n.duplicates,
             "stale_stops": n.stale_stops,
             "latency_us": latency,
             "interrupted": n.interrupted,

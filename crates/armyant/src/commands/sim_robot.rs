@@ -55,7 +55,7 @@ fn failed(e: impl Into<anyhow::Error>) -> CliError {
     CliError::Failed(e.into())
 }
 
-fn wall_time() -> Time {
+pub(crate) fn wall_time() -> Time {
     Time::from_secs_f64(
         SystemTime::now()
             .duration_since(UNIX_EPOCH)
@@ -96,6 +96,10 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
     let loaded = super::load(&a.scenario, &a.ros.set)?;
     super::robot::refuse_unmapped(&a.scenario, &loaded.scenario.family)?;
     let family = &loaded.scenario.family;
+    if let Some(c) = super::robot_course::course_config(family) {
+        let seed = a.ros.seed.unwrap_or(loaded.scenario.seed);
+        return super::robot_course::sim_robot(&a, c, seed);
+    }
     let (mut sim, start, dt): (Box<dyn SimRobot>, _, _) =
         match super::robot_labmate::labmate_config(family) {
             None if super::robot_cave::cave_config(family).is_some() => {

@@ -77,7 +77,7 @@ pub struct CourseStep {
 /// Runs `driver` down the course `p` with the network settings `vp` (its
 /// lane width and wheelbase are taken from the course and its body), attempt
 /// `attempt` at the layout. Randomness as in [`Course::attempt`].
-pub(crate) fn run_course(
+pub fn run_course(
     p: &CourseParams,
     vp: VehicleParams,
     driver: Driver,
