@@ -4,7 +4,7 @@
 use crate::CliError;
 use anyhow::anyhow;
 use armyant_ros::keys::{KeyStyle, data_key, qualified};
-use armyant_ros::msg::{LaserScan, Odometry, Range, RosMessage, Twist};
+use armyant_ros::msg::{Image, LaserScan, Odometry, Range, RosMessage, Twist};
 use clap::{Args, Subcommand, ValueEnum};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -20,6 +20,8 @@ pub enum MsgType {
     Range,
     /// nav_msgs/msg/Odometry
     Odometry,
+    /// sensor_msgs/msg/Image
+    Image,
 }
 
 /// `armyant ros …`.
@@ -115,12 +117,14 @@ pub fn ros(c: RosCommand) -> Result<(), CliError> {
             MsgType::LaserScan => encode::<LaserScan>(&a.json)?,
             MsgType::Range => encode::<Range>(&a.json)?,
             MsgType::Odometry => encode::<Odometry>(&a.json)?,
+            MsgType::Image => encode::<Image>(&a.json)?,
         },
         RosCommand::Decode(a) => match a.r#type {
             MsgType::Twist => decode::<Twist>(&a.hex)?,
             MsgType::LaserScan => decode::<LaserScan>(&a.hex)?,
             MsgType::Range => decode::<Range>(&a.hex)?,
             MsgType::Odometry => decode::<Odometry>(&a.hex)?,
+            MsgType::Image => decode::<Image>(&a.hex)?,
         },
         RosCommand::Keys(a) => {
             let style = match a.bridge {
@@ -132,6 +136,7 @@ pub fn ros(c: RosCommand) -> Result<(), CliError> {
                 key_line::<LaserScan>(style, &a.namespace, "scan")?,
                 key_line::<Range>(style, &a.namespace, "range")?,
                 key_line::<Odometry>(style, &a.namespace, "odom")?,
+                key_line::<Image>(style, &a.namespace, "camera/left/image_raw")?,
             ]
             .join("\n")
         }
