@@ -261,8 +261,8 @@ def test_a_stale_scan_stops_the_labmate_robot(tmp_path, fake):
 
 
 @pytest.mark.parametrize("args, says", [
-    (["course-calvin"], "CALVIN and BOB subsumption"),
-    (["course-bob"], "a LaserScan cannot give painted lines"),
+    (["course-calvin", "--rules", "x.rules"], "the course vehicles take no --rules"),
+    (["course-bob", "--set", "navigation.emergency_path=present"], "line detectors"),
     (["navigation-compare", "--controller", "lcs"], "learns during the run"),
     (["mux6"], "XCS runs only the multiplexer and Woods"),
     (["cartpole-dcs"], "only the Labmate's DCS model"),

@@ -56,6 +56,20 @@ def odom_msg():
     return o
 
 
+def image_msg(encoding="mono8", w=5, h=3):
+    """An image whose rows are padded (step > width · bytes per pixel)."""
+    bpp = {"mono8": 1, "mono16": 2, "rgb8": 3, "bgr8": 3}[encoding]
+    step = w * bpp + 3
+    rng = np.random.default_rng(18)
+    return T["sensor_msgs/msg/Image"](
+        header=T["std_msgs/msg/Header"](
+            stamp=T["builtin_interfaces/msg/Time"](sec=12, nanosec=345), frame_id="camera_left"
+        ),
+        height=h, width=w, encoding=encoding, is_bigendian=0, step=step,
+        data=rng.integers(0, 256, size=step * h, dtype=np.uint8),
+    )
+
+
 def to_json(msg):
     """A rosbags message as the JSON armyant reads (ROS field names)."""
     if hasattr(msg, "__dataclass_fields__"):
@@ -96,10 +110,15 @@ CASES = [
     ("laser-scan", scan_msg, True),
     ("range", range_msg, True),
     ("odometry", odom_msg, False),
+    ("image", image_msg, False),
+    ("image", lambda: image_msg("rgb8", w=4, h=2), False),
 ]
 
 
-@pytest.mark.parametrize("kind,make,single", CASES, ids=[c[0] for c in CASES])
+IDS = [f"{c[0]}-{i}" for i, c in enumerate(CASES)]
+
+
+@pytest.mark.parametrize("kind,make,single", CASES, ids=IDS)
 def test_armyant_encodes_rosbags_bytes(kind, make, single):
     msg = make()
     want = cdr(msg)
@@ -107,7 +126,7 @@ def test_armyant_encodes_rosbags_bytes(kind, make, single):
     assert got == want.hex()
 
 
-@pytest.mark.parametrize("kind,make,single", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.parametrize("kind,make,single", CASES, ids=IDS)
 def test_armyant_decodes_rosbags_bytes(kind, make, single):
     msg = make()
     got = json.loads(armyant("ros", "decode", kind, cdr(msg).hex()).stdout)
@@ -122,6 +141,19 @@ def test_the_twist_of_the_reference_page():
     assert len(b) == 52
     got = armyant("ros", "encode", "twist", json.dumps(to_json(m))).stdout.strip()
     assert bytes.fromhex(got) == b
+
+
+def test_a_truncated_or_oversized_image_is_refused():
+    good = cdr(image_msg())
+    for n in (3, 20, len(good) // 2, len(good) - 1):
+        p = armyant("ros", "decode", "image", good[:n].hex(), check=False)
+        assert p.returncode == 2 and "sensor_msgs/msg/Image" in p.stderr, (n, p.stderr)
+    big = T["sensor_msgs/msg/Image"](
+        header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=0, nanosec=0), frame_id=""),
+        height=5000, width=5000, encoding="mono8", is_bigendian=0, step=5000, data=np.zeros(4, dtype=np.uint8),
+    )
+    p = armyant("ros", "decode", "image", cdr(big).hex(), check=False)
+    assert p.returncode == 2 and "over the limit" in p.stderr, p.stderr
 
 
 def test_not_finite_ranges_decode_as_no_return():
@@ -150,6 +182,7 @@ def test_type_hashes_and_keys_match_rosbags():
         "sensor_msgs/msg/LaserScan": "scan",
         "sensor_msgs/msg/Range": "range",
         "nav_msgs/msg/Odometry": "odom",
+        "sensor_msgs/msg/Image": "camera/left/image_raw",
     }
     assert set(seen) == set(topics)
     for ros_type, topic in topics.items():
