@@ -241,3 +241,26 @@ def test_the_emergency_path_layer_is_refused_before_the_network():
     q = armyant("robot", "course-bob", "--connect", "tcp/127.0.0.1:9", "--vehicle", "calvin",
                 check=False, timeout=60)
     assert q.returncode == 2 and "no vehicle `calvin`" in q.stderr, q.stderr
+
+
+def test_calvin_drives_a_real_time_sim_robot(tmp_path):
+    """No lock-step: the simulated cart runs at its 6 Hz in wall-clock time
+    and CALVIN decides on each complete set of images and ranges."""
+    port = free_port()
+    with spawned("sim-robot", "course-calvin", "--listen", f"tcp/127.0.0.1:{port}",
+                 "--idle-exit", 20, "--trace", tmp_path / "sim.csv", *CALVIN) as sim:
+        with spawned("robot", "course-calvin", "--connect", f"tcp/127.0.0.1:{port}",
+                     "--steps", 30, "--idle-exit", 20, *CALVIN) as rob:
+            out, err = rob.communicate(timeout=90)
+            assert rob.returncode == 0, err
+        sim.terminate()
+        s_out, _ = sim.communicate(timeout=30)
+    s = summary(out)
+    assert s["decisions"] == 30 and s["undecodable"] == {"image": 0, "range": 0}, s
+    assert s["stale_stops"] == 0, s
+    track = rows(tmp_path / "sim.csv")
+    # Cruising at 0.894 m/s for about 5 s.
+    assert float(track[-1]["x"]) - float(track[0]["x"]) > 2.0, (track[0], track[-1])
+    assert summary(s_out)["undecodable_commands"] == 0
+    print(f"\nreal time: latency (last image in → Twist out) median {s['latency_us']['median']} µs, "
+          f"p99 {s['latency_us']['p99']} µs (n={s['latency_us']['n']})")
