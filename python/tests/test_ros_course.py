@@ -117,6 +117,14 @@ def image(t, lit_cols=(), w=32, h=16, encoding="mono8"):
     )
 
 
+def bumper(t, name, pressed):
+    """A bumper bank as a fixed-distance Range: −inf a contact, +inf none."""
+    return T["sensor_msgs/msg/Range"](
+        header=header(t, f"bumper_{name}"), radiation_type=1, field_of_view=0.0,
+        min_range=0.0, max_range=0.0, range=float("-inf") if pressed else float("inf"), variance=0.0,
+    )
+
+
 def sonar(t, i, r=6.0):
     return T["sensor_msgs/msg/Range"](
         header=header(t, f"sonar_{i}"), radiation_type=0, field_of_view=0.3,
@@ -140,6 +148,8 @@ class FakeCourse:
             key("camera/forward/image_raw", "sensor_msgs/msg/Image"))
         self.sonar_pubs = [self.session.declare_publisher(key(f"sonar_{i}", "sensor_msgs/msg/Range"))
                            for i in range(1, 6)]
+        self.bumper_pubs = [self.session.declare_publisher(key(f"bumper_{b}", "sensor_msgs/msg/Range"))
+                            for b in ("left", "centre", "right")]
         self.seq = 0
         self.lock = threading.Lock()
         self.twists = []
@@ -159,10 +169,12 @@ class FakeCourse:
         self.seq += 1
         pub.put(payload, attachment=self._att(self.seq))
 
-    def send(self, t, img=None, sonars=True):
+    def send(self, t, img=None, sonars=True, bumped=False):
         if sonars:
             for i, p in enumerate(self.sonar_pubs, 1):
                 self.put(p, cdr(sonar(t, i)))
+            for b, p in zip(("left", "centre", "right"), self.bumper_pubs):
+                self.put(p, cdr(bumper(t, b, bumped and b == "centre")))
         self.put(self.image_pub, img if img is not None else cdr(image(t, lit_cols=(4, 27))))
 
     def close(self):
@@ -201,6 +213,15 @@ def test_garbage_images_are_counted_and_survived_and_stale_images_stop_the_robot
                 t += 1 / 6
                 time.sleep(1 / 6)
             assert moving(f.received()), "no Twist from good images"
+            assert all(m.linear.x > 0 for m in moving(f.received()))
+            # The centre bumper pressed: the emergency layer backs up.
+            n = len(f.received())
+            end = time.monotonic() + 10
+            while not any(m.linear.x < 0 for _, m in f.received()[n:]) and time.monotonic() < end:
+                f.send(t, bumped=True)
+                t += 1 / 6
+                time.sleep(1 / 6)
+            assert any(m.linear.x < 0 for _, m in f.received()[n:]), "no back-up on a bumper contact"
             for g in garbage:
                 f.send(t, img=g)
                 t += 1 / 6
@@ -213,11 +234,13 @@ def test_garbage_images_are_counted_and_survived_and_stale_images_stop_the_robot
                 t += 1 / 6
                 time.sleep(1 / 6)
             assert len(moving(f.received()[n:])) >= 3, "no Twist after the garbage"
-            # Sonars go on, images stop: a zero Twist within the stale time.
+            # Sonars and bumpers go on, images stop: a zero Twist within the stale time.
             last_image = time.monotonic()
             while time.monotonic() < last_image + 1.0:
                 for i, pub in enumerate(f.sonar_pubs, 1):
                     f.put(pub, cdr(sonar(t, i)))
+                for b, pub in zip(("left", "centre", "right"), f.bumper_pubs):
+                    f.put(pub, cdr(bumper(t, b, False)))
                 t += 1 / 6
                 time.sleep(1 / 6)
             assert wait_for(lambda: any(ts > last_image + 0.3 and m.linear.x == 0.0 and m.angular.z == 0.0
@@ -264,3 +287,13 @@ def test_calvin_drives_a_real_time_sim_robot(tmp_path):
     assert summary(s_out)["undecodable_commands"] == 0
     print(f"\nreal time: latency (last image in → Twist out) median {s['latency_us']['median']} µs, "
           f"p99 {s['latency_us']['p99']} µs (n={s['latency_us']['n']})")
+
+
+def test_bob_under_glare_with_a_bumper_contact_reproduces_the_in_process_run(tmp_path):
+    # Seed 2, layout 3, with the scenario's glare: BOB hits a bale at step
+    # 323, backs up on its bumper emergency, and later leaves the lane.
+    ref_summary, trace = check(tmp_path, "course-bob", common=["--seed", 2, "--rep", 3, "--glare"],
+                               robot_only=["--avoid", "2,0.5,0.05"])
+    assert ref_summary["collisions"] >= 1, ref_summary
+    assert any(r["bumpers"] != "000" for r in trace)
+    assert any(r["layer"] == "emergency obstacle avoidance" for r in trace)

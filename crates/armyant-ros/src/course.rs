@@ -15,6 +15,10 @@
 //!   on `sonar_<i>`, metres from its mount on the front bumper; `+∞` (or
 //!   anything at or past `max_range`) reads as the simulator's longest
 //!   range, [`SONAR_MAX_RANGE`].
+//! - Bumpers: the three banks of the front bumper (left, centre, right) on
+//!   `bumper_left`, `bumper_centre`, `bumper_right`, each a fixed-distance
+//!   `Range` (`min_range = max_range = 0`) as `sensor_msgs/Range` defines
+//!   one: `−∞` a contact, `+∞` none ([`bumper_range`], [`pressed`]).
 //! - Drive: the cart is steered like a car (Ackermann). The network gives a
 //!   speed `v` (m/s, negative backs up) and a steering angle `δ` (rad, + =
 //!   left); the `Twist` is `linear.x = v`, `angular.z = v · tan δ / L`
@@ -67,6 +71,37 @@ impl Cameras {
 /// The five sonar topics (`sonar_1` leftmost … `sonar_5`).
 pub fn sonar_topics() -> Vec<String> {
     (1..=5).map(|i| format!("sonar_{i}")).collect()
+}
+
+/// The three bumper topics: left, centre, right.
+pub const BUMPER_TOPICS: [&str; 3] = ["bumper_left", "bumper_centre", "bumper_right"];
+
+/// Bumper bank `i` (0 left, 1 centre, 2 right) as a fixed-distance
+/// `Range`: `−∞` pressed, `+∞` free.
+pub fn bumper_range(stamp: Time, i: usize, pressed: bool) -> Range {
+    Range {
+        header: Header {
+            stamp,
+            frame_id: BUMPER_TOPICS[i.min(2)].into(),
+        },
+        radiation_type: Range::INFRARED,
+        field_of_view: 0.0,
+        min_range: 0.0,
+        max_range: 0.0,
+        range: if pressed {
+            f32::NEG_INFINITY
+        } else {
+            f32::INFINITY
+        },
+        variance: 0.0,
+    }
+}
+
+/// Whether a bumper's `Range` reports a contact: `−∞`, or a finite range
+/// within its `max_range` (a contact switch reporting 0); `+∞` and `NaN`
+/// are free.
+pub fn pressed(r: &Range) -> bool {
+    r.range == f32::NEG_INFINITY || (r.range.is_finite() && r.range <= r.max_range)
 }
 
 /// `image` binarised for `camera`: paint where the brightness is above
@@ -203,6 +238,17 @@ impl CourseSim {
             out.push(mono8_of(&img, header));
         }
         out
+    }
+
+    /// The bumper banks pressed during the last step, one `Range` each
+    /// ([`bumper_range`]).
+    pub fn bumpers(&self, stamp: Time) -> Vec<Range> {
+        self.course
+            .bumpers()
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| bumper_range(stamp, i, p))
+            .collect()
     }
 
     /// The five ultrasonic ranges, one `Range` each (frame `sonar_<i>`,
@@ -370,6 +416,20 @@ mod tests {
             assert!((d2.unwrap() - d).abs() < 1e-12, "{d} {d2:?}");
         }
         assert_eq!(steer_of(&twist_of(0.0, 0.4, 1.5), 1.5), (0.0, None));
+        for p in [true, false] {
+            let r = Range::decode(&bumper_range(Time::default(), 1, p).encode()).unwrap();
+            assert_eq!(pressed(&r), p);
+        }
+        let switch = Range {
+            range: 0.0,
+            ..bumper_range(Time::default(), 0, false)
+        };
+        assert!(pressed(&switch));
+        let nan = Range {
+            range: f32::NAN,
+            ..switch
+        };
+        assert!(!pressed(&nan));
         assert!(twist_of(Real::NAN, 0.1, 1.5).is_zero());
         let p = CourseParams {
             length: 20.0,

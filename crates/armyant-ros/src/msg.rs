@@ -281,6 +281,8 @@ pub struct Range {
 impl Range {
     /// `radiation_type` of an ultrasound sensor.
     pub const ULTRASOUND: u8 = 0;
+    /// `radiation_type` of an infrared sensor.
+    pub const INFRARED: u8 = 1;
 }
 
 ros_message!(Range in "sensor_msgs", "RIHS01_b42b62562e93cbfe9d42b82fe5994dfa3d63d7d5c90a317981703f7388adff3a", {

@@ -126,7 +126,7 @@ impl RosArgs {
 /// `armyant robot`.
 #[derive(Debug, Args)]
 pub struct RobotArgs {
-    /// A scenario file or shipped scenario name: the animat (`animat`, `animat-lab`, `animat-qlcs`), the Labmate (`labmate-*`, with --model) or the SSX caves (`ssx-fuzzy`, `navigation-compare`).
+    /// A scenario file or shipped scenario name: the animat (`animat`, `animat-lab`, `animat-qlcs`), the Labmate (`labmate-*`, with --model), the SSX caves (`ssx-fuzzy`, `navigation-compare`) or the obstacle course (`course-calvin`, `course-bob`: camera Images and sonar Ranges).
     pub scenario: String,
     /// The robot's Zenoh endpoint, e.g. tcp/192.168.1.20:7447 (its rmw_zenohd router, or the bridge).
     #[arg(long, required_unless_present = "in_process")]
@@ -146,7 +146,7 @@ pub struct RobotArgs {
     /// Labmate: topic prefix of the per-sonar `Range` messages.
     #[arg(long, default_value = "sonar_")]
     pub range_prefix: String,
-    /// Labmate: no network; drive the simulator's own Labmate with the model for --steps steps (default 200) and write its trajectory (`--trace`, as `sim-robot --trace`): the reference a closed loop is checked against.
+    /// No network: drive the simulator's own robot (Labmate: with the model for --steps steps, default 200; cave: to the goal; course: `armyant run`'s own loop down the lane) and write its trajectory (`--trace`): the reference a closed loop is checked against.
     #[arg(long)]
     pub in_process: bool,
     /// Cave (SSX) scenarios: the goal, `X,Y` metres in the odometry frame (default: the simulated cave's goal seen from its start, 24.04 m straight ahead).
@@ -155,7 +155,10 @@ pub struct RobotArgs {
     /// Course: the avoidance rules' settings, `RANGE,GAIN,CURVE` (m, scale, rad; `inf` = no curve rule), e.g. the tuned ones a run reports as `<vehicle>.avoid_*` (default: the untuned 3.5,1,0.05).
     #[arg(long, value_name = "RANGE,GAIN,CURVE")]
     pub avoid: Option<String>,
-    /// Stop the robot when no valid scan has arrived for this long (ms).
+    /// Course: run without the bumper topics (`bumper_left`, `bumper_centre`, `bumper_right`); the network then sees its bumpers unpressed.
+    #[arg(long)]
+    pub no_bumpers: bool,
+    /// Stop the robot when no valid scan (course: no complete set of images and ranges) has arrived for this long (ms).
     #[arg(long, default_value_t = 1000)]
     pub stale_ms: u64,
     /// Exit after this many decisions (default: run until Ctrl-C).

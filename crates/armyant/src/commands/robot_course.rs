@@ -5,10 +5,11 @@
 //! ranges (one `sensor_msgs/Range` each), and commands speed and steering
 //! as an Ackermann `Twist`; the simulated course serves the same topics.
 //!
-//! What the robot does not read: the bumper banks and the downward line
-//! detectors have no standard ROS message, so the network sees the bumpers
-//! unpressed (a robot's own bumper stop must guard it) and the emergency
-//! path layer, which reads the line detectors, is refused.
+//! The bumper banks are three fixed-distance `Range`s (`−∞` a contact);
+//! `--no-bumpers` runs without them (the network then sees them unpressed,
+//! and a robot's own bumper stop must guard it). The downward line
+//! detectors have no ROS message here, so the emergency path layer, which
+//! reads them, is refused.
 
 use super::robot::{
     Loop, RobotArgs, RosArgs, drive_options, finish, open_drive, open_trace, say_common,
@@ -25,7 +26,9 @@ use armyant_core::{Real, SeedStreams};
 use armyant_envs::course::{CONTROL_DT, CourseParams, cameras};
 use armyant_experiment::family::navigation::drive::{Driver, run_course};
 use armyant_experiment::family::navigation::{course_params, vehicle_body};
-use armyant_ros::course::{Cameras, CourseSim, binarise, ranges_of, sonar_topics, twist_of};
+use armyant_ros::course::{
+    BUMPER_TOPICS, Cameras, CourseSim, binarise, pressed, ranges_of, sonar_topics, twist_of,
+};
 use armyant_ros::drive::{Control, DriveOptions, Reading};
 use armyant_ros::msg::{Image, Odometry, Range, RosMessage, Time, Twist};
 use armyant_ros::{NodeOptions, RosNode, RosPublisher};
@@ -192,13 +195,18 @@ fn robot_setup(
 
 /// The in-process trajectory: `armyant run`'s own loop (`run_course`) for
 /// the vehicle, layout and attempt, written as `step,x,y,theta` (the
-/// mid-body point before each step's command, as the run's track).
+/// mid-body point before each step's command, as the run's track, then
+/// the layer in control and the command).
 pub fn in_process(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), CliError> {
     let (s, vp) = robot_setup(a, config, seed)?;
     let out = run_course(&s.params, vp, driver(s.vehicle, false), &s.streams, s.attempt);
-    let mut rows = String::from("step,x,y,theta\n");
+    let mut rows = String::from("step,x,y,theta,layer,speed,steer\n");
     for (k, (t, st)) in out.track.iter().zip(&out.steps).enumerate() {
-        rows.push_str(&format!("{k},{},{},{}\n", t.x, t.y, st.theta));
+        let layer = t.control.map_or("none", |l| vehicles::LAYER_NAMES[l]);
+        rows.push_str(&format!(
+            "{k},{},{},{},{layer},{},{}\n",
+            t.x, t.y, st.theta, st.speed, st.steer
+        ));
     }
     let summary = serde_json::json!({
         "steps": out.track.len(),
@@ -239,10 +247,14 @@ pub fn robot(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), 
     let mut trace = open_trace(a.trace.as_ref(), CourseControl::TRACE_COLUMNS)?;
     let stop = stop_flag()?;
     let image_topics: Vec<String> = s.cameras().topics().iter().map(|t| t.to_string()).collect();
+    let mut range_topics = sonar_topics();
+    if !a.no_bumpers {
+        range_topics.extend(BUMPER_TOPICS.iter().map(|t| t.to_string()));
+    }
     let mut drive = open_drive(
         a,
         DriveOptions {
-            range_topics: Some(sonar_topics()),
+            range_topics: Some(range_topics),
             image_topics,
             period: Duration::from_secs_f64(CONTROL_DT),
             ..drive_options(a)
@@ -274,15 +286,16 @@ struct CourseControl {
     cams: Vec<GroundCamera>,
     senses: VehicleSenses,
     wheelbase: Real,
-    /// The last decision: the camera read, the layer in control, speed, steer.
-    last: Option<(usize, Option<usize>, Real, Real)>,
+    /// The last decision: the camera read, the layer in control, speed,
+    /// steer, the bumpers.
+    last: Option<(usize, Option<usize>, Real, Real, [bool; 3])>,
 }
 
 impl Control for CourseControl {
-    const TRACE_COLUMNS: &str = "camera,layer,speed,steer";
+    const TRACE_COLUMNS: &str = "camera,layer,speed,steer,bumpers";
 
     fn decide(&mut self, r: &Reading<'_>) -> Twist {
-        if r.images.len() != self.cams.len() || r.ranges.len() != 5 {
+        if r.images.len() != self.cams.len() || (r.ranges.len() != 5 && r.ranges.len() != 8) {
             return Twist::default();
         }
         let (cam, out) = match &self.switch {
@@ -296,28 +309,35 @@ impl Control for CourseControl {
             return Twist::default();
         }
         let mut ranges = [0.0; 5];
-        ranges_of(r.ranges, &mut ranges);
+        ranges_of(&r.ranges[..5], &mut ranges);
         self.senses.ranges = ranges;
-        // No bumper or line detector on the wire: unpressed, unlit.
+        // The bumpers when subscribed (else unpressed); no line detector
+        // on the wire (the emergency path layer is refused).
         self.senses.bumpers = [false; 3];
+        for (b, m) in self.senses.bumpers.iter_mut().zip(&r.ranges[5..]) {
+            *b = pressed(m);
+        }
         self.senses.line = [false; 2];
         let (cmd, layer) = self.net.step(&self.senses);
-        self.last = Some((cam, layer, cmd.speed, cmd.steer));
+        self.last = Some((cam, layer, cmd.speed, cmd.steer, self.senses.bumpers));
         twist_of(cmd.speed, cmd.steer, self.wheelbase)
     }
 
     fn trace_fields(&self) -> String {
-        let Some((cam, layer, speed, steer)) = &self.last else {
+        let Some((cam, layer, speed, steer, b)) = &self.last else {
             return String::new();
         };
         let layer = layer.map_or("none", |l| vehicles::LAYER_NAMES[l]);
-        format!("{cam},{layer},{speed},{steer}")
+        let bumpers: String = b.iter().map(|&p| if p { '1' } else { '0' }).collect();
+        format!("{cam},{layer},{speed},{steer},{bumpers}")
     }
 }
 
-/// The course's publishers: odometry, the five sonars, the cameras.
+/// The course's publishers: odometry, the five sonars and three bumpers,
+/// the cameras.
 struct Outputs {
     odom: RosPublisher<Odometry>,
+    /// The sonars, then the bumpers.
     ranges: Vec<RosPublisher<Range>>,
     images: Vec<RosPublisher<Image>>,
 }
@@ -331,9 +351,10 @@ struct StepMessages {
 
 impl StepMessages {
     fn of(sim: &mut CourseSim, stamp: Time) -> StepMessages {
-        // Sensors in the order the run reads them: cameras, then sonars.
+        // Sensors in the order the run reads them: cameras, sonars, bumpers.
         let images = sim.images(stamp);
-        let ranges = sim.ranges(stamp);
+        let mut ranges = sim.ranges(stamp);
+        ranges.extend(sim.bumpers(stamp));
         StepMessages {
             odom: sim.odometry(stamp),
             ranges,
@@ -380,7 +401,10 @@ pub fn sim_robot(a: &SimRobotArgs, config: &NavigationConfig, seed: u64) -> Resu
         ranges: Vec::new(),
         images: Vec::new(),
     };
-    for t in sonar_topics() {
+    for t in sonar_topics()
+        .into_iter()
+        .chain(BUMPER_TOPICS.iter().map(|t| t.to_string()))
+    {
         out.ranges
             .push(node.publisher::<Range>(&t).map_err(bad_name)?);
     }
@@ -402,7 +426,7 @@ pub fn sim_robot(a: &SimRobotArgs, config: &NavigationConfig, seed: u64) -> Resu
     }
     let keys: Vec<&str> = out.images.iter().map(|p| p.key()).collect();
     eprintln!(
-        "sim-robot: {} on layout {} attempt {}{}; publishing {}, {} … (5 sonars) and {}; obeying {}",
+        "sim-robot: {} on layout {} attempt {}{}; publishing {}, {} … (5 sonars, 3 bumpers) and {}; obeying {}",
         s.vehicle.name(),
         a.ros.rep,
         s.attempt,

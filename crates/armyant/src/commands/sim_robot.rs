@@ -7,7 +7,9 @@
 //! every 100 ms until a command comes, so a late subscriber still gets it).
 //! A Labmate scenario (`[dcs] task = "labmate"`) also publishes one
 //! `sensor_msgs/Range` per sonar (`sonar_1` … `sonar_8`, readings from the
-//! rim) and steps the scenario's `dt`.
+//! rim) and steps the scenario's `dt`. A course scenario (CALVIN, BOB) is
+//! served by `robot_course.rs`: camera `Image`s, five sonar `Range`s and
+//! `Odometry`, one control period (1/6 s) per step.
 
 use super::robot::{RosArgs, setup, stop_flag};
 use crate::CliError;
@@ -23,7 +25,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 /// `armyant sim-robot`.
 #[derive(Debug, Args)]
 pub struct SimRobotArgs {
-    /// A scenario file or shipped scenario name: the animat (`animat`, `animat-lab`, `animat-qlcs`) or the Labmate (`labmate-*`: also one Range per sonar).
+    /// A scenario file or shipped scenario name: the animat (`animat`, `animat-lab`, `animat-qlcs`), the Labmate (`labmate-*`: also one Range per sonar), the SSX caves, or the obstacle course (`course-calvin`, `course-bob`: camera Images, five sonar Ranges, Odometry; 6 Hz, `--rate` does not apply).
     pub scenario: String,
     /// Where to listen, e.g. tcp/127.0.0.1:7447.
     #[arg(long, required = true)]
