@@ -115,10 +115,7 @@ pub struct DlcsSwarmCore {
 }
 
 fn obs_of(s: &Swarm) -> Vec<i8> {
-    s.obs
-        .iter()
-        .flat_map(|o| o.bits().map(i8::from))
-        .collect()
+    s.obs.iter().flat_map(|o| o.bits().map(i8::from)).collect()
 }
 
 #[pymethods]
@@ -212,10 +209,7 @@ impl DlcsSwarmCore {
     /// Agent `i`: steps, crashes, goal flag, pose `(x, y, theta)`, its
     /// rule count, and its classifiers sent and accepted so far.
     #[allow(clippy::type_complexity)]
-    fn agent_info(
-        &self,
-        i: usize,
-    ) -> PyResult<(u32, u32, bool, (f64, f64, f64), usize, u64, u64)> {
+    fn agent_info(&self, i: usize) -> PyResult<(u32, u32, bool, (f64, f64, f64), usize, u64, u64)> {
         let s = self
             .swarm
             .as_ref()

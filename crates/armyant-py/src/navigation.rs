@@ -285,10 +285,7 @@ impl CourseCore {
 type CourseObs<'py> = (Vec<f64>, Vec<i8>, Vec<i8>, Bound<'py, PyArray3<i8>>);
 
 fn course_obs<'py>(py: Python<'py>, s: &CourseSenses) -> PyResult<CourseObs<'py>> {
-    let (h, w) = s
-        .images
-        .first()
-        .map_or((0, 0), |i| (i.height, i.width));
+    let (h, w) = s.images.first().map_or((0, 0), |i| (i.height, i.width));
     let px: Vec<i8> = s
         .images
         .iter()

@@ -35,7 +35,10 @@ const SHIPPED: &[(&str, &str)] = &[
         "dlcs-animat",
         include_str!("../../../scenarios/dlcs-animat.toml"),
     ),
-    ("ssx-fuzzy", include_str!("../../../scenarios/ssx-fuzzy.toml")),
+    (
+        "ssx-fuzzy",
+        include_str!("../../../scenarios/ssx-fuzzy.toml"),
+    ),
     (
         "course-calvin",
         include_str!("../../../scenarios/course-calvin.toml"),

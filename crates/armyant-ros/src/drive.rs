@@ -377,9 +377,7 @@ impl Drive {
                 if !fresh {
                     std::thread::sleep(Duration::from_millis(2));
                 }
-                if fresh
-                    && sonars.iter().all(Option::is_some)
-                    && frames.iter().all(Option::is_some)
+                if fresh && sonars.iter().all(Option::is_some) && frames.iter().all(Option::is_some)
                 {
                     let all: Vec<&(Range, Instant)> = sonars.iter().flatten().collect();
                     let cams: Vec<&(Image, Instant)> = frames.iter().flatten().collect();

@@ -23,10 +23,10 @@
 use crate::checks::Ctx;
 use crate::error::{ScenarioError, Violation};
 use crate::family::FamilySpec;
+use crate::family::classifier::choice;
 use crate::wire::ScenarioWire;
 use armyant_control::fuzzy::{Membership, NamedTerm, Rule, SsxRuleBase};
 use armyant_control::subsumption::vehicles::{AvoidTuning, EmergencyPathLayer};
-use crate::family::classifier::choice;
 use armyant_core::Choice;
 use armyant_envs::cave::RangeBiasModel;
 use armyant_envs::course::{BodyModel, GlareModel};
@@ -370,8 +370,20 @@ impl FamilySpec for NavigationConfig {
             glare_radius: ctx.positive("navigation.glare_radius", w.glare_radius, 0.25)?,
             sonar_noise: ctx
                 .probability("navigation.sonar_noise", w.sonar_noise.unwrap_or(0.02))?,
-            emergency_path: choice(ctx, "navigation.emergency_path", w.emergency_path.as_deref(), Default::default(), "emergency path layer")?,
-            bodies: choice(ctx, "navigation.bodies", w.bodies.as_deref(), Default::default(), "body model")?,
+            emergency_path: choice(
+                ctx,
+                "navigation.emergency_path",
+                w.emergency_path.as_deref(),
+                Default::default(),
+                "emergency path layer",
+            )?,
+            bodies: choice(
+                ctx,
+                "navigation.bodies",
+                w.bodies.as_deref(),
+                Default::default(),
+                "body model",
+            )?,
             bob_width_m: {
                 let v = ctx.positive("navigation.bob_width_m", w.bob_width_m, 0.9)?;
                 if v > 1.5 {
@@ -384,13 +396,31 @@ impl FamilySpec for NavigationConfig {
                 v
             },
             bob_wheelbase_m: ctx.positive("navigation.bob_wheelbase_m", w.bob_wheelbase_m, 1.0)?,
-            glare_model: choice(ctx, "navigation.glare_model", w.glare_model.as_deref(), Default::default(), "glare model")?,
-            avoid_tuning: choice(ctx, "navigation.avoid_tuning", w.avoid_tuning.as_deref(), Default::default(), "avoidance tuning")?,
+            glare_model: choice(
+                ctx,
+                "navigation.glare_model",
+                w.glare_model.as_deref(),
+                Default::default(),
+                "glare model",
+            )?,
+            avoid_tuning: choice(
+                ctx,
+                "navigation.avoid_tuning",
+                w.avoid_tuning.as_deref(),
+                Default::default(),
+                "avoidance tuning",
+            )?,
             tuning_layouts: ctx.at_least_one("navigation.tuning_layouts", w.tuning_layouts, 10)?,
             attempts: ctx.at_least_one("navigation.attempts", w.attempts, 3)?,
             range_noise: ctx.probability("navigation.range_noise", w.range_noise.unwrap_or(0.1))?,
             range_bias: ctx.finite("navigation.range_bias", w.range_bias, 0.0)?,
-            range_bias_model: choice(ctx, "navigation.range_bias_model", w.range_bias_model.as_deref(), Default::default(), "range bias model")?,
+            range_bias_model: choice(
+                ctx,
+                "navigation.range_bias_model",
+                w.range_bias_model.as_deref(),
+                Default::default(),
+                "range bias model",
+            )?,
             bearing_noise_deg: ctx.positive(
                 "navigation.bearing_noise_deg",
                 w.bearing_noise_deg,

@@ -12,8 +12,8 @@
 //! reads them, is refused.
 
 use super::robot::{
-    Loop, RobotArgs, RosArgs, drive_options, finish, open_drive, open_trace, say_common,
-    stop_flag, trace_writer, write_simulated,
+    Loop, RobotArgs, RosArgs, drive_options, finish, open_drive, open_trace, say_common, stop_flag,
+    trace_writer, write_simulated,
 };
 use super::sim_robot::SimRobotArgs;
 use crate::CliError;
@@ -126,7 +126,11 @@ fn parse_avoid(s: &str) -> Result<AvoidRules, CliError> {
         .map_err(|e| bad(anyhow!("--avoid {s}: {e}")))?;
     match v[..] {
         [range, gain, curve_steer]
-            if range.is_finite() && range > 0.0 && gain.is_finite() && gain >= 0.0 && curve_steer >= 0.0 =>
+            if range.is_finite()
+                && range > 0.0
+                && gain.is_finite()
+                && gain >= 0.0
+                && curve_steer >= 0.0 =>
         {
             Ok(AvoidRules {
                 range,
@@ -199,7 +203,13 @@ fn robot_setup(
 /// the layer in control and the command).
 pub fn in_process(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), CliError> {
     let (s, vp) = robot_setup(a, config, seed)?;
-    let out = run_course(&s.params, vp, driver(s.vehicle, false), &s.streams, s.attempt);
+    let out = run_course(
+        &s.params,
+        vp,
+        driver(s.vehicle, false),
+        &s.streams,
+        s.attempt,
+    );
     let mut rows = String::from("step,x,y,theta,layer,speed,steer\n");
     for (k, (t, st)) in out.track.iter().zip(&out.steps).enumerate() {
         let layer = t.control.map_or("none", |l| vehicles::LAYER_NAMES[l]);
@@ -273,7 +283,12 @@ pub fn robot(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), 
         drive.range_keys().first().copied().unwrap_or_default(),
     );
     let run = drive.run(&mut control, trace_writer(&mut trace), &stop, |e| {
-        say_common(&e, a.stale_ms, "complete set of images and ranges", "images")
+        say_common(
+            &e,
+            a.stale_ms,
+            "complete set of images and ranges",
+            "images",
+        )
     });
     finish(run, Loop::Course)
 }
@@ -286,9 +301,22 @@ struct CourseControl {
     cams: Vec<GroundCamera>,
     senses: VehicleSenses,
     wheelbase: Real,
-    /// The last decision: the camera read, the layer in control, speed,
-    /// steer, the bumpers.
-    last: Option<(usize, Option<usize>, Real, Real, [bool; 3])>,
+    /// The last decision.
+    last: Option<Decision>,
+}
+
+/// One decision of a course vehicle, for the trace.
+struct Decision {
+    /// The camera read (0 left or forward, 1 right).
+    camera: usize,
+    /// The layer in control.
+    layer: Option<usize>,
+    /// Speed (m/s).
+    speed: Real,
+    /// Steering angle (rad).
+    steer: Real,
+    /// The bumpers as read.
+    bumpers: [bool; 3],
 }
 
 impl Control for CourseControl {
@@ -319,17 +347,27 @@ impl Control for CourseControl {
         }
         self.senses.line = [false; 2];
         let (cmd, layer) = self.net.step(&self.senses);
-        self.last = Some((cam, layer, cmd.speed, cmd.steer, self.senses.bumpers));
+        self.last = Some(Decision {
+            camera: cam,
+            layer,
+            speed: cmd.speed,
+            steer: cmd.steer,
+            bumpers: self.senses.bumpers,
+        });
         twist_of(cmd.speed, cmd.steer, self.wheelbase)
     }
 
     fn trace_fields(&self) -> String {
-        let Some((cam, layer, speed, steer, b)) = &self.last else {
+        let Some(d) = &self.last else {
             return String::new();
         };
-        let layer = layer.map_or("none", |l| vehicles::LAYER_NAMES[l]);
-        let bumpers: String = b.iter().map(|&p| if p { '1' } else { '0' }).collect();
-        format!("{cam},{layer},{speed},{steer},{bumpers}")
+        let layer = d.layer.map_or("none", |l| vehicles::LAYER_NAMES[l]);
+        let bumpers: String = d
+            .bumpers
+            .iter()
+            .map(|&p| if p { '1' } else { '0' })
+            .collect();
+        format!("{},{layer},{},{},{bumpers}", d.camera, d.speed, d.steer)
     }
 }
 
@@ -557,7 +595,10 @@ mod tests {
     #[test]
     fn avoid_settings_parse() {
         let r = parse_avoid("2.75, 0.5,inf").unwrap();
-        assert_eq!((r.range, r.gain, r.curve_steer), (2.75, 0.5, Real::INFINITY));
+        assert_eq!(
+            (r.range, r.gain, r.curve_steer),
+            (2.75, 0.5, Real::INFINITY)
+        );
         assert!(parse_avoid("2,1").is_err());
         assert!(parse_avoid("0,1,0.05").is_err());
         assert!(parse_avoid("nan,1,0.05").is_err());
