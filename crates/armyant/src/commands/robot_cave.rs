@@ -5,8 +5,8 @@
 //! obstacle avoidance) drives a ROS 2 robot from its laser scan (the cave's
 //! acoustic fan) and odometry (the goal's bearing and distance).
 //!
-//! The course scenarios (CALVIN, BOB) are refused: their path-following
-//! layers read cameras and line detectors, which a laser scan cannot give.
+//! The course scenarios (CALVIN, BOB) read camera images instead:
+//! `robot_course.rs`.
 
 use super::robot::{
     Loop, RobotArgs, drive_options, finish, open_drive, open_trace, say_common, stop_flag,
