@@ -75,6 +75,7 @@ const TRIALS: &[&str] = &[
     "first_trial_windows.csv",
     "plots/learning_curve",
     "plots/first_trial_payoff",
+    "plots/first_trial_reached",
     "plots/trajectories",
 ];
 const DLCS: &[&str] = &[

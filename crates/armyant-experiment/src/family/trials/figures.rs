@@ -68,6 +68,48 @@ pub fn first_trial_payoff(record: &TrialsRecord, scenario: &Scenario) -> Learnin
     }
 }
 
+/// Learning inside the first trial, unbiased: the share of repetitions
+/// whose first trial has reached the goal by step k, every
+/// [`super::record::WINDOW`] steps up to the longest first trial. Unlike
+/// [`first_trial_payoff`], every repetition stays in every point, so a
+/// curve that rises faster than the random controller's is learning, not
+/// the survivors of a window.
+pub fn first_trial_reached(record: &TrialsRecord, scenario: &Scenario) -> LearningCurve {
+    let w = super::record::WINDOW;
+    let last = record.longest_first_trial().div_ceil(w) * w;
+    let ks: Vec<u32> = (1..=last / w).map(|i| i * w).collect();
+    let mut reps = 0;
+    let series = record
+        .controllers
+        .iter()
+        .map(|c| {
+            let pts: Vec<f64> = ks
+                .iter()
+                .map(|&k| {
+                    let (share, n) = record.first_trial_reached_by(c, k);
+                    reps = reps.max(n);
+                    share
+                })
+                .collect();
+            Series {
+                name: c.clone(),
+                x: ks.iter().map(|&k| f64::from(k)).collect(),
+                mean: pts,
+                sd: None,
+            }
+        })
+        .collect();
+    LearningCurve {
+        title: format!(
+            "{}: share of the {reps} first trials that reached the goal by step k",
+            scenario.name
+        ),
+        x_label: "step k of the first trial".into(),
+        y_label: "reached the goal by step k".into(),
+        series,
+    }
+}
+
 /// The trajectory plot (like the SPIE paper's Figure 4): the map, the goal,
 /// and each controller's recorded paths (first and last trials).
 pub fn trajectories(record: &TrialsRecord, map: &AnimatMap, goal_radius: f64) -> TrajectoryPlot {
@@ -106,6 +148,13 @@ pub fn render(
 ) -> Result<Vec<PathBuf>, PlotError> {
     let mut files =
         armyant_plot::learning_curve(&learning_curve(record, scenario), dir, "learning_curve")?;
+    if record.longest_first_trial() > 0 {
+        files.extend(armyant_plot::learning_curve(
+            &first_trial_reached(record, scenario),
+            dir,
+            "first_trial_reached",
+        )?);
+    }
     if record.windows() > 0 {
         files.extend(armyant_plot::learning_curve(
             &first_trial_payoff(record, scenario),

@@ -58,6 +58,9 @@ pub struct FinalRules {
     pub distinct: usize,
 }
 
+/// The step counts at which `first_trial_reached_by_K` is reported.
+pub const FIRST_TRIAL_BY: [u32; 3] = [100, 400, 1000];
+
 /// Steps per window of [`FirstTrialWindows`].
 pub const WINDOW: u32 = 50;
 
@@ -107,6 +110,7 @@ first_success_rate | success rate over the first quarter of the trials of each r
 mean_crashes | mean crashes per trial
 mean_payoff | mean summed payoff per trial
 final_rules | mean number of distinct rules in the final population (classifier systems only)
+first_trial_reached_by_ | share of the repetitions whose first trial reached the goal within K steps (K = 100, 400 and 1000; a trial ended earlier by the cap counts as not reached): learning within the first trial, unbiased by which trials are still running
 first_trial_payoff_w | mean payoff per step in window N (steps 50·(N−1)+1 … 50·N) of the first trial, over the repetitions whose first trial lasted into that window (N = 1 and 5): learning within the first trial
 "#;
 
@@ -144,6 +148,33 @@ impl TrialsRecord {
             .collect();
         let (m, sd) = mean_sd(&v, Spread::Sample);
         (m, sd, v.len())
+    }
+
+    /// The share of repetitions whose first trial (trial 0) reached the
+    /// goal within `k` steps, and how many first trials there are. Every
+    /// repetition counts in the denominator, so the curve over `k` is the
+    /// cumulative distribution of the first trial's time to the goal (a
+    /// repetition that never got there keeps it below 1).
+    pub fn first_trial_reached_by(&self, controller: &str, k: u32) -> (Real, usize) {
+        let firsts: Vec<&TrialRow> = self
+            .rows_of(controller)
+            .filter(|r| r.trial == 0)
+            .collect();
+        let hit = firsts
+            .iter()
+            .filter(|r| r.reached_goal && r.steps <= k)
+            .count();
+        (hit as Real / firsts.len().max(1) as Real, firsts.len())
+    }
+
+    /// The longest first trial of any controller, in steps.
+    pub fn longest_first_trial(&self) -> u32 {
+        self.rows
+            .iter()
+            .filter(|r| r.trial == 0)
+            .map(|r| r.steps)
+            .max()
+            .unwrap_or(0)
     }
 
     /// The number of windows of the longest recorded first trial.
@@ -215,6 +246,12 @@ impl TrialsRecord {
                 )
                 .0,
             );
+            for k in FIRST_TRIAL_BY {
+                put(
+                    &format!("first_trial_reached_by_{k}"),
+                    self.first_trial_reached_by(c, k).0,
+                );
+            }
             for n in [1usize, 5] {
                 put(
                     &format!("first_trial_payoff_w{n}"),
