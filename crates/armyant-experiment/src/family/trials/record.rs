@@ -433,4 +433,31 @@ mod tests {
         assert_eq!(c[0].0, 15.0);
         assert!((c[0].1 - 50f64.sqrt()).abs() < 1e-12);
     }
+
+    #[test]
+    fn reached_by_step_k_counts_every_first_trial_and_only_first_trials() {
+        let rec = TrialsRecord {
+            controllers: vec!["a".into()],
+            trials: 2,
+            rows: vec![
+                row("a", 0, 0, 80, true),
+                row("a", 1, 0, 300, true),
+                // timed out: never reached, whatever k
+                row("a", 2, 0, 2000, false),
+                row("a", 3, 0, 1200, true),
+                // a later trial is not a first trial
+                row("a", 0, 1, 10, true),
+            ],
+            ..Default::default()
+        };
+        assert_eq!(rec.first_trial_reached_by("a", 79), (0.0, 4));
+        assert_eq!(rec.first_trial_reached_by("a", 80), (0.25, 4));
+        assert_eq!(rec.first_trial_reached_by("a", 400), (0.5, 4));
+        assert_eq!(rec.first_trial_reached_by("a", 5000), (0.75, 4));
+        assert_eq!(rec.longest_first_trial(), 2000);
+        let s = rec.summary();
+        assert_eq!(s["a.first_trial_reached_by_100"], 0.25);
+        assert_eq!(s["a.first_trial_reached_by_400"], 0.5);
+        assert_eq!(s["a.first_trial_reached_by_1000"], 0.5);
+    }
 }
