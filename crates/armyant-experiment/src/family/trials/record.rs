@@ -156,10 +156,7 @@ impl TrialsRecord {
     /// cumulative distribution of the first trial's time to the goal (a
     /// repetition that never got there keeps it below 1).
     pub fn first_trial_reached_by(&self, controller: &str, k: u32) -> (Real, usize) {
-        let firsts: Vec<&TrialRow> = self
-            .rows_of(controller)
-            .filter(|r| r.trial == 0)
-            .collect();
+        let firsts: Vec<&TrialRow> = self.rows_of(controller).filter(|r| r.trial == 0).collect();
         let hit = firsts
             .iter()
             .filter(|r| r.reached_goal && r.steps <= k)
