@@ -6,6 +6,14 @@
 # with 100 units and 8-D input, single-threaded. Issue 8 goal: ≤ 5 µs per
 # step in Rust.
 #
+# Equal work (issue 20): both sides start from the same 100 centres and step
+# on the same 1024 inputs (the Rust example dumps them); before timing, the
+# numpy side must find the same bmu and second unit for every input on the
+# starting net, and after the run both report the mean neighbourhood size
+# (units touched per step). The script fails if any bmu/second differs, if
+# a side did not do the steps it was asked, or if the mean neighbourhoods
+# differ by more than a factor 1.5.
+#
 # Usage: bench/dcs_ratio.sh [STEPS]
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
@@ -15,19 +23,31 @@ cargo build --release -q -p armyant-dcs --example dcs_steps
 . "$repo/bench/peer_venv.sh"
 ensure_peer_venv "$repo" 'import numpy' numpy
 
-rs_out="$(target/release/examples/dcs_steps "$steps")"
+dump="$(mktemp)"
+trap 'rm -f "$dump"' EXIT
+rs_out="$(target/release/examples/dcs_steps "$steps" "$dump")"
 py_steps=$((steps / 10))
-py_out="$(OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 .venv/bin/python - "$py_steps" <<'PY'
+py_out="$(OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 .venv/bin/python - "$py_steps" "$dump" <<'PY'
 import sys, time
 import numpy as np
 steps = int(sys.argv[1])
+rows = [l.split() for l in open(sys.argv[2])]
+C = np.array([[float(v) for v in r[1:]] for r in rows if r[0] == "c"])
+X = np.array([[float(v) for v in r[3:]] for r in rows if r[0] == "x"])
+want = np.array([[int(r[1]), int(r[2])] for r in rows if r[0] == "x"])
 rng = np.random.default_rng(1)
 n, d, k = 100, 8, 2
-C = rng.random((n, d)) * 2.0          # centres
+assert C.shape == (n, d) and X.shape == (1024, d), (C.shape, X.shape)
+for x, (wb, ws) in zip(X, want):
+    dist = ((C - x) ** 2).sum(axis=1)
+    o = np.argsort(dist, kind="stable")
+    if (o[0], o[1]) != (wb, ws):
+        print(f"MISMATCH bmu/second numpy {o[0]},{o[1]} armyant {wb},{ws}")
+        sys.exit(1)
+print("bmu/second agree on all 1024 inputs")
 V = np.zeros(n); MU = np.tile([0.3, 0.0], (n, 1)); SG = np.full((n, k), 0.2)
 tau = np.zeros(n)
 links = [dict() for _ in range(n)]    # bmu-row connection strengths
-X = rng.random((1024, d)) * 2.0
 gamma, beta, a_mu, a_sg, smin, smax = 0.95, 0.5, 0.5, 0.05, 0.05, 1.0
 prev = None
 t = time.perf_counter()
@@ -56,10 +76,28 @@ for s in range(steps):
         tau *= 0.995; tau[pb] += td * td
     u = mu + sg * rng.standard_normal(k)
     prev = (x, nb, a, u, mu, sg, v, b, sec)
+    done = s + 1
 el = time.perf_counter() - t
+hood = 0
+for x in X:
+    dist = ((C - x) ** 2).sum(axis=1)
+    hood += 1 + len(links[int(np.argmin(dist))])
+print(f"steps {done}")
+print(f"mean neighbourhood {hood / len(X):.3f}")
 print(f"us per step {1e6 * el / steps:.3f}")
 PY
 )"
+fail() { echo "FAIL (unequal work): $*" >&2; exit 1; }
+echo "$py_out" | grep -q '^bmu/second agree' || fail "numpy did not reproduce the bmu/second of every input"
+rs_done="$(grep -oE 'steps [0-9]+ seconds' <<<"$rs_out" | grep -oE '[0-9]+')"
+py_done="$(grep -oE '^steps [0-9]+' <<<"$py_out" | grep -oE '[0-9]+')"
+[ "$rs_done" = "$steps" ] || fail "armyant did $rs_done steps, asked $steps"
+[ "$py_done" = "$py_steps" ] || fail "numpy did $py_done steps, asked $py_steps"
+rs_hood="$(grep -oE 'mean neighbourhood [0-9.]+' <<<"$rs_out" | grep -oE '[0-9.]+$')"
+py_hood="$(grep -oE 'mean neighbourhood [0-9.]+' <<<"$py_out" | grep -oE '[0-9.]+$')"
+awk -v a="$rs_hood" -v b="$py_hood" 'BEGIN { r = a / b; exit !(r <= 1.5 && r >= 1 / 1.5) }' \
+  || fail "mean neighbourhood armyant $rs_hood vs numpy $py_hood (more than 1.5x apart)"
+echo "$py_out" | grep -v '^us per step'
 rs_us="$(grep -oE 'us per step [0-9.]+' <<<"$rs_out" | grep -oE '[0-9.]+$')"
 py_us="$(grep -oE 'us per step [0-9.]+' <<<"$py_out" | grep -oE '[0-9.]+$')"
 echo "$rs_out"
