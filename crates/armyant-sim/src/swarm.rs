@@ -140,24 +140,7 @@ impl Swarm {
         v_right: &[Real],
         dt: Real,
     ) -> usize {
-        assert_eq!(v_left.len(), self.len(), "one left wheel speed per robot");
-        assert_eq!(v_right.len(), self.len(), "one right wheel speed per robot");
-        let mut rejected = 0;
-        for i in 0..self.len() {
-            let v = 0.5 * (v_right[i] + v_left[i]);
-            let omega = (v_right[i] - v_left[i]) / (2.0 * self.half_track[i]);
-            let pose = Pose::new(self.x[i], self.y[i], self.theta[i]);
-            let (new, heading) = arc_step_with_heading(pose, v, omega, dt);
-            self.theta[i] = new.theta;
-            self.heading[i] = heading;
-            if world.disc_collides(new.x, new.y, self.radius[i]) {
-                rejected += 1;
-            } else {
-                self.x[i] = new.x;
-                self.y[i] = new.y;
-            }
-        }
-        rejected
+        self.step_by(world, v_left, v_right, dt, arc_step_with_heading)
     }
 
     /// The numpy baseline's update, for benchmarks that must do exactly its
@@ -177,22 +160,37 @@ impl Swarm {
         v_right: &[Real],
         dt: Real,
     ) -> usize {
+        self.step_by(world, v_left, v_right, dt, euler_step_with_heading)
+    }
+
+    /// The one loop behind both steps: wheel speeds → `(v, ω)` → `motion`
+    /// (the new pose and the `(sin, cos)` of its heading) → collision
+    /// rejection. Monomorphised per motion, so each step compiles to the
+    /// loop it was when written out by hand.
+    #[inline]
+    fn step_by(
+        &mut self,
+        world: &World,
+        v_left: &[Real],
+        v_right: &[Real],
+        dt: Real,
+        motion: impl Fn(Pose, Real, Real, Real) -> (Pose, (Real, Real)),
+    ) -> usize {
         assert_eq!(v_left.len(), self.len(), "one left wheel speed per robot");
         assert_eq!(v_right.len(), self.len(), "one right wheel speed per robot");
         let mut rejected = 0;
         for i in 0..self.len() {
             let v = 0.5 * (v_right[i] + v_left[i]);
             let omega = (v_right[i] - v_left[i]) / (2.0 * self.half_track[i]);
-            let theta = self.theta[i] + omega * dt;
-            let (s, c) = theta.sin_cos();
-            let (x, y) = (self.x[i] + v * dt * c, self.y[i] + v * dt * s);
-            self.theta[i] = theta;
-            self.heading[i] = (s, c);
-            if world.disc_collides(x, y, self.radius[i]) {
+            let pose = Pose::new(self.x[i], self.y[i], self.theta[i]);
+            let (new, heading) = motion(pose, v, omega, dt);
+            self.theta[i] = new.theta;
+            self.heading[i] = heading;
+            if world.disc_collides(new.x, new.y, self.radius[i]) {
                 rejected += 1;
             } else {
-                self.x[i] = x;
-                self.y[i] = y;
+                self.x[i] = new.x;
+                self.y[i] = new.y;
             }
         }
         rejected
@@ -216,4 +214,19 @@ impl Swarm {
             offsets.read(sonar, world, pose, self.heading[i], rng, chunk);
         }
     }
+}
+
+/// The baseline's heading-first Euler step (see
+/// [`Swarm::step_differential_euler`]), with the `(sin, cos)` of the new
+/// heading; the heading is not wrapped, as in the baseline.
+#[inline]
+fn euler_step_with_heading(pose: Pose, v: Real, omega: Real, dt: Real) -> (Pose, (Real, Real)) {
+    let theta = pose.theta + omega * dt;
+    let (s, c) = theta.sin_cos();
+    let new = Pose {
+        x: pose.x + v * dt * c,
+        y: pose.y + v * dt * s,
+        theta,
+    };
+    (new, (s, c))
 }

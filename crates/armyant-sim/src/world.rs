@@ -249,19 +249,45 @@ impl World {
         !overflow
     }
 
-    /// [`World::ray_distance`] restricted to the obstacles of `nearby`
-    /// (which must hold every obstacle within `max` of the origin).
+    /// Whether every ray of length `reach` from `(x, y)` surely misses the
+    /// arena walls: the point is inside and more than `reach` (with a
+    /// relative margin of 1e-9 for the rounding of a unit direction) from
+    /// each wall, or there are no walls. False for NaN. With no obstacle
+    /// [`World::nearby`] either, each such ray's [`World::ray_distance_among`]
+    /// is `+∞`, so the sonar can skip casting them (most of an arena is
+    /// further than the sonar's range from every wall).
     #[inline]
+    pub(crate) fn clear_of_walls(&self, x: Real, y: Real, reach: Real) -> bool {
+        let Some(b) = &self.bounds else {
+            return true;
+        };
+        let m = reach * (1.0 + 1e-9);
+        x - b.min_x > m && b.max_x - x > m && y - b.min_y > m && b.max_y - y > m
+    }
+
+    /// [`World::ray_distance`] restricted to the obstacles of `nearby`
+    /// (which must hold every obstacle within `max` of the origin). With
+    /// `walls` false the caller has checked [`World::clear_of_walls`] for a
+    /// reach of at least `max`, and the wall test (a division) is skipped:
+    /// it could only return "no hit".
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn ray_distance_among(
         &self,
         nearby: &Nearby,
+        walls: bool,
         ox: Real,
         oy: Real,
         dx: Real,
         dy: Real,
         max: Real,
     ) -> Real {
-        let (mut limit, mut best) = match self.wall_distance(ox, oy, dx, dy, max) {
+        let wall = if walls {
+            self.wall_distance(ox, oy, dx, dy, max)
+        } else {
+            None
+        };
+        let (mut limit, mut best) = match wall {
             Some(t) => (t, t),
             None => (max, Real::INFINITY),
         };
@@ -576,5 +602,11 @@ impl Nearby {
     #[inline]
     fn ids(&self) -> &[u32] {
         &self.ids[..self.len]
+    }
+
+    /// Whether no obstacle was gathered.
+    #[inline]
+    pub(crate) fn is_empty(&self) -> bool {
+        self.len == 0
     }
 }

@@ -192,18 +192,14 @@ impl RayOffsets {
         // those (usually none: most of an arena is open floor).
         let mut nearby = Nearby::new();
         let gathered = world.nearby(pose.x, pose.y, max, &mut nearby);
-        for (slot, beam) in out.iter_mut().zip(self.dirs.chunks_exact(self.per_beam)) {
-            let mut t = max;
-            for &(c, s) in beam {
-                let (dx, dy) = (hc * c - hs * s, hs * c + hc * s);
-                let hit = if gathered {
-                    world.ray_distance_among(&nearby, pose.x, pose.y, dx, dy, t)
-                } else {
-                    world.ray_distance(pose.x, pose.y, dx, dy, t)
-                };
-                t = t.min(hit);
-            }
-            *slot = t;
+        let clear = gathered && world.clear_of_walls(pose.x, pose.y, max);
+        if clear && nearby.is_empty() {
+            // Nothing within reach: every ray would return +∞ and every beam
+            // `max`, exactly what the loop below computes (profiled: most
+            // robots of the anchors scene take this path).
+            out.fill(max);
+        } else {
+            self.cast_beams(world, &nearby, gathered, !clear, pose, (hs, hc), max, out);
         }
         if sonar.noise > 0.0 {
             for slot in out.iter_mut() {
@@ -214,6 +210,35 @@ impl RayOffsets {
         for slot in out.iter_mut() {
             // max/min rather than `clamp`, which panics on an unvalidated min > max.
             *slot = slot.max(sonar.min_range).min(max);
+        }
+    }
+
+    /// Each beam's minimum over its rays, capped at `max`, into `out`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn cast_beams(
+        &self,
+        world: &World,
+        nearby: &Nearby,
+        gathered: bool,
+        walls: bool,
+        pose: Pose,
+        (hs, hc): (Real, Real),
+        max: Real,
+        out: &mut [Real],
+    ) {
+        for (slot, beam) in out.iter_mut().zip(self.dirs.chunks_exact(self.per_beam)) {
+            let mut t = max;
+            for &(c, s) in beam {
+                let (dx, dy) = (hc * c - hs * s, hs * c + hc * s);
+                let hit = if gathered {
+                    world.ray_distance_among(nearby, walls, pose.x, pose.y, dx, dy, t)
+                } else {
+                    world.ray_distance(pose.x, pose.y, dx, dy, t)
+                };
+                t = t.min(hit);
+            }
+            *slot = t;
         }
     }
 }
