@@ -112,3 +112,40 @@ fn the_same_seed_gives_the_same_swarm_state_and_readings() {
     assert_eq!(run(5), run(5));
     assert_ne!(run(5).1, run(6).1);
 }
+
+#[test]
+fn the_sonar_shortcut_reads_walls_and_obstacles_at_the_edge_of_range() {
+    // Robots placed just inside, at, and just beyond the sonar's reach of a
+    // wall and of an obstacle, plus one in open floor: each noise-free
+    // swarm reading must equal a fresh ray cast along the same beam.
+    let world = World::new(vec![Shape::Circle {
+        x: 50.0,
+        y: 50.0,
+        radius: 1.0,
+    }])
+    .unwrap()
+    .with_bounds(0.0, 0.0, 100.0, 100.0);
+    let sonar = SonarRing::evenly_spaced(8, 5.0, 0.0);
+    let mut poses = Vec::new();
+    for gap in [4.99, 5.0, 5.000_001, 5.01, 7.0] {
+        // Beam 0 (dead ahead) faces the left wall, the top wall, the circle.
+        poses.push(Pose::new(gap, 30.0, std::f64::consts::PI));
+        poses.push(Pose::new(30.0, 100.0 - gap, std::f64::consts::FRAC_PI_2));
+        poses.push(Pose::new(50.0 - 1.0 - gap, 50.0, 0.0));
+    }
+    poses.push(Pose::new(25.0, 75.0, 0.0));
+    let swarm = Swarm::new(&poses, 0.2, 0.15).unwrap();
+    let mut out = vec![0.0; poses.len() * 8];
+    let mut rng = SeedStreams::new(0).stream("unused");
+    swarm.sense(&world, &sonar, &mut rng, &mut out);
+    let mut hits = 0;
+    for (p, got) in poses.iter().zip(out.chunks_exact(8)) {
+        for (a, g) in sonar.angles.iter().zip(got) {
+            let want = world.cast_ray(p.x, p.y, p.theta + a, 5.0).unwrap_or(5.0);
+            assert!((g - want).abs() < 1e-9, "pose {p:?} beam {a}: {g} vs {want}");
+            hits += usize::from(want < 5.0);
+        }
+    }
+    assert!(hits >= 3, "the placements must put walls and the obstacle in range");
+    assert_eq!(&out[out.len() - 8..], &[5.0; 8], "open floor reads max range");
+}
