@@ -9,6 +9,14 @@
 //! [n-32 .. n]    HMAC-SHA-256(swarm key, bytes[0 .. n-32])
 //! ```
 //!
+//! Format version 3 (this one) has version 2's layout and MAC; what changed
+//! is the key a passphrase gives ([`SwarmKey::from_passphrase`]: Argon2id,
+//! where version 2 took one SHA-256). A version-2 frame is dropped as
+//! [`DropReason::BadVersion`] rather than as unauthenticated, so a swarm
+//! mixing builds says why. (A BLAKE3 keyed MAC was measured against this one
+//! and was not faster on rule-sized frames on a CPU with SHA extensions:
+//! `benches/wire.rs`, docs/performance.md.)
+//!
 //! where the [`Header`] names the swarm, the sender, the recipient (none for
 //! a broadcast), the sender's epoch (a new one on each start) and a sequence
 //! number. A receiver drops, and counts by [`DropReason`], every frame that
@@ -27,9 +35,10 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
 
 /// The wire format version this build writes and accepts.
-pub const FORMAT_VERSION: u8 = 2;
+pub const FORMAT_VERSION: u8 = 3;
 /// Bytes of the authentication tag (a full HMAC-SHA-256).
 pub const TAG_LEN: usize = 32;
 /// The environment variable a swarm key can come from (a passphrase).
@@ -65,13 +74,46 @@ impl SwarmKey {
         SwarmKey(bytes)
     }
 
-    /// A key derived from a passphrase (SHA-256 of a domain prefix and the
-    /// passphrase). Use a long random passphrase on a real network.
+    /// A key derived from a passphrase by Argon2id ([`KDF_MEMORY_KIB`] KiB,
+    /// [`KDF_PASSES`] passes, one lane: the OWASP minimum) with the salt
+    /// [`KDF_SALT`], so that a captured frame allows offline guessing only
+    /// at Argon2id's speed (tens of milliseconds and 19 MiB a guess), not
+    /// at hash speed. Deterministic: every process given the passphrase
+    /// derives the same key. Still, use a long random passphrase on a real
+    /// network.
+    ///
+    /// A process remembers the last [`KDF_CACHE`] derivations (by a SHA-256
+    /// digest of the passphrase, not the passphrase), so code that derives
+    /// the same key again (a test per case, a sweep per run) pays once.
     pub fn from_passphrase(passphrase: &str) -> SwarmKey {
-        let mut h = Sha256::new();
-        h.update(b"armyant swarm key v1\0");
-        h.update(passphrase.as_bytes());
-        SwarmKey(h.finalize().into())
+        static CACHE: OnceLock<Mutex<HashMap<[u8; 32], [u8; 32]>>> = OnceLock::new();
+        let digest: [u8; 32] = Sha256::digest(passphrase.as_bytes()).into();
+        let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+        // A poisoned lock only means another thread panicked mid-insert of
+        // a complete entry; the map is still sound.
+        let lock = |c: &'static Mutex<_>| c.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(k) = lock(cache).get(&digest) {
+            return SwarmKey(*k);
+        }
+        let key = Self::derive(passphrase);
+        let mut map = lock(cache);
+        if map.len() >= KDF_CACHE {
+            map.clear();
+        }
+        map.insert(digest, key.0);
+        key
+    }
+
+    fn derive(passphrase: &str) -> SwarmKey {
+        let params = argon2::Params::new(KDF_MEMORY_KIB, KDF_PASSES, 1, Some(32))
+            .unwrap_or_else(|_| unreachable!("constant parameters are in range"));
+        let kdf = argon2::Argon2::new(argon2::Algorithm::Argon2id, argon2::Version::V0x13, params);
+        let mut key = [0u8; 32];
+        kdf.hash_password_into(passphrase.as_bytes(), KDF_SALT, &mut key)
+            .unwrap_or_else(|_| {
+                unreachable!("any passphrase length and this salt and output length are accepted")
+            });
+        SwarmKey(key)
     }
 
     /// A fresh random key from the operating system's generator (a run's
@@ -93,6 +135,17 @@ impl SwarmKey {
             .map(|s| SwarmKey::from_passphrase(&s))
     }
 }
+
+/// Argon2id memory cost of [`SwarmKey::from_passphrase`], KiB (19 MiB).
+pub const KDF_MEMORY_KIB: u32 = 19 * 1024;
+/// Derived keys a process keeps (see [`SwarmKey::from_passphrase`]).
+pub const KDF_CACHE: usize = 64;
+/// Argon2id passes of [`SwarmKey::from_passphrase`].
+pub const KDF_PASSES: u32 = 2;
+/// The salt of [`SwarmKey::from_passphrase`]: fixed, so that processes
+/// given only the passphrase agree on the key. It makes tables computed for
+/// other programs useless, but it is the same for every armyant swarm.
+pub const KDF_SALT: &[u8] = b"armyant swarm key v2 (argon2id)";
 
 /// The operating system's random generator failed.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -263,6 +316,15 @@ impl std::fmt::Debug for Encoder {
             .field("seq", &self.seq)
             .finish_non_exhaustive()
     }
+}
+
+/// The authentication tag of `data` under `key`, as a frame carries it
+/// over its version byte, header and body (for benchmarks and tools that
+/// check frames by hand).
+pub fn tag(key: &SwarmKey, data: &[u8]) -> [u8; TAG_LEN] {
+    let mut mac = keyed(key);
+    mac.update(data);
+    mac.finalize().into_bytes().into()
 }
 
 fn keyed(key: &SwarmKey) -> HmacSha256 {
@@ -473,6 +535,7 @@ impl Decoder {
         }
         let mut mac = self.mac.clone();
         mac.update(signed);
+        // `verify_slice` compares in constant time.
         mac.verify_slice(tag)
             .map_err(|_| DropReason::Unauthenticated)?;
         if header.sender == self.me {
@@ -778,6 +841,34 @@ mod tests {
         assert_eq!(pa.len(), 64);
         assert_eq!(SwarmKey::from_passphrase(&pa).0, a.0);
         assert_ne!(a.0, b.0);
+    }
+
+    #[test]
+    fn the_key_is_argon2id_of_the_passphrase_and_the_frame_says_format_3() {
+        let k = SwarmKey::from_passphrase("kdf test");
+        // The cached answer is the derivation's, and it is not the old
+        // single SHA-256 of the domain prefix and passphrase.
+        assert_eq!(k.0, SwarmKey::derive("kdf test").0);
+        assert_eq!(k.0, SwarmKey::from_passphrase("kdf test").0);
+        assert_ne!(k.0, SwarmKey::from_passphrase("kdf test ").0);
+        let mut h = Sha256::new();
+        h.update(b"armyant swarm key v1\0");
+        h.update(b"kdf test");
+        assert_ne!(k.0, <[u8; 32]>::from(h.finalize()));
+        let s = swarm_id("s");
+        let frame = Encoder::new(&k, s, AgentId(1), 1).encode(None, &5u32).unwrap();
+        let (signed, t) = frame.split_at(frame.len() - TAG_LEN);
+        assert_eq!(signed[0], 3);
+        assert_eq!(t, tag(&k, signed));
+        // One flipped tag bit, or the same frame marked as format 2, is dropped.
+        let mut bad = frame.clone();
+        *bad.last_mut().unwrap() ^= 1;
+        let mut d = Decoder::new(&k, s, AgentId(2));
+        assert_eq!(d.decode::<u32>(&bad), Err(DropReason::Unauthenticated));
+        let mut old = frame.clone();
+        old[0] = 2;
+        assert_eq!(d.decode::<u32>(&old), Err(DropReason::BadVersion));
+        assert_eq!(d.decode::<u32>(&frame).unwrap().body, 5);
     }
 
     #[test]
