@@ -21,10 +21,7 @@ use grown::grown;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let steps: usize = args
-        .get(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(200_000);
+    let steps: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(200_000);
     let (mut ac, inputs) = grown(100);
     if let Some(path) = args.get(2) {
         let net = ac.net();

@@ -6,9 +6,9 @@
 
 use armyant_core::AgentId;
 use armyant_transport::{Decoder, Encoder, SwarmKey, swarm_id};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hmac::{Hmac, Mac};
 use sha2::Sha256;
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 
 /// About the body of one DLCS best-rule broadcast: a condition, an action

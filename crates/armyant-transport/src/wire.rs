@@ -887,7 +887,9 @@ mod tests {
         h.update(b"kdf test");
         assert_ne!(k.0, <[u8; 32]>::from(h.finalize()));
         let s = swarm_id("s");
-        let frame = Encoder::new(&k, s, AgentId(1), 1).encode(None, &5u32).unwrap();
+        let frame = Encoder::new(&k, s, AgentId(1), 1)
+            .encode(None, &5u32)
+            .unwrap();
         let (signed, t) = frame.split_at(frame.len() - TAG_LEN);
         assert_eq!(signed[0], 3);
         assert_eq!(t, tag(&k, signed));

@@ -142,10 +142,20 @@ fn the_sonar_shortcut_reads_walls_and_obstacles_at_the_edge_of_range() {
     for (p, got) in poses.iter().zip(out.chunks_exact(8)) {
         for (a, g) in sonar.angles.iter().zip(got) {
             let want = world.cast_ray(p.x, p.y, p.theta + a, 5.0).unwrap_or(5.0);
-            assert!((g - want).abs() < 1e-9, "pose {p:?} beam {a}: {g} vs {want}");
+            assert!(
+                (g - want).abs() < 1e-9,
+                "pose {p:?} beam {a}: {g} vs {want}"
+            );
             hits += usize::from(want < 5.0);
         }
     }
-    assert!(hits >= 3, "the placements must put walls and the obstacle in range");
-    assert_eq!(&out[out.len() - 8..], &[5.0; 8], "open floor reads max range");
+    assert!(
+        hits >= 3,
+        "the placements must put walls and the obstacle in range"
+    );
+    assert_eq!(
+        &out[out.len() - 8..],
+        &[5.0; 8],
+        "open floor reads max range"
+    );
 }
