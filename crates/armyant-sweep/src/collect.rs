@@ -42,10 +42,11 @@ pub struct Collected {
 /// Reads a run's `summary.json` metrics.
 pub fn read_metrics(dir: &Path) -> Result<BTreeMap<String, f64>, SweepError> {
     let path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| SweepError::Read {
-        path: path.clone(),
-        reason: e.to_string(),
-    })?;
+    let text = armyant_core::input::read_text(&path, armyant_core::input::MAX_INPUT_BYTES)
+        .map_err(|e| SweepError::Read {
+            path: path.clone(),
+            reason: e.to_string(),
+        })?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| SweepError::Read {
         path: path.clone(),
         reason: format!("not JSON: {e}"),

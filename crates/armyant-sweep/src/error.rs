@@ -80,6 +80,14 @@ pub enum SweepError {
         /// How many cells there are.
         cells: usize,
     },
+    /// A sweep (or a file it reads) too large to plan.
+    #[error("{file}: the sweep is too large: {message}")]
+    TooLarge {
+        /// The sweep file.
+        file: String,
+        /// How large, and the bound.
+        message: String,
+    },
     /// A sweep folder that already holds a different plan.
     #[error(
         "{path} holds a different sweep's manifest ({reason}); pass --out DIR for a new folder, or remove it"

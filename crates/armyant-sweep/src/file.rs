@@ -240,10 +240,12 @@ impl Reader<'_> {
 /// Reads and checks a sweep file.
 pub fn read(path: &Path) -> Result<SweepFile, SweepError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SweepError::Read {
-        path: path.to_path_buf(),
-        reason: e.to_string(),
-    })?;
+    let text = armyant_core::input::read_text(path, armyant_core::input::MAX_INPUT_BYTES).map_err(
+        |e| SweepError::Read {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        },
+    )?;
     let stem = path
         .file_stem()
         .map_or_else(|| "sweep".to_string(), |s| s.to_string_lossy().into_owned());
@@ -504,7 +506,7 @@ fn read_design_csv(
     r: &Reader<'_>,
 ) -> Result<(Vec<Vec<Setting>>, Vec<String>), SweepError> {
     let shown_path = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = armyant_core::input::read_text(path, armyant_core::input::MAX_INPUT_BYTES)
         .map_err(|e| r.bad(&["design_csv"], format!("cannot read {shown_path}: {e}")))?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -550,6 +552,17 @@ fn read_design_csv(
             at(line, "row", e.to_string())
         })?;
         let line = record.position().map_or(0, csv::Position::line);
+        if rows.len() == crate::plan::MAX_CELLS {
+            return Err(at(
+                line,
+                "row",
+                format!(
+                    "more than {} rows: a sweep may have at most {} cells",
+                    crate::plan::MAX_CELLS,
+                    crate::plan::MAX_CELLS
+                ),
+            ));
+        }
         let mut row = Vec::new();
         for (k, field) in keys.iter().zip(record.iter()) {
             if field.is_empty() {

@@ -73,4 +73,4 @@ pub use error::SweepError;
 pub use execute::{Event, RunEnv};
 pub use file::{Design, SweepFile};
 pub use manifest::{Cell, Manifest, ScenarioRef};
-pub use plan::{Shipped, plan, write_manifest};
+pub use plan::{MAX_CELLS, MAX_RUNS, Shipped, plan, plan_sized, write_manifest};

@@ -85,10 +85,11 @@ pub struct Manifest {
 impl Manifest {
     /// Reads a manifest file.
     pub fn read(path: &Path) -> Result<Manifest, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Read {
-            path: path.to_path_buf(),
-            reason: e.to_string(),
-        })?;
+        let text = armyant_core::input::read_text(path, armyant_core::input::MAX_INPUT_BYTES)
+            .map_err(|e| SweepError::Read {
+                path: path.to_path_buf(),
+                reason: e.to_string(),
+            })?;
         let m: Manifest = serde_json::from_str(&text).map_err(|e| SweepError::Manifest {
             path: path.to_path_buf(),
             message: format!("not a sweep manifest: {e}"),

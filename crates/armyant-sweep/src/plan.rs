@@ -5,10 +5,61 @@
 use crate::error::SweepError;
 use crate::file::{Design, Setting, SweepFile};
 use crate::manifest::{Cell, CellRun, FORMAT, Manifest, ScenarioRef};
+use armyant_experiment::budget::{Budget, estimate};
 use armyant_scenario::{LoadedScenario, Override, ScenarioError};
 use sha2::{Digest, Sha256};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
+
+/// The most cells a sweep may have (10⁴): a sweep file or design CSV of a
+/// million cells is refused before any cell is built, so that planning
+/// takes seconds and bounded memory.
+pub const MAX_CELLS: usize = 10_000;
+/// The most runs (cells × seeds) a sweep may have (10⁵).
+pub const MAX_RUNS: usize = 100_000;
+
+/// How many cells `sweep`'s design makes, counted without building them
+/// (`None` if the count overflows).
+pub fn cell_count(sweep: &SweepFile) -> Option<usize> {
+    match sweep.design {
+        Design::OneAtATime => sweep
+            .vary
+            .iter()
+            .try_fold(1usize, |n, a| n.checked_add(a.alternatives.len())),
+        Design::Grid => sweep
+            .vary
+            .iter()
+            .try_fold(1usize, |n, a| n.checked_mul(a.alternatives.len())),
+        Design::Csv => Some(sweep.csv_rows.len()),
+    }
+}
+
+/// Refuses a sweep of more than [`MAX_CELLS`] cells or [`MAX_RUNS`] runs.
+fn check_size(sweep: &SweepFile) -> Result<(), SweepError> {
+    let cells = cell_count(sweep);
+    let runs = cells.and_then(|c| c.checked_mul(sweep.seeds.len()));
+    let too_large = |what: String| SweepError::TooLarge {
+        file: sweep.file.clone(),
+        message: what,
+    };
+    match (cells, runs) {
+        (Some(c), _) if c > MAX_CELLS => Err(too_large(format!(
+            "{c} cells, more than the {MAX_CELLS} a sweep may have"
+        ))),
+        (None, _) => Err(too_large(format!(
+            "more cells than can be counted, more than the {MAX_CELLS} a sweep may have"
+        ))),
+        (Some(c), Some(r)) if r > MAX_RUNS => Err(too_large(format!(
+            "{c} cells × {} seeds = {r} runs, more than the {MAX_RUNS} a sweep may have",
+            sweep.seeds.len()
+        ))),
+        (Some(c), None) => Err(too_large(format!(
+            "{c} cells × {} seeds: more runs than can be counted, more than the {MAX_RUNS} a sweep may have",
+            sweep.seeds.len()
+        ))),
+        _ => Ok(()),
+    }
+}
 
 /// Looks a shipped scenario up by name (the binary embeds them).
 pub type Shipped<'a> = &'a dyn Fn(&str) -> Option<&'static str>;
@@ -161,9 +212,29 @@ fn cell_specs(sweep: &SweepFile) -> Vec<CellSpec> {
 
 /// Plans a sweep: every cell's overrides checked against the scenario, the
 /// cells numbered in file order, twins (cells whose resolved scenarios are
-/// equal) sharing runs. Nothing is written.
+/// equal) sharing runs. Nothing is written. A sweep of more than
+/// [`MAX_CELLS`] cells or [`MAX_RUNS`] runs is refused before any cell is
+/// built.
 pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepError> {
+    plan_sized(sweep, shipped).map(|(m, _)| m)
+}
+
+/// [`plan()`], with the whole sweep's estimated size: the work of every
+/// cell that owns its runs ([`armyant_experiment::budget::estimate`] of the
+/// cell's scenario) times the seeds, summed; the memory of the largest run
+/// (a sweep's runs go one after another). Callers judge it with
+/// [`Budget::verdict`] as `armyant run` judges one run.
+pub fn plan_sized(
+    sweep: &SweepFile,
+    shipped: Shipped<'_>,
+) -> Result<(Manifest, Budget), SweepError> {
+    check_size(sweep)?;
     let scenario = resolve_scenario(sweep, shipped)?;
+    let mut budget = Budget {
+        work: 0.0,
+        memory: 0.0,
+        formula: "Σ over cells of seeds × the cell's steps",
+    };
     let specs = cell_specs(sweep);
     let keys: Vec<String> = match sweep.design {
         Design::Csv => sweep.csv_keys.clone(),
@@ -171,7 +242,9 @@ pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepEr
     };
     let width = specs.len().saturating_sub(1).to_string().len().max(3);
     let mut cells: Vec<Cell> = Vec::with_capacity(specs.len());
-    let mut resolved_texts: Vec<String> = Vec::with_capacity(specs.len());
+    // Resolved scenario text → the first cell with it (twins found in
+    // O(1) each, not by comparing with every earlier cell).
+    let mut resolved_texts: HashMap<String, usize> = HashMap::with_capacity(specs.len());
     let mut scenario_name = String::new();
     for (index, spec) in specs.into_iter().enumerate() {
         let mut overrides = Vec::with_capacity(spec.settings.len());
@@ -232,9 +305,18 @@ pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepEr
             })
             .collect();
         let same_as = resolved_texts
-            .iter()
-            .position(|t| *t == loaded.resolved_toml)
-            .map(|j| cells[j].same_as.unwrap_or(j));
+            .get(&loaded.resolved_toml)
+            .map(|&j| cells[j].same_as.unwrap_or(j));
+        if same_as.is_none() {
+            let one = estimate(&loaded.scenario);
+            budget.work += one.work * sweep.seeds.len() as f64;
+            // NaN (an estimate that could not be made) stays NaN, refused.
+            budget.memory = if budget.memory.is_nan() || one.memory.is_nan() {
+                f64::NAN
+            } else {
+                budget.memory.max(one.memory)
+            };
+        }
         let runs = match same_as {
             Some(j) => cells[j].runs.clone(),
             None => sweep
@@ -258,11 +340,11 @@ pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepEr
             same_as,
             runs,
         });
-        resolved_texts.push(loaded.resolved_toml);
+        resolved_texts.entry(loaded.resolved_toml).or_insert(index);
     }
     let sweep_file =
         std::fs::canonicalize(&sweep.file).unwrap_or_else(|_| PathBuf::from(&sweep.file));
-    Ok(Manifest {
+    let manifest = Manifest {
         format: FORMAT.to_string(),
         name: sweep.name.clone(),
         sweep_file,
@@ -273,7 +355,8 @@ pub fn plan(sweep: &SweepFile, shipped: Shipped<'_>) -> Result<Manifest, SweepEr
         keys,
         metrics: sweep.metrics.clone(),
         cells,
-    })
+    };
+    Ok((manifest, budget))
 }
 
 /// Writes the manifest into `dir` (atomically). A manifest already there

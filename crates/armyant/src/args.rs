@@ -116,6 +116,10 @@ pub struct SweepArgs {
     /// Worker threads per run (default: every core). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Plan (and run) a sweep whose estimated size (every cell's runs
+    /// together) is beyond the limit.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `armyant sweep …`.

@@ -701,3 +701,133 @@ fn a_sweep_submitted_to_a_real_slurm_as_a_job_array_collects_the_same_as_local()
         }
     }
 }
+
+/// Each run 4·10¹¹ steps (four controllers; below the run limit), four cells: 1.6·10¹²
+/// steps in all, beyond the limit of 10¹².
+const LARGE: &str = r#"scenario = "animat"
+seeds = [1]
+design = "grid"
+[set]
+"scenario.seeds" = 1000
+"scenario.trials" = 1000
+"environment.max_steps" = 100000
+[vary]
+"environment.payoff.w_crash" = [1.0, 3.0]
+"environment.payoff.w_goal" = [1.0, 2.0]
+"#;
+
+#[test]
+fn a_sweep_too_large_in_all_is_refused_before_anything_is_written_unless_forced() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("large.toml"), LARGE).unwrap();
+    // Each cell alone is a run `armyant run` accepts (with a warning).
+    let one = armyant(
+        &[
+            "validate",
+            "animat",
+            "--set",
+            "scenario.seeds=1000",
+            "--set",
+            "scenario.trials=1000",
+            "--set",
+            "environment.max_steps=100000",
+        ],
+        t,
+    );
+    assert_eq!(one.status.code(), Some(0), "{}", text(&one.stderr));
+    let o = armyant(&["sweep", "large.toml", "--local"], t);
+    assert_refused(&o, "sweep `large` is too large to run: about 1.60e12 steps");
+    assert!(text(&o.stderr).contains("--force"), "{}", text(&o.stderr));
+    assert!(!t.join("sweeps-runs").exists(), "nothing may be written");
+    // Forced, it is planned (not run here) with a warning.
+    let o = armyant(&["sweep", "large.toml", "--force"], t);
+    ok(&o);
+    assert!(
+        text(&o.stderr).contains("warning: sweep `large`") && text(&o.stderr).contains("--force"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(t.join("sweeps-runs/large/manifest.json").exists());
+    // Two cells: 8·10¹¹ steps, above the warning threshold only.
+    std::fs::write(t.join("warn.toml"), LARGE.replace("[1.0, 2.0]", "[1.0]")).unwrap();
+    let o = armyant(&["sweep", "warn.toml"], t);
+    ok(&o);
+    assert!(
+        text(&o.stderr).contains("warning: sweep `warn`: a long sweep: about 8.00e11 steps"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+#[test]
+fn a_sweep_of_a_million_cells_is_refused_at_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let alts = (1..=1000)
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    let sweep = format!(
+        "scenario = \"animat\"\nseeds = [1]\ndesign = \"grid\"\n[vary]\n\"environment.max_steps\" = [{alts}]\n\"scenario.trials\" = [{alts}]\n"
+    );
+    std::fs::write(t.join("huge.toml"), sweep).unwrap();
+    let started = std::time::Instant::now();
+    let o = armyant(&["sweep", "huge.toml"], t);
+    assert_refused(
+        &o,
+        "huge.toml: the sweep is too large: 1000000 cells, more than the 10000 a sweep may have",
+    );
+    assert!(started.elapsed().as_secs() < 20, "{:?}", started.elapsed());
+    assert!(!t.join("sweeps-runs").exists());
+    // 200 cells × 1000 seeds: too many runs.
+    let seeds = (1..=1000)
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    let alts = (1..=200)
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    std::fs::write(
+        t.join("runs.toml"),
+        format!("scenario = \"animat\"\nseeds = [{seeds}]\ndesign = \"grid\"\n[vary]\n\"environment.max_steps\" = [{alts}]\n"),
+    )
+    .unwrap();
+    let o = armyant(&["sweep", "runs.toml"], t);
+    assert_refused(
+        &o,
+        "200 cells × 1000 seeds = 200000 runs, more than the 100000",
+    );
+}
+
+#[test]
+fn a_hostile_design_csv_is_refused_with_bounded_memory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(
+        t.join("d.toml"),
+        "scenario = \"animat\"\nseeds = [1]\ndesign_csv = \"design.csv\"\n",
+    )
+    .unwrap();
+    // A million rows (a few MB): refused at row 10,002 (the header is line 1).
+    let mut csv = String::from("environment.max_steps\n");
+    for i in 0..1_000_000 {
+        csv.push_str(&format!("{}\n", 10 + i % 50));
+    }
+    std::fs::write(t.join("design.csv"), &csv).unwrap();
+    let o = armyant(&["sweep", "d.toml"], t);
+    assert_refused(&o, "design.csv:10002:0: key `row` more than 10000 rows");
+    // A file beyond the input cap (sparse: no disk used) is refused unread.
+    let f = std::fs::File::create(t.join("design.csv")).unwrap();
+    f.set_len(100 << 20).unwrap();
+    drop(f);
+    let o = armyant(&["sweep", "d.toml"], t);
+    assert_refused(&o, "more than the 67108864 bytes an input file may have");
+    // So is a manifest or sweep file that is not a regular file.
+    let o = armyant(&["sweep", "/dev/zero"], t);
+    assert_refused(&o, "not a regular file");
+    let o = armyant(&["sweep", "run-one", "/dev/zero", "--index", "0"], t);
+    assert_refused(&o, "not a regular file");
+    assert!(!t.join("sweeps-runs").exists());
+}

@@ -162,24 +162,52 @@ pub fn progress_bar(total: usize, name: &str) -> Result<Progress, CliError> {
 /// input, exit 2) unless `force`; above the warning threshold a warning
 /// goes to stderr.
 pub fn check_budget(scenario: &armyant_scenario::Scenario, force: bool) -> Result<(), CliError> {
-    use armyant_experiment::budget::{Verdict, estimate};
-    match estimate(scenario).verdict() {
+    judge(
+        &armyant_experiment::budget::estimate(scenario),
+        &format!("scenario `{}`", scenario.name),
+        "a long run",
+        "--set scenario.seeds=…",
+        force,
+    )
+}
+
+/// [`check_budget`] for a whole sweep: `budget` is every cell's runs
+/// together ([`armyant_sweep::plan_sized`]), judged by the same limits.
+pub fn check_sweep_budget(
+    name: &str,
+    budget: &armyant_experiment::budget::Budget,
+    force: bool,
+) -> Result<(), CliError> {
+    judge(
+        budget,
+        &format!("sweep `{name}`"),
+        "a long sweep",
+        "fewer seeds or cells, or a smaller `[set]`",
+        force,
+    )
+}
+
+fn judge(
+    budget: &armyant_experiment::budget::Budget,
+    what: &str,
+    long: &str,
+    shorten: &str,
+    force: bool,
+) -> Result<(), CliError> {
+    use armyant_experiment::budget::Verdict;
+    match budget.verdict() {
         Verdict::Fine => Ok(()),
         Verdict::Warn(why) => {
-            eprintln!("warning: scenario `{}`: a long run: {why}", scenario.name);
+            eprintln!("warning: {what}: {long}: {why}");
             Ok(())
         }
         Verdict::Refuse(why) if force => {
-            eprintln!(
-                "warning: scenario `{}`: {why}; running anyway (--force)",
-                scenario.name
-            );
+            eprintln!("warning: {what}: {why}; running anyway (--force)");
             Ok(())
         }
         Verdict::Refuse(why) => Err(CliError::BadInput(anyhow!(
-            "scenario `{}` is too large to run: {why}. Shorten it (e.g. --set scenario.seeds=…) \
-             or pass --force to run it anyway",
-            scenario.name
+            "{what} is too large to run: {why}. Shorten it (e.g. {shorten}) \
+             or pass --force to run it anyway"
         ))),
     }
 }

@@ -55,7 +55,9 @@ fn plan(a: SweepArgs) -> Result<(), CliError> {
         CliError::BadInput(anyhow!("a sweep file is needed: armyant sweep SWEEP.toml"))
     })?;
     let sweep = armyant_sweep::file::read(file).map_err(err)?;
-    let manifest = armyant_sweep::plan(&sweep, &builtin::find).map_err(err)?;
+    let (manifest, size) = armyant_sweep::plan_sized(&sweep, &builtin::find).map_err(err)?;
+    // The whole sweep's size, before anything is written or run.
+    super::check_sweep_budget(&manifest.name, &size, a.force)?;
     let dir = a
         .out
         .clone()
