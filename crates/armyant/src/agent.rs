@@ -19,6 +19,13 @@
 //! scenario (so no copy is written to the temporary folder) and then stays
 //! open: its end means the parent is gone, and the child stops at once
 //! instead of waiting out its idle timeout.
+//!
+//! Across hosts, `--key-stdin` reads the passphrase from standard input
+//! instead (one line, trimmed; refused if shorter than
+//! [`MIN_STDIN_PASSPHRASE`] characters), for the same reason: the key need
+//! be neither in a file, nor on the command line, nor in the environment
+//! (`ssh host armyant agent … --key-stdin < key-file`, or a secrets
+//! manager's output piped in).
 
 use crate::CliError;
 use anyhow::{Context, anyhow};
@@ -54,6 +61,12 @@ pub struct AgentArgs {
     /// Give up when the world is silent this long (ms).
     #[arg(long, default_value_t = 30_000)]
     pub idle_timeout_ms: u64,
+    /// Read the swarm key's passphrase from standard input (one line,
+    /// trimmed) instead of the scenario's `dlcs.swarm_key` or
+    /// ARMYANT_SWARM_KEY: the key is then on no command line and in no
+    /// environment.
+    #[arg(long, conflicts_with = "parent_stdin")]
+    pub key_stdin: bool,
     /// Started by another armyant process: the swarm key and the scenario
     /// come on standard input (see the module docs).
     #[arg(long, hide = true)]
@@ -86,6 +99,12 @@ pub struct WorldArgs {
     /// Make every time step last at least this long (ms), to watch a run.
     #[arg(long, default_value_t = 0)]
     pub min_tick_ms: u64,
+    /// Read the swarm key's passphrase from standard input (one line,
+    /// trimmed) instead of the scenario's `dlcs.swarm_key` or
+    /// ARMYANT_SWARM_KEY: the key is then on no command line and in no
+    /// environment.
+    #[arg(long, conflicts_with = "parent_stdin")]
+    pub key_stdin: bool,
     /// Started by another armyant process: the swarm key and the scenario
     /// come on standard input (see the module docs).
     #[arg(long, hide = true)]
@@ -178,6 +197,53 @@ fn spawn_child(
     Ok(child)
 }
 
+/// The shortest passphrase `--key-stdin` takes (characters, after
+/// trimming): an empty line or a stray word is a mistake, not a key.
+pub const MIN_STDIN_PASSPHRASE: usize = 12;
+
+/// `--key-stdin`: the passphrase on the first line of standard input
+/// (a last line without a line break is taken too), trimmed.
+fn key_from_stdin(who: &str) -> Result<String, CliError> {
+    let mut line = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(MAX_PASSPHRASE as u64 + 1)
+        .read_until(b'\n', &mut line)
+        .map_err(|e| {
+            CliError::Failed(anyhow!(
+                "{who}: cannot read the swarm key from standard input: {e}"
+            ))
+        })?;
+    let bad = |why: &str| {
+        CliError::BadInput(anyhow!(
+            "{who}: --key-stdin: {why}; give the swarm's passphrase as one line on standard input, \
+             e.g. `armyant {} … --key-stdin < key-file`",
+            if who == "armyant world" {
+                "world"
+            } else {
+                "agent"
+            }
+        ))
+    };
+    if line.len() > MAX_PASSPHRASE {
+        return Err(bad(&format!(
+            "the first line is longer than {MAX_PASSPHRASE} bytes"
+        )));
+    }
+    let text = String::from_utf8(line).map_err(|_| bad("the key is not UTF-8 text"))?;
+    let key = text.trim();
+    if key.is_empty() {
+        return Err(bad("standard input held no key"));
+    }
+    if key.chars().count() < MIN_STDIN_PASSPHRASE {
+        return Err(bad(&format!(
+            "the key is {} characters, shorter than the {MIN_STDIN_PASSPHRASE} a swarm key must have",
+            key.chars().count()
+        )));
+    }
+    Ok(key.to_string())
+}
+
 /// The configured swarm key's passphrase: the scenario's `dlcs.swarm_key`,
 /// else `ARMYANT_SWARM_KEY`.
 fn configured_passphrase(config: &DlcsConfig) -> Option<String> {
@@ -207,7 +273,8 @@ fn no_key(what: &str) -> CliError {
     CliError::BadInput(anyhow!(
         "{what}: no swarm key. A swarm across hosts must not speak with a known key: set \
          `dlcs.swarm_key` in the scenario (`--set` does not reach the other hosts) or the \
-         environment variable {} to the same secret passphrase on every host{}",
+         environment variable {} to the same secret passphrase on every host, or pipe it in \
+         with --key-stdin{}",
         armyant_transport::SWARM_KEY_ENV,
         if what == "armyant world" {
             " (or start the agents here with --spawn, which draws a key for the run)"
@@ -271,6 +338,7 @@ pub fn agent(a: AgentArgs) -> Result<(), CliError> {
     let (scenario, config, _) = load(&a.scenario, parent.as_ref().map(|p| p.scenario.as_str()))?;
     let passphrase = match parent {
         Some(p) => p.passphrase,
+        None if a.key_stdin => key_from_stdin("armyant agent")?,
         None => configured_passphrase(&config).ok_or_else(|| no_key("armyant agent"))?,
     };
     let key = SwarmKey::from_passphrase(&passphrase);
@@ -323,6 +391,7 @@ pub fn world(a: WorldArgs) -> Result<(), CliError> {
         load(&a.scenario, parent.as_ref().map(|p| p.scenario.as_str()))?;
     let passphrase = match parent {
         Some(p) => p.passphrase,
+        None if a.key_stdin => key_from_stdin("armyant world")?,
         None if a.spawn => run_passphrase(&config)?,
         None => configured_passphrase(&config).ok_or_else(|| no_key("armyant world"))?,
     };

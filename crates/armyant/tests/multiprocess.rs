@@ -660,3 +660,90 @@ fn an_interrupted_run_processes_leaves_no_temp_copy_and_no_children() {
     let copies: Vec<_> = std::fs::read_dir(&tmp).unwrap().collect();
     assert!(copies.is_empty(), "left in the temp folder: {copies:?}");
 }
+
+/// `armyant agent … --key-stdin` with `key` written to its standard input
+/// (and no key in its environment).
+fn agent_key_stdin(file: &Path, ep: &str, key: &str) -> Child {
+    use std::io::Write as _;
+    let mut c = cmd(
+        &[
+            OsStr::new("agent"),
+            file.as_os_str(),
+            "--id".as_ref(),
+            "0".as_ref(),
+            "--connect".as_ref(),
+            ep.as_ref(),
+            "--idle-timeout-ms".as_ref(),
+            "6000".as_ref(),
+            "--key-stdin".as_ref(),
+        ],
+        None,
+    )
+    .stdin(Stdio::piped())
+    .stdout(Stdio::null())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
+    let mut w = c.stdin.take().unwrap();
+    w.write_all(key.as_bytes()).unwrap();
+    drop(w);
+    c
+}
+
+/// A world on `ep` with `KEY` in its environment, waiting `join_ms` for
+/// its one agent.
+fn keyed_world(file: &Path, ep: &str, join_ms: &str) -> Child {
+    cmd(
+        &[
+            OsStr::new("world"),
+            file.as_os_str(),
+            "--listen".as_ref(),
+            ep.as_ref(),
+            "--join-timeout-ms".as_ref(),
+            join_ms.as_ref(),
+        ],
+        Some(KEY),
+    )
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap()
+}
+
+#[test]
+fn an_agent_with_the_key_on_its_stdin_joins_and_one_with_another_key_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = keyless(dir.path(), 1, 10);
+    // The right key, trimmed of its line break and spaces: the run finishes.
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let mut procs = Procs(vec![keyed_world(&file, &ep, "20000")]);
+    procs
+        .0
+        .push(agent_key_stdin(&file, &ep, &format!("  {KEY} \n")));
+    let rx = lines(&mut procs.0[0]);
+    assert_eq!(results(&wait_for(&rx, 60, |l| l.starts_with('{'))).len(), 1);
+    assert!(procs.0[0].wait().unwrap().success());
+    assert!(procs.0[1].wait().unwrap().success());
+    // Another key: the world never hears the agent.
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let mut procs = Procs(vec![keyed_world(&file, &ep, "4000")]);
+    procs
+        .0
+        .push(agent_key_stdin(&file, &ep, "not the swarm's secret\n"));
+    let w = procs.0.remove(0);
+    let o = w.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("did not join in time"), "{err}");
+    // An empty or short line is refused before connecting (exit 2).
+    for (key, why) in [
+        ("\n", "standard input held no key"),
+        ("", "standard input held no key"),
+        ("short\n", "shorter than the 12"),
+    ] {
+        let o = agent_key_stdin(&file, &ep, key).wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{key:?}: {err}");
+        assert!(err.contains(why), "{key:?}: {err}");
+    }
+}
