@@ -4,8 +4,12 @@
 //! `fuzz-finding.bin`.
 //!
 //! ```text
-//! cargo run --release -p armyant-fuzz --example fuzz_all -- [N_PER_TARGET] [SEED]
+//! cargo run --release -p armyant-fuzz --example fuzz_all -- [N_PER_TARGET] [SEED] [TARGET]...
 //! ```
+//!
+//! Without a TARGET every target runs; else only those named
+//! (`scenario`, `override`, `rule-file`, `dcs-json`, `xcs-json`, `wire`,
+//! `signed-body`).
 
 use armyant_fuzz::{BoundedAlloc, Harness, MAX_ALLOCATION, Target};
 use std::path::Path;
@@ -19,6 +23,21 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let n: u64 = args.first().and_then(|s| s.parse().ok()).unwrap_or(200_000);
     let seed: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let names: Vec<&str> = args.iter().skip(2).map(String::as_str).collect();
+    if let Some(bad) = names
+        .iter()
+        .find(|n| !Target::ALL.iter().any(|t| t.name() == **n))
+    {
+        println!(
+            "fuzz: no target `{bad}`; the targets are: {}",
+            Target::ALL.map(Target::name).join(", ")
+        );
+        return ExitCode::from(2);
+    }
+    let targets: Vec<Target> = Target::ALL
+        .into_iter()
+        .filter(|t| names.is_empty() || names.contains(&t.name()))
+        .collect();
     let repo = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     let mut h = Harness::new(seed, repo);
     h.watchdog(Duration::from_secs(10));
@@ -27,13 +46,13 @@ fn main() -> ExitCode {
         MAX_ALLOCATION >> 20
     );
     let mut total = 0;
-    for target in Target::ALL {
+    for target in targets {
         let t0 = Instant::now();
         match h.run(target, n) {
             Ok(c) => {
                 total += c.inputs;
                 println!(
-                    "{:<10} inputs {:>9} accepted {:>8} rejected {:>9} panics 0  ({:.1} s)",
+                    "{:<11} inputs {:>9} accepted {:>8} rejected {:>9} panics 0  ({:.1} s)",
                     target.name(),
                     c.inputs,
                     c.accepted,

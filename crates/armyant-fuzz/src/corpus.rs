@@ -52,7 +52,53 @@ pub fn corpus(target: Target, repo: &Path) -> Vec<Vec<u8>> {
         Target::DcsJson => vec![DCS.as_bytes().to_vec()],
         Target::XcsJson => vec![grown_population(repo).into_bytes()],
         Target::Wire => frames(),
+        Target::SignedBody => bodies(),
     }
+}
+
+/// The corpus rule file's rules (the signed-body target's agent runs them).
+pub(crate) fn rules() -> Vec<armyant_lcs::Classifier> {
+    RuleBase::parse(RULES)
+        .expect("the corpus rule file parses")
+        .rules
+}
+
+/// The DLCS messages of [`frames`]: one classifier, one action, one payoff.
+fn messages() -> Vec<NetMessage> {
+    let rules = rules();
+    vec![
+        NetMessage::classifier(&rules[1]),
+        NetMessage::Action {
+            message: "0101".parse().expect("a message"),
+            bid: 2.5,
+            rule: 3,
+            revision: 1,
+        },
+        NetMessage::Action {
+            message: "010011".parse().expect("a message"),
+            bid: 20.0,
+            rule: 1,
+            revision: 0,
+        },
+        NetMessage::Payoff {
+            rule: 2,
+            revision: 0,
+            amount: 0.75,
+        },
+    ]
+}
+
+/// Frame bodies as agents send them: batches (`Vec<NetMessage>`) of one
+/// message of each type, of all of them, and empty.
+fn bodies() -> Vec<Vec<u8>> {
+    let msgs = messages();
+    let mut batches: Vec<Vec<NetMessage>> = msgs.iter().map(|m| vec![m.clone()]).collect();
+    batches.push(msgs);
+    batches.push(Vec::new());
+    batches
+        .iter()
+        .map(|b| postcard::to_allocvec(b).expect("a batch encodes"))
+        .collect()
 }
 
 /// `(name, text)` of every shipped scenario, in name order.
@@ -96,24 +142,12 @@ fn grown_population(repo: &Path) -> String {
 
 /// Frames of every DLCS message type, broadcast and direct.
 fn frames() -> Vec<Vec<u8>> {
-    let rules = RuleBase::parse(RULES).expect("the corpus rule file parses");
     let mut enc = Encoder::new(&fuzz_key(), swarm_id("fuzz"), AgentId(0), 1);
-    let msgs = vec![
-        NetMessage::classifier(&rules.rules[1]),
-        NetMessage::Action {
-            message: "0101".parse().expect("a message"),
-            bid: 2.5,
-            rule: 3,
-            revision: 1,
-        },
-        NetMessage::Payoff {
-            rule: 2,
-            revision: 0,
-            amount: 0.75,
-        },
-    ];
     let mut out = Vec::new();
-    for m in &msgs {
+    for m in messages()
+        .iter()
+        .filter(|m| !matches!(m, NetMessage::Action { rule: 1, .. }))
+    {
         out.push(enc.encode(None, m).expect("encodes"));
         out.push(enc.encode(Some(AgentId(1)), m).expect("encodes"));
     }

@@ -1,10 +1,12 @@
 //! A bounded random-mutation fuzzer for armyant's parsers and decoders, on
 //! stable Rust (no `cargo fuzz` without a nightly toolchain).
 //!
-//! Six [`Target`]s take bytes the way the program takes them from a user or
+//! Seven [`Target`]s take bytes the way the program takes them from a user or
 //! the network: a scenario file, a `--set` override applied to a shipped
 //! scenario, a rule file, a DCS rule-set JSON (`armyant dcs rules`), an XCS
-//! population JSON and a DLCS wire frame. Each starts from a corpus of valid
+//! population JSON, a DLCS wire frame, and a DLCS frame body that is
+//! mutated *before* it is framed and signed with the swarm key (so that it
+//! passes authentication and reaches the body decoder and an agent). Each starts from a corpus of valid
 //! inputs ([`corpus`]) that a seeded [`Mutator`] breaks in the usual ways (bit
 //! flips, interesting bytes and tokens, cut, duplicated and spliced ranges).
 //! A target must answer every input with `Ok` or a clean error: [`Harness`]

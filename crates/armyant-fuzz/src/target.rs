@@ -28,6 +28,13 @@ pub enum Target {
     XcsJson,
     /// A DLCS frame off the network, decoded by an agent of the swarm.
     Wire,
+    /// A DLCS frame *body* (the postcard `Vec<NetMessage>` batch an agent
+    /// sends), mutated and then framed and signed with the swarm's key, so
+    /// that it passes authentication and reaches the body decoder (a
+    /// mutated whole frame almost never does: its MAC fails). A body that
+    /// decodes must encode back stably and is then received and stepped by
+    /// a DLCS agent.
+    SignedBody,
 }
 
 /// How a target answered an input.
@@ -41,13 +48,14 @@ pub enum Outcome {
 
 impl Target {
     /// Every target.
-    pub const ALL: [Target; 6] = [
+    pub const ALL: [Target; 7] = [
         Target::Scenario,
         Target::Override,
         Target::RuleFile,
         Target::DcsJson,
         Target::XcsJson,
         Target::Wire,
+        Target::SignedBody,
     ];
 
     /// The target's name (`scenario`, `override`, …).
@@ -59,6 +67,7 @@ impl Target {
             Target::DcsJson => "dcs-json",
             Target::XcsJson => "xcs-json",
             Target::Wire => "wire",
+            Target::SignedBody => "signed-body",
         }
     }
 
@@ -137,7 +146,7 @@ impl Target {
                 b"18446744073709551615",
                 b"0",
             ],
-            Target::Wire => NUMBERS,
+            Target::Wire | Target::SignedBody => NUMBERS,
         }
     }
 
@@ -215,8 +224,84 @@ impl Target {
                 let mut d = Decoder::new(&ctx.key, swarm_id("fuzz"), AgentId(1));
                 ok(d.decode::<NetMessage>(input).is_ok())
             }
+            Target::SignedBody => signed_body(input, ctx),
         }
     }
+}
+
+/// Bytes serialised as themselves (postcard writes a `u8` tuple element
+/// as one byte, with no length prefix): the body of a frame the real
+/// [`Encoder`] frames and signs.
+struct Raw<'a>(&'a [u8]);
+
+impl serde::Serialize for Raw<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple as _;
+        let mut t = s.serialize_tuple(self.0.len())?;
+        for b in self.0 {
+            t.serialize_element(b)?;
+        }
+        t.end()
+    }
+}
+
+/// [`Target::SignedBody`].
+fn signed_body(body: &[u8], ctx: &Ctx) -> Outcome {
+    use armyant_transport::{DropReason, Encoder, FaultModel, LocalBus, SecureChannel, Transport};
+    let mut enc = Encoder::new(&ctx.key, swarm_id("fuzz"), AgentId(0), 1);
+    let frame = enc
+        .encode(None, &Raw(body))
+        .expect("raw bytes always serialise");
+    let mut d = Decoder::new(&ctx.key, swarm_id("fuzz"), AgentId(1));
+    let batch = match d.decode::<Vec<NetMessage>>(&frame) {
+        Ok(delivery) => delivery.body,
+        // Signed with the swarm's key: only the body (or its size) can be wrong.
+        Err(DropReason::Malformed | DropReason::Oversized) => return Outcome::Rejected,
+        Err(other) => panic!("a signed frame was dropped as {}", other.name()),
+    };
+    // What decodes encodes back, and that encoding is stable.
+    let again = postcard::to_allocvec(&batch).expect("a decoded batch encodes");
+    let back: Vec<NetMessage> = postcard::from_bytes(&again).expect("an encoded batch decodes");
+    assert_eq!(
+        postcard::to_allocvec(&back).expect("encodes"),
+        again,
+        "body round trip"
+    );
+    // An agent of the swarm receives the frame and runs a whole cycle on it.
+    let streams = armyant_core::SeedStreams::new(1);
+    let bus = LocalBus::new(FaultModel::perfect(), streams.stream("bus"));
+    let mut sender = bus.endpoint(AgentId(0));
+    let ch = SecureChannel::new(bus.endpoint(AgentId(1)), &ctx.key, swarm_id("fuzz"), 0);
+    let params = armyant_dlcs::DlcsParams {
+        action_passing: true,
+        classifier_passing: true,
+        payoff_passing: true,
+        ..armyant_dlcs::DlcsParams::default()
+    };
+    let mut agent = armyant_dlcs::DlcsAgent::new(
+        ctx.lcs.clone(),
+        ctx.rules.clone(),
+        &armyant_lcs::CreditParams::BucketBrigade {
+            head_tax: 0.01,
+            bid_tax: 0.01,
+        },
+        &armyant_lcs::DiscoveryParams::None,
+        params,
+        ch,
+    )
+    .expect("the fuzz agent's parameters are valid");
+    sender.broadcast(&frame).expect("the bus takes a frame");
+    bus.advance();
+    let mut rng = streams.stream("agent");
+    let sensors = ["010011".parse().expect("a message")];
+    agent.step(&sensors, &mut rng);
+    agent.reinforce(1.0, &mut rng);
+    assert_eq!(
+        agent.drops().total(),
+        0,
+        "the agent dropped a frame the decoder took"
+    );
+    Outcome::Accepted
 }
 
 /// What the targets need besides the input.
@@ -224,6 +309,11 @@ pub(crate) struct Ctx {
     pub(crate) repo: PathBuf,
     scenarios: PathBuf,
     pub(crate) key: SwarmKey,
+    /// The [`Target::SignedBody`] agent's classifier system: 6-bit
+    /// messages, one condition a rule (the corpus rule file's shape).
+    lcs: armyant_lcs::LcsParams,
+    /// Its rules (the corpus rule file's).
+    rules: Vec<armyant_lcs::Classifier>,
 }
 
 impl Ctx {
@@ -232,6 +322,14 @@ impl Ctx {
             repo: repo.to_path_buf(),
             scenarios: repo.join("scenarios"),
             key: fuzz_key(),
+            lcs: armyant_lcs::LcsParams {
+                message_len: 6,
+                conditions_per_rule: 1,
+                board_capacity: 2,
+                tags: armyant_lcs::TagLayout::none(),
+                ..armyant_lcs::LcsParams::default()
+            },
+            rules: crate::corpus::rules(),
         }
     }
 

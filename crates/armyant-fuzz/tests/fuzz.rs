@@ -33,3 +33,25 @@ fn every_parser_and_decoder_answers_mutated_input_with_ok_or_an_error() {
         assert!(c.accepted > 0 && c.rejected > 0, "{}: {c:?}", target.name());
     }
 }
+
+#[test]
+fn mutated_bodies_signed_with_the_key_reach_the_body_decoder_and_an_agent() {
+    let repo = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+    let mut h = Harness::new(7, repo);
+    let n = 4_000;
+    // The target panics if a signed frame is dropped for any reason but
+    // its body (or size): every input passed authentication.
+    let c = h
+        .run(Target::SignedBody, n)
+        .unwrap_or_else(|f| panic!("{}: {:?}", f.message, f.input));
+    let corpus = armyant_fuzz::corpus(Target::SignedBody, repo).len() as u64;
+    // Mutants, not only the corpus, decode and run an agent cycle, far
+    // more often than mutated whole frames (whose MAC fails).
+    let wire = h.run(Target::Wire, n).unwrap();
+    let wire_corpus = armyant_fuzz::corpus(Target::Wire, repo).len() as u64;
+    let (signed_mutants, wire_mutants) = (c.accepted - corpus, wire.accepted - wire_corpus);
+    assert!(
+        signed_mutants > n / 100 && signed_mutants > 5 * wire_mutants,
+        "signed {c:?}, wire {wire:?}"
+    );
+}
