@@ -31,28 +31,15 @@ BATCH=${3:-8}
 cargo build --release -q -p armyant-transport --features zenoh --example zenoh_bench
 BIN=target/release/examples/zenoh_bench
 
-free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
+. bench/zenoh_common.sh
 
 LOG=$(mktemp)
 trap 'rm -f "$LOG"' EXIT
 
 run_one() { # kind -> "per_second median_latency"; fails unless COUNT arrived
-  local kind=$1 port out got
-  port=$(free_port)
-  out=$(mktemp)
-  "$BIN" sub "$kind" "tcp/127.0.0.1:$port" "$COUNT" >"$out" 2>>"$LOG" &
-  local sub=$!
-  sleep 0.5
-  if ! timeout 120 "$BIN" pub "$kind" "tcp/127.0.0.1:$port" "$COUNT" 2>>"$LOG"; then
-    echo "FAIL: the $kind publisher failed or timed out; its stderr:" >&2; cat "$LOG" >&2; exit 1
-  fi
-  wait "$sub" || { echo "FAIL: the $kind subscriber failed; stderr:" >&2; cat "$LOG" >&2; exit 1; }
-  got=$(sed -nE 's/.*messages=([0-9]+) .*/\1/p' "$out")
-  if [ "${got:-0}" != "$COUNT" ]; then
-    echo "FAIL: $kind delivered ${got:-0} of $COUNT messages; stderr:" >&2; cat "$LOG" >&2; exit 1
-  fi
-  sed -E 's/.*per_second=([0-9]+) median_latency_us=([0-9]+).*/\1 \2/' "$out"
-  rm -f "$out"
+  local kind=$1 ep
+  ep="tcp/127.0.0.1:$(free_port)"
+  deliver "$kind" "$kind" "$ep" "$ep" | sed -E 's/.*per_second=([0-9]+) median_latency_us=([0-9]+).*/\1 \2/' || exit 1
 }
 
 median_of() { # kind -> median "per_second latency" over REPEATS runs, each checked

@@ -20,7 +20,7 @@ COUNT=${1:-200000}
 REPEATS=${2:-3}
 cargo build --release -q -p armyant-transport --features zenoh --example zenoh_bench
 BIN=target/release/examples/zenoh_bench
-free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
+. bench/zenoh_common.sh
 LOG=$(mktemp)
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; rm -f "$LOG"; }
@@ -46,22 +46,9 @@ setup() {
 stop_routers() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; done; PIDS=(); }
 
 run_one() { # topology kind -> "per_second"; fails unless COUNT arrived
-  local topo=$1 kind=$2 out got
+  local topo=$1 kind=$2
   setup "$topo"
-  out=$(mktemp)
-  ZENOH_BENCH_CLIENT=$CLIENT "$BIN" sub "$kind" "$SUB_EP" "$COUNT" >"$out" 2>>"$LOG" &
-  local sub=$!
-  sleep 0.5
-  if ! ZENOH_BENCH_CLIENT=$CLIENT timeout 120 "$BIN" pub "$kind" "$PUB_EP" "$COUNT" 2>>"$LOG"; then
-    echo "FAIL: $topo $kind publisher failed; stderr:" >&2; cat "$LOG" >&2; exit 1
-  fi
-  wait "$sub" || { echo "FAIL: $topo $kind subscriber failed; stderr:" >&2; cat "$LOG" >&2; exit 1; }
-  got=$(sed -nE 's/.*messages=([0-9]+) .*/\1/p' "$out")
-  if [ "${got:-0}" != "$COUNT" ]; then
-    echo "FAIL: $topo $kind delivered ${got:-0} of $COUNT; stderr:" >&2; cat "$LOG" >&2; exit 1
-  fi
-  sed -E 's/.*per_second=([0-9]+).*/\1/' "$out"
-  rm -f "$out"
+  ZENOH_BENCH_CLIENT=$CLIENT deliver "$topo $kind" "$kind" "$SUB_EP" "$PUB_EP" | sed -E 's/.*per_second=([0-9]+).*/\1/' || exit 1
   stop_routers
 }
 

@@ -143,6 +143,11 @@ pub fn estimate(s: &Scenario) -> Budget {
             let armyant_scenario::family::trials::EnvironmentConfig::Animat { params, .. } =
                 &c.environment;
             let steps = f64::from(params.max_steps);
+            // A step casts the obstacle rays: count every 8 rays (the
+            // shipped animats cast 7) as one more step's work, so that
+            // 2³² rays a step is refused, not run for ever (found by
+            // bench/boundary.sh).
+            let rays = (n(params.sensors.obstacle_rays) / 8.0).ceil().max(1.0);
             let units = n(c.controllers.len()).max(1.0);
             let rules: f64 = c
                 .controllers
@@ -150,11 +155,11 @@ pub fn estimate(s: &Scenario) -> Budget {
                 .map(|k| controller_rules(&k.kind))
                 .sum();
             Budget {
-                work: seeds * trials * steps * units,
+                work: seeds * trials * steps * units * rays,
                 // rules: one set per thread at a time and the kept final
                 // sets (bounded by 2 here); first and last trials' paths.
                 memory: rows * units + 2.0 * rules * RULE + traj * 2.0 * steps * units * POINT,
-                formula: "seeds × trials × max_steps × controllers",
+                formula: "seeds × trials × max_steps × controllers × ⌈obstacle_rays/8⌉",
             }
         }
         Family::Dlcs(c) => {
@@ -245,9 +250,10 @@ pub fn estimate(s: &Scenario) -> Budget {
         Family::Qprs(c) => {
             let grid: f64 = c.nodes.iter().map(|&k| n(k)).product();
             Budget {
-                work: seeds * trials * n(c.max_steps),
-                memory: rows + 2.0 * grid * 2.0 * 8.0,
-                formula: "seeds × trials × max_steps",
+                // Learning trials, then the test episodes.
+                work: seeds * (trials + n(c.test_episodes)) * n(c.max_steps),
+                memory: rows + seeds.min(64.0) * n(c.test_episodes) * 8.0 + 2.0 * grid * 2.0 * 8.0,
+                formula: "seeds × (trials + test_episodes) × max_steps",
             }
         }
         Family::Navigation(c) => {

@@ -50,6 +50,15 @@ pub enum Event {
         /// The run seed.
         seed: u64,
     },
+    /// Another process (a second `--local`, an array task) has claimed the
+    /// run, or finished it since this one looked: it is left to that
+    /// process, not run twice.
+    Elsewhere {
+        /// The cell.
+        cell: usize,
+        /// The run seed.
+        seed: u64,
+    },
 }
 
 /// A run's folder is complete: it has `summary.json` (the folder only
@@ -107,7 +116,9 @@ fn load_cell(
 }
 
 /// Runs every unfinished run of cell `index` (a `same_as` cell runs
-/// nothing: its twin owns the runs). Returns how many runs it ran.
+/// nothing: its twin owns the runs). Returns how many runs it ran; a run
+/// another process has claimed (or finished meanwhile) is skipped with
+/// [`Event::Elsewhere`], so several runners can share one sweep.
 pub fn run_one(
     manifest: &Manifest,
     manifest_path: &Path,
@@ -148,6 +159,7 @@ pub fn run_one(
     // run seed as `scenario.seed`, as `armyant run --seed` does, so that its
     // `scenario.resolved.toml` runs again as is.
     load_cell(manifest, manifest_path, cell, env, None)?;
+    let mut ran = 0;
     for r in &todo {
         let loaded = load_cell(manifest, manifest_path, cell, env, Some(r.seed))?;
         on(Event::Started {
@@ -156,19 +168,28 @@ pub fn run_one(
             seed: r.seed,
         });
         let dest = dir.join(&r.dir);
-        run_into(&loaded, r.seed, &dest, env).map_err(|message| SweepError::Run {
-            cell: index,
-            label: cell.label.clone(),
-            seed: r.seed,
-            message,
-        })?;
-        on(Event::Finished {
-            cell: index,
-            seed: r.seed,
-            dir: dest,
-        });
+        let this_one =
+            run_into(&loaded, r.seed, &dest, env).map_err(|message| SweepError::Run {
+                cell: index,
+                label: cell.label.clone(),
+                seed: r.seed,
+                message,
+            })?;
+        if this_one {
+            ran += 1;
+            on(Event::Finished {
+                cell: index,
+                seed: r.seed,
+                dir: dest,
+            });
+        } else {
+            on(Event::Elsewhere {
+                cell: index,
+                seed: r.seed,
+            });
+        }
     }
-    Ok(todo.len())
+    Ok(ran)
 }
 
 /// Runs every unfinished run of every cell, in cell order.
@@ -186,12 +207,14 @@ pub fn run_all(
 }
 
 /// `armyant run SCENARIO --seed seed --out dest`, for a loaded scenario.
+/// `Ok(false)`: another process has claimed `dest`, or has finished it
+/// since it was found unfinished; nothing was run.
 fn run_into(
     loaded: &armyant_scenario::LoadedScenario,
     seed: u64,
     dest: &Path,
     env: &RunEnv<'_>,
-) -> Result<PathBuf, String> {
+) -> Result<bool, String> {
     let scenario = &loaded.scenario;
     let opts = RunOptions {
         seed: Some(seed),
@@ -202,7 +225,14 @@ fn run_into(
         .map_or(0, |d| d.as_secs());
     // Claimed before computing: a run of the same cell going on in another
     // process (two array tasks, a second `--local`) is refused, not mixed.
-    let claim = output::Claim::new(dest).map_err(|e| e.to_string())?;
+    let claim = match output::Claim::new(dest) {
+        Ok(c) => c,
+        Err(output::OutputError::Busy(_)) => return Ok(false),
+        Err(output::OutputError::Exists(_)) if dest.join("summary.json").is_file() => {
+            return Ok(false);
+        }
+        Err(e) => return Err(e.to_string()),
+    };
     let record = armyant_experiment::run(scenario, &opts, &|_, _| {}).map_err(|e| e.to_string())?;
     let meta = Meta {
         armyant_version: env.armyant_version.clone(),
@@ -223,5 +253,6 @@ fn run_into(
         claim,
         |_| Ok(()),
     )
+    .map(|_| true)
     .map_err(|e| e.to_string())
 }

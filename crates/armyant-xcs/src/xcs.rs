@@ -610,6 +610,11 @@ impl Xcs {
         let ties = (0..self.actions)
             .filter(|&a| self.pa_present[a] && self.pa[a] == best)
             .count();
+        if ties == 0 {
+            // Every present prediction is NaN (predictions that overflowed:
+            // a reward of 1e308, found by bench/boundary.sh): no maximum.
+            return self.random_present(rng);
+        }
         let mut pick = if ties > 1 {
             rng.random_range(0..ties)
         } else {

@@ -364,3 +364,98 @@ fn a_run_off_a_terminal_prints_progress_lines() {
         text(&o.stderr)
     );
 }
+
+/// What `bench/boundary.sh` (every runnable boundary case, release binary)
+/// found: validated cases that crashed or hung the run. Each is now
+/// refused at validation (exit 2) or runs.
+#[test]
+fn the_boundary_cases_that_crashed_or_hung_are_refused_or_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (sets, why) in [
+        // Hung: 2³² obstacle rays a step.
+        (
+            vec![
+                "animat-qlcs",
+                "--set",
+                "environment.sensors.obstacle_rays=4294967296",
+            ],
+            "too large to run",
+        ),
+        // Capacity overflow: 2⁶³−1 test episodes.
+        (
+            vec![
+                "cartpole-qprs",
+                "--set",
+                "qprs.test_episodes=9223372036854775807",
+            ],
+            "too large to run",
+        ),
+        // Panicked (or aborted) drawing the timeline.
+        (
+            vec!["catch", "--set", "tracking.f_median_ms=1e308"],
+            "tracking.f_median_ms",
+        ),
+        (
+            vec![
+                "tracking-timeline",
+                "--set",
+                "tracking.f_median_ms=4294967296",
+            ],
+            "tracking.f_median_ms",
+        ),
+        (
+            vec![
+                "catch-sweep",
+                "--set",
+                "tracking.f_max_ms=9223372036854775807",
+            ],
+            "tracking.f_max_ms",
+        ),
+        // Hung: a tracking period of 5e-324 ms.
+        (
+            vec!["catch-margin", "--set", "tracking.q_ms=[5e-324, 5e-324]"],
+            "tracking.q_ms",
+        ),
+    ] {
+        let mut args = vec!["validate"];
+        args.extend(&sets);
+        assert_refused(&armyant(&args, tmp.path()), why);
+    }
+    for (i, sets) in [
+        // An XCS whose predictions overflow had no best action (a panic).
+        vec![
+            "mux6",
+            "--set",
+            "scenario.seeds=1",
+            "--set",
+            "scenario.trials=300",
+            "--set",
+            "xcs.reward=1e308",
+        ],
+        // A lag sd of 5e-324 ms named a plot with 324 digits (exit 1).
+        vec![
+            "catch-margin",
+            "--set",
+            "scenario.seeds=1",
+            "--set",
+            "tracking.q_ms=[40.0]",
+            "--set",
+            "tracking.margin.lag_bias_ms=[0.0]",
+            "--set",
+            "tracking.margin.speed_mm_s=[200.0]",
+            "--set",
+            "tracking.margin.lag_sd_ms=[5e-324]",
+        ],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let out = format!("out-{i}");
+        let mut args = vec!["run"];
+        args.extend(&sets);
+        args.extend(["--threads", "1", "--out", &out]);
+        let o = armyant(&args, tmp.path());
+        assert!(o.status.success(), "{sets:?}: {}", text(&o.stderr));
+        assert!(tmp.path().join(&out).join("summary.json").is_file());
+    }
+}

@@ -727,28 +727,35 @@ fn panic_text(e: &Box<dyn std::any::Any + Send>) -> String {
 /// Issue 21 (defect 2): every numeric key of every shipped scenario, set to
 /// each of [`BOUNDARIES`] on top of the suite's shortening overrides,
 /// either validates or is refused (never a panic); one that validates and
-/// fits the run budget gets a run (a bounded, deterministic sample of
-/// them, computed and written as `armyant run` writes it) that succeeds.
+/// fits the run budget is *runnable*. CI runs a stratified sample of the
+/// runnable cases: one case of every (scenario, key) pair that has one,
+/// the pair's case picked by a seeded hash (`ARMYANT_BOUNDARY_SEED`, default
+/// 0, printed; another seed picks other values), computed and written as
+/// `armyant run` writes it; every run must succeed. `bench/boundary.sh`
+/// runs *all* runnable cases with the release binary: with
+/// `ARMYANT_BOUNDARY_LIST=FILE` this test only writes them to FILE (one
+/// case a line: the scenario, then each `--set`, tab-separated).
 #[test]
 fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
     use armyant_experiment::budget::{Verdict, estimate};
     use std::panic::{AssertUnwindSafe, catch_unwind};
-    // Runs are sampled until this much time is spent (debug build; set
-    // ARMYANT_SWEEP_RUN_SECS for a longer sweep by hand).
-    let run_time = std::time::Duration::from_secs(
-        std::env::var("ARMYANT_SWEEP_RUN_SECS")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(30),
-    );
     // A run is only tried when its estimate is this small.
     let small = 2e6;
-    type Found = (
-        Vec<String>,
-        usize,
-        usize,
-        Vec<(u64, &'static str, Vec<String>)>,
-    );
+    let seed: u64 = std::env::var("ARMYANT_BOUNDARY_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    // FNV-1a of the case, salted with the seed.
+    let hash = |text: &str| {
+        format!("{seed}|{text}")
+            .bytes()
+            .fold(0xcbf2_9ce4_8422_2325u64, |h, c| {
+                (h ^ u64::from(c)).wrapping_mul(0x100_0000_01b3)
+            })
+    };
+    /// A runnable case: its hash, scenario, key and every `--set`.
+    type Runnable = (u64, &'static str, String, Vec<String>);
+    type Found = (Vec<String>, usize, usize, Vec<Runnable>);
     let check_one = |name: &'static str, sets: &[&str]| -> Found {
         let mut failures = Vec::new();
         let (mut tried, mut refused) = (0usize, 0usize);
@@ -788,13 +795,8 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
                     Ok(Err(_)) => refused += 1,
                     Ok(Ok(b)) if matches!(b.verdict(), Verdict::Refuse(_)) => refused += 1,
                     Ok(Ok(b)) if b.work <= small && b.memory <= 1e9 => {
-                        // A fixed pseudo-random order (FNV-1a of the case).
-                        let h = format!("{name}|{key}|{value}")
-                            .bytes()
-                            .fold(0xcbf2_9ce4_8422_2325u64, |h, c| {
-                                (h ^ u64::from(c)).wrapping_mul(0x100_0000_01b3)
-                            });
-                        runnable.push((h, name, all));
+                        let h = hash(&format!("{name}|{key}|{value}"));
+                        runnable.push((h, name, key.clone(), all));
                     }
                     Ok(Ok(_)) => {}
                 }
@@ -832,21 +834,43 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
         runnable.extend(run);
     }
     runnable.sort();
+    if let Some(list) = std::env::var_os("ARMYANT_BOUNDARY_LIST") {
+        let lines: String = runnable
+            .iter()
+            .map(|(_, name, _, all)| {
+                assert!(all.iter().all(|s| !s.contains(['\t', '\n'])));
+                format!("{name}\t{}\n", all.join("\t"))
+            })
+            .collect();
+        std::fs::write(&list, lines).unwrap();
+        eprintln!(
+            "boundary sweep: {tried} cases, {refused} refused, {} runnable, listed in {}",
+            runnable.len(),
+            Path::new(&list).display()
+        );
+        assert!(failures.is_empty(), "{}", failures.join("\n"));
+        return;
+    }
+    // The stratified sample: the lowest-hash case of every (scenario, key).
+    let pairs: std::collections::BTreeSet<(&str, &str)> = runnable
+        .iter()
+        .map(|(_, n, k, _)| (*n, k.as_str()))
+        .collect();
+    let mut seen = std::collections::BTreeSet::new();
+    let sample: Vec<&Runnable> = runnable
+        .iter()
+        .filter(|(_, n, k, _)| seen.insert((*n, k.clone())))
+        .collect();
+    assert_eq!(sample.len(), pairs.len());
+    eprintln!(
+        "boundary sweep: ARMYANT_BOUNDARY_SEED={seed}: {} runnable cases in {} (scenario, key) pairs; running one of each",
+        runnable.len(),
+        pairs.len()
+    );
     let started = std::time::Instant::now();
     let tmp = tempfile::tempdir().unwrap();
     let mut ran = 0usize;
-    // At most this many runs unless a longer sweep is asked for: a run
-    // cannot be interrupted, so CI stays on a prefix known to finish (a
-    // case beyond it once ran for ever: a catch with s_ms = 5e-324).
-    let max_runs = if std::env::var_os("ARMYANT_SWEEP_RUN_SECS").is_some() {
-        usize::MAX
-    } else {
-        240
-    };
-    for (i, (_, name, all)) in runnable.iter().enumerate() {
-        if started.elapsed() > run_time || i >= max_runs {
-            break;
-        }
+    for (i, (_, name, _, all)) in sample.iter().enumerate() {
         let refs: Vec<&str> = all.iter().map(String::as_str).collect();
         eprintln!(
             "boundary sweep run {i}: {name} --set {}",
@@ -900,10 +924,12 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
         let _ = std::fs::remove_dir_all(&out);
     }
     eprintln!(
-        "boundary sweep: {tried} cases, {refused} refused, {} small enough to run, {ran} run",
-        runnable.len()
+        "boundary sweep: {tried} cases, {refused} refused, {} small enough to run, {ran} run (one of each of {} pairs) in {:.1} s",
+        runnable.len(),
+        pairs.len(),
+        started.elapsed().as_secs_f64()
     );
-    assert!(ran >= 10, "only {ran} runs in the time given");
+    assert_eq!(ran, pairs.len());
     assert!(
         failures.is_empty(),
         "{} failures:\n{}",

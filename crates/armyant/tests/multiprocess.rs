@@ -5,14 +5,16 @@
 //! world only through their host's router) the run is the same, and a
 //! host whose router stops loses its agents while the others finish.
 
-use std::ffi::OsString;
+mod common;
+
+use common::{KeyEnv, armyant_command, spawn_armyant};
+use std::ffi::{OsStr, OsString};
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 
-const EXE: &str = env!("CARGO_BIN_EXE_armyant");
 /// The test swarm's key (a swarm across processes started by hand needs one).
 const KEY: &str = "multiprocess-test-secret";
 
@@ -83,15 +85,22 @@ fn agent(file: &Path, id: u32, port: u16) -> Child {
 }
 
 fn agent_at(file: &Path, id: u32, endpoint: &str) -> Child {
-    Command::new(EXE)
-        .arg("agent")
-        .arg(file)
-        .args(["--id", &id.to_string()])
-        .args(["--connect", endpoint])
-        .args(["--idle-timeout-ms", "20000"])
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap()
+    let id = id.to_string();
+    spawn_armyant(
+        &[
+            OsStr::new("agent"),
+            file.as_os_str(),
+            "--id".as_ref(),
+            id.as_ref(),
+            "--connect".as_ref(),
+            endpoint.as_ref(),
+            "--idle-timeout-ms".as_ref(),
+            "20000".as_ref(),
+        ],
+        KeyEnv::Inherit,
+        Stdio::null(),
+        Stdio::inherit(),
+    )
 }
 
 fn world(file: &Path, port: u16, extra: &[&str]) -> Child {
@@ -99,15 +108,16 @@ fn world(file: &Path, port: u16, extra: &[&str]) -> Child {
 }
 
 fn world_at(file: &Path, endpoint: &str, extra: &[&str]) -> Child {
-    Command::new(EXE)
-        .arg("world")
-        .arg(file)
-        .args(["--listen", endpoint])
-        .args(["--join-timeout-ms", "20000"])
-        .args(extra)
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap()
+    let mut args = vec![
+        OsStr::new("world"),
+        file.as_os_str(),
+        "--listen".as_ref(),
+        endpoint.as_ref(),
+        "--join-timeout-ms".as_ref(),
+        "20000".as_ref(),
+    ];
+    args.extend(extra.iter().map(OsStr::new));
+    spawn_armyant(&args, KeyEnv::Inherit, Stdio::piped(), Stdio::inherit())
 }
 
 /// One agent trial as the world reports it: trial, agent, reached, steps,
@@ -186,11 +196,12 @@ fn in_process(file: &Path) -> (Vec<Row>, u64) {
 /// `armyant router` on `listen`, linked to `connect`, once it reports the
 /// link.
 fn router(listen: &str, connect: &str) -> Child {
-    let mut child = Command::new(EXE)
-        .args(["router", "--listen", listen, "--connect", connect])
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn_armyant(
+        &["router", "--listen", listen, "--connect", connect],
+        KeyEnv::Inherit,
+        Stdio::piped(),
+        Stdio::inherit(),
+    );
     let rx = lines(&mut child);
     wait_for(&rx, 20, |l| l.starts_with("routers 1 "));
     // Keep draining its status lines so the router never blocks on stdout.
@@ -304,12 +315,7 @@ fn a_killed_agent_lets_the_others_go_on_and_a_restarted_one_rejoins() {
 
 /// Runs `armyant ARGS` to its end, bounded: killed after `secs`.
 fn run_cli(args: &[OsString], secs: u64) -> std::process::Output {
-    let child = Command::new(EXE)
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_armyant(args, KeyEnv::Inherit, Stdio::piped(), Stdio::piped());
     let pid = child.id();
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
@@ -416,16 +422,8 @@ fn keyless(dir: &Path, agents: u32, max_steps: u32) -> std::path::PathBuf {
 
 /// `armyant ARGS` with `ARMYANT_SWARM_KEY` set to `key` (or removed).
 fn cmd(args: &[&OsStr], key: Option<&str>) -> Command {
-    let mut c = Command::new(EXE);
-    c.args(args);
-    match key {
-        Some(k) => c.env("ARMYANT_SWARM_KEY", k),
-        None => c.env_remove("ARMYANT_SWARM_KEY"),
-    };
-    c
+    armyant_command(args, key.map_or(KeyEnv::Unset, KeyEnv::Set))
 }
-
-use std::ffi::OsStr;
 
 #[test]
 fn a_swarm_across_hosts_without_a_key_refuses_to_start() {

@@ -831,3 +831,48 @@ fn a_hostile_design_csv_is_refused_with_bounded_memory() {
     assert_refused(&o, "not a regular file");
     assert!(!t.join("sweeps-runs").exists());
 }
+
+#[test]
+fn two_local_runners_on_one_sweep_share_its_runs_and_both_succeed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    // Eight runs of a few trials each, so that the runners meet.
+    std::fs::write(
+        t.join("grid.toml"),
+        GRID.replace("\"scenario.trials\" = 2", "\"scenario.trials\" = 6"),
+    )
+    .unwrap();
+    ok(&armyant(&["sweep", "grid.toml", "--out", "g"], t));
+    let start = || {
+        Command::new(env!("CARGO_BIN_EXE_armyant"))
+            .args([
+                "sweep",
+                "grid.toml",
+                "--out",
+                "g",
+                "--local",
+                "--threads",
+                "1",
+            ])
+            .current_dir(t)
+            .output()
+            .unwrap()
+    };
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(start);
+        let b = s.spawn(start);
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    let (oa, ob) = (ok(&a), ok(&b));
+    // Every run ran exactly once between them (none twice, none lost).
+    let ran = |o: &str| -> usize {
+        o.lines()
+            .find_map(|l| l.strip_prefix("ran "))
+            .and_then(|l| l.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("{o}"))
+    };
+    assert_eq!(ran(&oa) + ran(&ob), 8, "{oa}\n{ob}");
+    let out = ok(&armyant(&["sweep", "collect", "g"], t));
+    assert!(out.contains("4 of 4 cells finished; 8 runs"), "{out}");
+}

@@ -110,6 +110,10 @@ fn catch_params(cfg: &TrackingConfig, assumed_lag: f64, q: f64, speed: f64) -> C
 fn num(x: f64) -> String {
     if x.fract() == 0.0 && x.abs() < 1e15 {
         format!("{}", x as i64)
+    } else if x != 0.0 && (x.abs() < 1e-4 || x.abs() >= 1e15) {
+        // Exponent form: `{x}` writes 5e-324 with 324 digits, a file name
+        // too long for the file system (found by bench/boundary.sh).
+        format!("{x:e}")
     } else {
         format!("{x}")
     }

@@ -288,6 +288,11 @@ const MAX_JITTER_MS: f64 = 1e9;
 /// that looks once a minute catches nothing.
 const MAX_Q_MS: f64 = 60_000.0;
 
+/// The longest controller completion time accepted (ms): one minute, as
+/// [`MAX_Q_MS`] (the seed's Adept completes in 120–150 ms). 1e308 passed
+/// validation and panicked the timeline figure (found by bench/boundary.sh).
+const MAX_COMPLETION_MS: f64 = 60_000.0;
+
 /// The most camera frames one catch may simulate: the seed's workcell
 /// (s = 33 ms) follows for seconds, a few hundred frames.
 const MAX_CATCH_FRAMES: f64 = 1e7;
@@ -408,8 +413,20 @@ impl FamilySpec for TrackingConfig {
             d: pos(ctx, "d_mm", w.d_mm, DEFAULT_D_MM)?,
             f: pos(ctx, "f_median_ms", w.f_median_ms, 130.0)?,
         };
+        let f_max = pos(ctx, "f_max_ms", w.f_max_ms, 150.0)?;
+        for (key, x) in [("f_median_ms", controller.f), ("f_max_ms", f_max)] {
+            if x > MAX_COMPLETION_MS {
+                return Err(ctx.invalid(
+                    &format!("tracking.{key}"),
+                    Violation::MustBeAtMost {
+                        max: MAX_COMPLETION_MS,
+                        got: x,
+                    },
+                ));
+            }
+        }
         let f_min = non_neg(ctx, "f_min_ms", w.f_min_ms, 120.0)?.min(controller.f);
-        let f_max = pos(ctx, "f_max_ms", w.f_max_ms, 150.0)?.max(controller.f);
+        let f_max = f_max.max(controller.f);
         let completion = Completion {
             min: f_min,
             median: controller.f,
@@ -528,6 +545,27 @@ impl FamilySpec for TrackingConfig {
                              or lower follow_ms"
                         ),
                         got: format!("{frames:.3e} frames"),
+                    },
+                ));
+            }
+            // The tracker acts once a period q over the same span: a tiny
+            // q runs for ever the same way (q_ms = 5e-324 hung the margin
+            // experiment; found by bench/boundary.sh).
+            let q_min = q_ms
+                .iter()
+                .chain(&sweep.q_ms)
+                .fold(f64::INFINITY, |a, &b| a.min(b));
+            let periods = (follow_ms + 4.0 * q + 2000.0) / q_min;
+            if !periods.is_finite() || periods > MAX_CATCH_FRAMES {
+                return Err(ctx.invalid(
+                    "tracking.q_ms",
+                    Violation::MustFit {
+                        expected: format!(
+                            "tracking periods for which a catch simulates at most \
+                             {MAX_CATCH_FRAMES:.0e} of them ((follow_ms + 4·q_ms + 2000 ms) / \
+                             the shortest q_ms); raise q_ms"
+                        ),
+                        got: format!("{periods:.3e} periods"),
                     },
                 ));
             }

@@ -39,13 +39,30 @@ fn bar(total: usize, name: &str) -> Result<super::Progress, CliError> {
     super::progress_bar(total, name)
 }
 
-fn on_event<'a>(bar: &'a super::Progress, name: &'a str) -> impl FnMut(Event) + 'a {
+fn on_event<'a>(
+    bar: &'a super::Progress,
+    name: &'a str,
+    elsewhere: &'a std::cell::Cell<usize>,
+) -> impl FnMut(Event) + 'a {
     move |e| match e {
         Event::Started { cell, label, seed } => {
             bar.set_message(format!("{name}: cell {cell} ({label}) seed {seed}"));
         }
         Event::Finished { .. } => bar.inc(1),
+        Event::Elsewhere { .. } => {
+            elsewhere.set(elsewhere.get() + 1);
+            bar.inc(1);
+        }
         Event::AlreadyDone { .. } => {}
+    }
+}
+
+/// The end of a `--local` or `run-one` line: what was left to others.
+fn left_to_others(n: usize) -> String {
+    if n == 0 {
+        String::new()
+    } else {
+        format!("; {n} were being run by another process, left to it")
     }
 }
 
@@ -102,18 +119,20 @@ fn plan(a: SweepArgs) -> Result<(), CliError> {
     }
     if a.local {
         let bar = bar(pending, &manifest.name)?;
+        let elsewhere = std::cell::Cell::new(0);
         let ran = armyant_sweep::execute::run_all(
             &manifest,
             &manifest_path,
             &env(a.threads),
-            &mut on_event(&bar, &manifest.name),
+            &mut on_event(&bar, &manifest.name, &elsewhere),
         )
         .map_err(err)?;
         bar.finish_and_clear();
         writeln!(
             out,
-            "ran {ran} runs ({} were finished already)",
-            manifest.run_count() - ran
+            "ran {ran} runs ({} were finished already{})",
+            manifest.run_count().saturating_sub(ran + elsewhere.get()),
+            left_to_others(elsewhere.get())
         )?;
     }
     writeln!(
@@ -148,12 +167,13 @@ fn run_one(r: SweepRunOneArgs) -> Result<(), CliError> {
         })
         .count();
     let bar = bar(pending, &manifest.name)?;
+    let elsewhere = std::cell::Cell::new(0);
     let ran = armyant_sweep::execute::run_one(
         &manifest,
         &r.manifest,
         r.index,
         &env(r.threads),
-        &mut on_event(&bar, &manifest.name),
+        &mut on_event(&bar, &manifest.name, &elsewhere),
     )
     .map_err(err)?;
     bar.finish_and_clear();
@@ -165,10 +185,11 @@ fn run_one(r: SweepRunOneArgs) -> Result<(), CliError> {
         )?,
         None => writeln!(
             out,
-            "cell {} ({}): ran {ran} runs ({} were finished already)",
+            "cell {} ({}): ran {ran} runs ({} were finished already{})",
             r.index,
             cell.label,
-            cell.runs.len() - ran
+            cell.runs.len().saturating_sub(ran + elsewhere.get()),
+            left_to_others(elsewhere.get())
         )?,
     }
     Ok(())
