@@ -38,12 +38,12 @@ run_case() {
   local args=(run "$name" --threads 1 --out "$WORK/run-$n")
   for s in "${parts[@]:1}"; do args+=(--set "$s"); done
   local rc=0
-  timeout --kill-after=5 "$LIMIT" "$ARMYANT_BIN" "${args[@]}" >/dev/null 2>"$WORK/err-$n" || rc=$?
+  RUST_BACKTRACE=0 timeout --kill-after=5 "$LIMIT" "$ARMYANT_BIN" "${args[@]}" >/dev/null 2>"$WORK/err-$n" || rc=$?
   rm -rf "$WORK/run-$n"
   case "$rc" in
     0) rm -f "$WORK/err-$n" ;;
     124 | 137) echo "HUNG $name ${parts[*]:1}" ;;
-    *) echo "EXIT $rc $name ${parts[*]:1}: $(tail -c 400 "$WORK/err-$n")" ;;
+    *) echo "EXIT $rc $name ${parts[*]:1}: $(grep -m1 -A1 -E 'panicked at|^error' "$WORK/err-$n" | tr '\n' ' ' | cut -c1-300)" ;;
   esac
 }
 export -f run_case

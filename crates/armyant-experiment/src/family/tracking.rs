@@ -927,7 +927,10 @@ fn timeline_plot(r: &TrackingRecord, scenario: &Scenario) -> TimelinePlot {
         armyant_scenario::Family::Tracking(t) => t.timing.s,
         _ => 33.0,
     };
-    let frames = (window_end / s).ceil() as usize;
+    // At most 10⁴ sensing bars: a frame period of 5e-324 ms (or a window
+    // of 1e308 ms) asked for more bars than memory holds (found by
+    // bench/boundary.sh); the figure shows the first images only.
+    let frames = (window_end / s).ceil().min(1e4) as usize;
     let sensing = (0..frames)
         .map(|k| Bar {
             start: k as f64 * s,
