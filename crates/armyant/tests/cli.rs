@@ -433,9 +433,23 @@ fn the_boundary_cases_that_crashed_or_hung_are_refused_or_run() {
             "xcs.reward=1e308",
         ],
         // A frame period of 5e-324 ms asked the timeline figure for 10³²⁵ bars.
-        vec!["tracking-timeline", "--set", "tracking.frames=20", "--set", "tracking.s_ms=5e-324"],
+        vec![
+            "tracking-timeline",
+            "--set",
+            "tracking.frames=20",
+            "--set",
+            "tracking.s_ms=5e-324",
+        ],
         // An XCS whose fitnesses overflow (f_i = 1e308): no best action either.
-        vec!["mux6", "--set", "scenario.seeds=1", "--set", "scenario.trials=300", "--set", "xcs.f_i=1e308"],
+        vec![
+            "mux6",
+            "--set",
+            "scenario.seeds=1",
+            "--set",
+            "scenario.trials=300",
+            "--set",
+            "xcs.f_i=1e308",
+        ],
         // A lag sd of 5e-324 ms named a plot with 324 digits (exit 1).
         vec![
             "catch-margin",
