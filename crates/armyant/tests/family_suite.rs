@@ -869,8 +869,8 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
     );
     let started = std::time::Instant::now();
     let tmp = tempfile::tempdir().unwrap();
-    let mut ran = 0usize;
-    for (i, (_, name, _, all)) in sample.iter().enumerate() {
+    // Two workers, the sample dealt out alternately; each run is one case.
+    let run_case = |i: usize, name: &'static str, all: &[String]| -> Option<String> {
         let refs: Vec<&str> = all.iter().map(String::as_str).collect();
         eprintln!(
             "boundary sweep run {i}: {name} --set {}",
@@ -914,15 +914,36 @@ fn every_numeric_key_at_its_boundaries_validates_or_is_refused_and_runs() {
             )
             .map_err(|e| e.to_string())
         }));
-        ran += 1;
+        let _ = std::fs::remove_dir_all(&out);
         let what = format!("run {name} --set {}", all.join(" --set "));
         match got {
-            Err(e) => failures.push(format!("{what}: panicked: {}", panic_text(&e))),
-            Ok(Err(e)) => failures.push(format!("{what}: failed: {e}")),
-            Ok(Ok(_)) => {}
+            Err(e) => Some(format!("{what}: panicked: {}", panic_text(&e))),
+            Ok(Err(e)) => Some(format!("{what}: failed: {e}")),
+            Ok(Ok(_)) => None,
         }
-        let _ = std::fs::remove_dir_all(&out);
-    }
+    };
+    let results: Vec<Option<String>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..2)
+            .map(|w| {
+                let (run_case, sample) = (&run_case, &sample);
+                sc.spawn(move || {
+                    sample
+                        .iter()
+                        .enumerate()
+                        .skip(w)
+                        .step_by(2)
+                        .map(|(i, (_, name, _, all))| run_case(i, name, all))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    let ran = results.len();
+    failures.extend(results.into_iter().flatten());
     eprintln!(
         "boundary sweep: {tried} cases, {refused} refused, {} small enough to run, {ran} run (one of each of {} pairs) in {:.1} s",
         runnable.len(),
