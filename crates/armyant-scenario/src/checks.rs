@@ -47,6 +47,10 @@ macro_rules! defaulted_checks {
     };
 }
 
+/// The longest name [`Ctx::name`] accepts (file systems allow 255 bytes a
+/// path component; run ids and suffixes are appended).
+pub(crate) const MAX_NAME: usize = 128;
+
 /// What validation knows about where values came from; family validators
 /// use its checks so every error names file, line, column and key.
 pub(crate) struct Ctx<'a> {
@@ -232,7 +236,20 @@ impl Ctx<'_> {
             })
     }
 
+    /// A name (of a scenario, controller, …), which becomes a folder or
+    /// file name: letters, digits, `-` and `_`, starting with a letter, at
+    /// most [`MAX_NAME`] characters (a 300-character scenario name passed
+    /// validation and failed only when its run folder was created).
     pub(crate) fn name(&self, key: &str, s: &str) -> Result<String, ScenarioError> {
+        if s.len() > MAX_NAME {
+            return Err(self.invalid(
+                key,
+                Violation::MustFit {
+                    expected: format!("a name of at most {MAX_NAME} characters"),
+                    got: format!("{} characters", s.chars().count()),
+                },
+            ));
+        }
         let mut chars = s.chars();
         let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic())
             && chars.all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');

@@ -477,3 +477,15 @@ fn the_boundary_cases_that_crashed_or_hung_are_refused_or_run() {
         assert!(tmp.path().join(&out).join("summary.json").is_file());
     }
 }
+
+#[test]
+fn a_name_too_long_for_a_folder_is_refused_at_validation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let long = format!("scenario.name=a{}", "x".repeat(299));
+    let o = armyant(&["run", "animat", "--set", &long], tmp.path());
+    assert_refused(&o, "a name of at most 128 characters");
+    assert!(!tmp.path().join("runs").exists());
+    let ok = format!("scenario.name=a{}", "x".repeat(127));
+    let o = armyant(&["validate", "animat", "--set", &ok], tmp.path());
+    assert!(o.status.success(), "{}", text(&o.stderr));
+}
