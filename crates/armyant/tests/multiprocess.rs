@@ -5,14 +5,16 @@
 //! world only through their host's router) the run is the same, and a
 //! host whose router stops loses its agents while the others finish.
 
-use std::ffi::OsString;
+mod common;
+
+use common::{KeyEnv, armyant_command, spawn_armyant};
+use std::ffi::{OsStr, OsString};
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 
-const EXE: &str = env!("CARGO_BIN_EXE_armyant");
 /// The test swarm's key (a swarm across processes started by hand needs one).
 const KEY: &str = "multiprocess-test-secret";
 
@@ -83,15 +85,22 @@ fn agent(file: &Path, id: u32, port: u16) -> Child {
 }
 
 fn agent_at(file: &Path, id: u32, endpoint: &str) -> Child {
-    Command::new(EXE)
-        .arg("agent")
-        .arg(file)
-        .args(["--id", &id.to_string()])
-        .args(["--connect", endpoint])
-        .args(["--idle-timeout-ms", "20000"])
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap()
+    let id = id.to_string();
+    spawn_armyant(
+        &[
+            OsStr::new("agent"),
+            file.as_os_str(),
+            "--id".as_ref(),
+            id.as_ref(),
+            "--connect".as_ref(),
+            endpoint.as_ref(),
+            "--idle-timeout-ms".as_ref(),
+            "20000".as_ref(),
+        ],
+        KeyEnv::Inherit,
+        Stdio::null(),
+        Stdio::inherit(),
+    )
 }
 
 fn world(file: &Path, port: u16, extra: &[&str]) -> Child {
@@ -99,15 +108,16 @@ fn world(file: &Path, port: u16, extra: &[&str]) -> Child {
 }
 
 fn world_at(file: &Path, endpoint: &str, extra: &[&str]) -> Child {
-    Command::new(EXE)
-        .arg("world")
-        .arg(file)
-        .args(["--listen", endpoint])
-        .args(["--join-timeout-ms", "20000"])
-        .args(extra)
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap()
+    let mut args = vec![
+        OsStr::new("world"),
+        file.as_os_str(),
+        "--listen".as_ref(),
+        endpoint.as_ref(),
+        "--join-timeout-ms".as_ref(),
+        "20000".as_ref(),
+    ];
+    args.extend(extra.iter().map(OsStr::new));
+    spawn_armyant(&args, KeyEnv::Inherit, Stdio::piped(), Stdio::inherit())
 }
 
 /// One agent trial as the world reports it: trial, agent, reached, steps,
@@ -186,11 +196,12 @@ fn in_process(file: &Path) -> (Vec<Row>, u64) {
 /// `armyant router` on `listen`, linked to `connect`, once it reports the
 /// link.
 fn router(listen: &str, connect: &str) -> Child {
-    let mut child = Command::new(EXE)
-        .args(["router", "--listen", listen, "--connect", connect])
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn_armyant(
+        &["router", "--listen", listen, "--connect", connect],
+        KeyEnv::Inherit,
+        Stdio::piped(),
+        Stdio::inherit(),
+    );
     let rx = lines(&mut child);
     wait_for(&rx, 20, |l| l.starts_with("routers 1 "));
     // Keep draining its status lines so the router never blocks on stdout.
@@ -304,12 +315,7 @@ fn a_killed_agent_lets_the_others_go_on_and_a_restarted_one_rejoins() {
 
 /// Runs `armyant ARGS` to its end, bounded: killed after `secs`.
 fn run_cli(args: &[OsString], secs: u64) -> std::process::Output {
-    let child = Command::new(EXE)
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_armyant(args, KeyEnv::Inherit, Stdio::piped(), Stdio::piped());
     let pid = child.id();
     let (tx, rx) = mpsc::channel();
     std::thread::spawn(move || {
@@ -416,16 +422,8 @@ fn keyless(dir: &Path, agents: u32, max_steps: u32) -> std::path::PathBuf {
 
 /// `armyant ARGS` with `ARMYANT_SWARM_KEY` set to `key` (or removed).
 fn cmd(args: &[&OsStr], key: Option<&str>) -> Command {
-    let mut c = Command::new(EXE);
-    c.args(args);
-    match key {
-        Some(k) => c.env("ARMYANT_SWARM_KEY", k),
-        None => c.env_remove("ARMYANT_SWARM_KEY"),
-    };
-    c
+    armyant_command(args, key.map_or(KeyEnv::Unset, KeyEnv::Set))
 }
-
-use std::ffi::OsStr;
 
 #[test]
 fn a_swarm_across_hosts_without_a_key_refuses_to_start() {
@@ -659,4 +657,91 @@ fn an_interrupted_run_processes_leaves_no_temp_copy_and_no_children() {
     assert!(left.is_empty(), "children still running: {left:?}");
     let copies: Vec<_> = std::fs::read_dir(&tmp).unwrap().collect();
     assert!(copies.is_empty(), "left in the temp folder: {copies:?}");
+}
+
+/// `armyant agent … --key-stdin` with `key` written to its standard input
+/// (and no key in its environment).
+fn agent_key_stdin(file: &Path, ep: &str, key: &str) -> Child {
+    use std::io::Write as _;
+    let mut c = cmd(
+        &[
+            OsStr::new("agent"),
+            file.as_os_str(),
+            "--id".as_ref(),
+            "0".as_ref(),
+            "--connect".as_ref(),
+            ep.as_ref(),
+            "--idle-timeout-ms".as_ref(),
+            "6000".as_ref(),
+            "--key-stdin".as_ref(),
+        ],
+        None,
+    )
+    .stdin(Stdio::piped())
+    .stdout(Stdio::null())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap();
+    let mut w = c.stdin.take().unwrap();
+    w.write_all(key.as_bytes()).unwrap();
+    drop(w);
+    c
+}
+
+/// A world on `ep` with `KEY` in its environment, waiting `join_ms` for
+/// its one agent.
+fn keyed_world(file: &Path, ep: &str, join_ms: &str) -> Child {
+    cmd(
+        &[
+            OsStr::new("world"),
+            file.as_os_str(),
+            "--listen".as_ref(),
+            ep.as_ref(),
+            "--join-timeout-ms".as_ref(),
+            join_ms.as_ref(),
+        ],
+        Some(KEY),
+    )
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped())
+    .spawn()
+    .unwrap()
+}
+
+#[test]
+fn an_agent_with_the_key_on_its_stdin_joins_and_one_with_another_key_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = keyless(dir.path(), 1, 10);
+    // The right key, trimmed of its line break and spaces: the run finishes.
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let mut procs = Procs(vec![keyed_world(&file, &ep, "20000")]);
+    procs
+        .0
+        .push(agent_key_stdin(&file, &ep, &format!("  {KEY} \n")));
+    let rx = lines(&mut procs.0[0]);
+    assert_eq!(results(&wait_for(&rx, 60, |l| l.starts_with('{'))).len(), 1);
+    assert!(procs.0[0].wait().unwrap().success());
+    assert!(procs.0[1].wait().unwrap().success());
+    // Another key: the world never hears the agent.
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let mut procs = Procs(vec![keyed_world(&file, &ep, "4000")]);
+    procs
+        .0
+        .push(agent_key_stdin(&file, &ep, "not the swarm's secret\n"));
+    let w = procs.0.remove(0);
+    let o = w.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("did not join in time"), "{err}");
+    // An empty or short line is refused before connecting (exit 2).
+    for (key, why) in [
+        ("\n", "standard input held no key"),
+        ("", "standard input held no key"),
+        ("short\n", "shorter than the 12"),
+    ] {
+        let o = agent_key_stdin(&file, &ep, key).wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{key:?}: {err}");
+        assert!(err.contains(why), "{key:?}: {err}");
+    }
 }

@@ -110,6 +110,10 @@ fn catch_params(cfg: &TrackingConfig, assumed_lag: f64, q: f64, speed: f64) -> C
 fn num(x: f64) -> String {
     if x.fract() == 0.0 && x.abs() < 1e15 {
         format!("{}", x as i64)
+    } else if x != 0.0 && (x.abs() < 1e-4 || x.abs() >= 1e15) {
+        // Exponent form: `{x}` writes 5e-324 with 324 digits, a file name
+        // too long for the file system (found by bench/boundary.sh).
+        format!("{x:e}")
     } else {
         format!("{x}")
     }
@@ -923,7 +927,10 @@ fn timeline_plot(r: &TrackingRecord, scenario: &Scenario) -> TimelinePlot {
         armyant_scenario::Family::Tracking(t) => t.timing.s,
         _ => 33.0,
     };
-    let frames = (window_end / s).ceil() as usize;
+    // At most 10⁴ sensing bars: a frame period of 5e-324 ms (or a window
+    // of 1e308 ms) asked for more bars than memory holds (found by
+    // bench/boundary.sh); the figure shows the first images only.
+    let frames = (window_end / s).ceil().min(1e4) as usize;
     let sensing = (0..frames)
         .map(|k| Bar {
             start: k as f64 * s,

@@ -39,13 +39,30 @@ fn bar(total: usize, name: &str) -> Result<super::Progress, CliError> {
     super::progress_bar(total, name)
 }
 
-fn on_event<'a>(bar: &'a super::Progress, name: &'a str) -> impl FnMut(Event) + 'a {
+fn on_event<'a>(
+    bar: &'a super::Progress,
+    name: &'a str,
+    elsewhere: &'a std::cell::Cell<usize>,
+) -> impl FnMut(Event) + 'a {
     move |e| match e {
         Event::Started { cell, label, seed } => {
             bar.set_message(format!("{name}: cell {cell} ({label}) seed {seed}"));
         }
         Event::Finished { .. } => bar.inc(1),
+        Event::Elsewhere { .. } => {
+            elsewhere.set(elsewhere.get() + 1);
+            bar.inc(1);
+        }
         Event::AlreadyDone { .. } => {}
+    }
+}
+
+/// The end of a `--local` or `run-one` line: what was left to others.
+fn left_to_others(n: usize) -> String {
+    if n == 0 {
+        String::new()
+    } else {
+        format!("; {n} were being run by another process, left to it")
     }
 }
 
@@ -55,7 +72,9 @@ fn plan(a: SweepArgs) -> Result<(), CliError> {
         CliError::BadInput(anyhow!("a sweep file is needed: armyant sweep SWEEP.toml"))
     })?;
     let sweep = armyant_sweep::file::read(file).map_err(err)?;
-    let manifest = armyant_sweep::plan(&sweep, &builtin::find).map_err(err)?;
+    let (manifest, size) = armyant_sweep::plan_sized(&sweep, &builtin::find).map_err(err)?;
+    // The whole sweep's size, before anything is written or run.
+    super::check_sweep_budget(&manifest.name, &size, a.force)?;
     let dir = a
         .out
         .clone()
@@ -100,18 +119,20 @@ fn plan(a: SweepArgs) -> Result<(), CliError> {
     }
     if a.local {
         let bar = bar(pending, &manifest.name)?;
+        let elsewhere = std::cell::Cell::new(0);
         let ran = armyant_sweep::execute::run_all(
             &manifest,
             &manifest_path,
             &env(a.threads),
-            &mut on_event(&bar, &manifest.name),
+            &mut on_event(&bar, &manifest.name, &elsewhere),
         )
         .map_err(err)?;
         bar.finish_and_clear();
         writeln!(
             out,
-            "ran {ran} runs ({} were finished already)",
-            manifest.run_count() - ran
+            "ran {ran} runs ({} were finished already{})",
+            manifest.run_count().saturating_sub(ran + elsewhere.get()),
+            left_to_others(elsewhere.get())
         )?;
     }
     writeln!(
@@ -146,12 +167,13 @@ fn run_one(r: SweepRunOneArgs) -> Result<(), CliError> {
         })
         .count();
     let bar = bar(pending, &manifest.name)?;
+    let elsewhere = std::cell::Cell::new(0);
     let ran = armyant_sweep::execute::run_one(
         &manifest,
         &r.manifest,
         r.index,
         &env(r.threads),
-        &mut on_event(&bar, &manifest.name),
+        &mut on_event(&bar, &manifest.name, &elsewhere),
     )
     .map_err(err)?;
     bar.finish_and_clear();
@@ -163,10 +185,11 @@ fn run_one(r: SweepRunOneArgs) -> Result<(), CliError> {
         )?,
         None => writeln!(
             out,
-            "cell {} ({}): ran {ran} runs ({} were finished already)",
+            "cell {} ({}): ran {ran} runs ({} were finished already{})",
             r.index,
             cell.label,
-            cell.runs.len() - ran
+            cell.runs.len().saturating_sub(ran + elsewhere.get()),
+            left_to_others(elsewhere.get())
         )?,
     }
     Ok(())
