@@ -173,3 +173,24 @@ def test_sim_robot_counts_garbage_commands_and_keeps_stepping():
     got = summary(out)
     assert got["steps"] == 3 and got["undecodable_commands"] == len(garbage), got
     assert "panicked" not in err
+
+
+def test_an_xcs_population_trained_on_the_animat_drives_the_robot_as_in_python(tmp_path):
+    import numpy as np
+
+    import armyant as ay
+
+    env = ay.make("animat", overrides={"environment.max_steps": 300})
+    xcs = ay.XCS(random_state=0)
+    xcs.learn(env, episodes=15, seed=SEED)
+    population = tmp_path / "animat-xcs.json"
+    xcs.save_population(population)
+    # The reference: the same population, greedily, from repetition 0's first start of run seed SEED.
+    obs, info = env.reset(seed=SEED)
+    ref = [(info["x"], info["y"])]
+    for _ in range(120):
+        obs, _, te, tr, info = env.step(xcs.predict(np.asarray(obs)))
+        ref.append((info["x"], info["y"]))
+        if te or tr:
+            break
+    check(tmp_path, ref, "--xcs", population)

@@ -349,6 +349,21 @@ class XCS:
             raise RuntimeError("call learn() first")
         return json.loads(self._core.to_json())["classifiers"]
 
+    def save_population(self, path):
+        """Writes the population in armyant-xcs's JSON format (what
+        ``armyant robot animat --xcs PATH`` runs on a robot)."""
+        if self._core is None:
+            raise RuntimeError("call learn() first")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self._core.to_json())
+
+    def load_population(self, path, env):
+        """Replaces the population with a saved one for ``env``'s spaces."""
+        if self._core is None:
+            self._build(env)
+        with open(path, encoding="utf-8") as f:
+            self._core.load_json(f.read())
+
 
 class LCS:
     """The strength-based classifier system or QLCS (armyant-lcs

@@ -22,6 +22,7 @@ use armyant_ros::msg::Twist;
 use armyant_ros::{AnimatRobot, NodeOptions};
 use armyant_scenario::{ControllerConfig, ControllerKind, EnvironmentConfig, Family};
 use armyant_sim::Pose;
+use armyant_xcs::{Xcs, XcsParams, pack_bits};
 use clap::{Args, ValueEnum};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -140,6 +141,9 @@ pub struct RobotArgs {
     /// A trained DCS model (`rules/rep-NNN.json` of a `[dcs] task = "labmate"` run), run deterministically (the actor's mean action).
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// Animat: an XCS population trained on the animat (the JSON `armyant.XCS(...).learn(armyant.make("animat"), …)` then `save_population` writes: 4 input bits `s3 s2 s1 s0`, 4 actions `2·RW + LW`), run greedily as `armyant.XCS.predict` does: the action of highest prediction, the first of equals, stop (0) when nothing matches.
+    #[arg(long, conflicts_with_all = ["rules", "model"])]
+    pub xcs: Option<PathBuf>,
     /// Labmate: read the sonar fan from one `sensor_msgs/Range` per sonar (topics `<range-prefix>1` … `<range-prefix>8`) instead of the laser scan.
     #[arg(long)]
     pub ranges: bool,
@@ -328,7 +332,7 @@ pub fn refuse_unmapped(scenario: &str, family: &Family) -> Result<(), CliError> 
             "a `[dcs]` scenario other than `task = \"labmate\"` (cart-pole, the ring checks) has no robot: only the Labmate's DCS model drives one".to_string()
         }
         Family::Xcs(_) => {
-            "XCS runs only the multiplexer and Woods (`[xcs]`), which read no range sensor, so an XCS population has nothing on a ROS robot to map to; no spatial XCS task exists yet".to_string()
+            "an `[xcs]` scenario runs the multiplexer or Woods, which read no range sensor; an XCS population trained on the animat (`armyant.XCS` on `armyant.make(\"animat\")`) runs on a robot with `armyant robot animat --xcs POPULATION.json`".to_string()
         }
         Family::Navigation(_) => return Ok(()),
         other => format!(
@@ -382,7 +386,18 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
     let name = s.controller.name.clone();
     let mut init: Rng = streams.stream(&format!("init/{name}"));
     let rng: Rng = streams.stream(&format!("controller/{name}"));
-    let controller = AnimatController::build(&name, &s.controller.kind, &mut init).map_err(bad)?;
+    let (controller, name) = match &a.xcs {
+        Some(path) => (
+            AnimatPolicy::Xcs(Box::new(XcsGreedy::load(path)?)),
+            format!("xcs ({})", path.display()),
+        ),
+        None => (
+            AnimatPolicy::Rules(
+                AnimatController::build(&name, &s.controller.kind, &mut init).map_err(bad)?,
+            ),
+            name,
+        ),
+    };
     let robot = AnimatRobot::new(&s.env, s.start, a.ros.scale, a.ros.hz);
     let mut control = AnimatControl {
         robot,
@@ -425,10 +440,61 @@ pub fn robot(a: RobotArgs) -> Result<(), CliError> {
     finish(run, Loop::Animat)
 }
 
+/// An XCS population run greedily on the animat's four detector bits.
+struct XcsGreedy {
+    xcs: Xcs,
+    words: Vec<u64>,
+}
+
+impl XcsGreedy {
+    /// Loads a population saved by `armyant.XCS` (or `Xcs::to_json`) for
+    /// the animat: 4 input bits, 4 actions.
+    fn load(path: &std::path::Path) -> Result<XcsGreedy, CliError> {
+        let text = armyant_core::input::read_text(path, armyant_core::input::MAX_INPUT_BYTES)
+            .map_err(|e| bad(anyhow!("{}: {e}", path.display())))?;
+        let mut xcs = Xcs::new(XcsParams::default(), 4, 4).map_err(bad)?;
+        xcs.load_json(&text).map_err(|e| {
+            bad(anyhow!(
+                "{}: not an XCS population of the animat (4 bits, 4 actions): {e}",
+                path.display()
+            ))
+        })?;
+        let words = vec![0; xcs.words()];
+        Ok(XcsGreedy { xcs, words })
+    }
+
+    /// The action of highest prediction for `sensors` (the first of
+    /// equals); stop when no classifier matches.
+    fn act(&mut self, sensors: &AnimatSensors) -> Wheels {
+        pack_bits(&sensors.bits(), &mut self.words);
+        let mut best: Option<(usize, f64)> = None;
+        for a in 0..4 {
+            if let Some(p) = self.xcs.prediction(&self.words, a)
+                && best.is_none_or(|(_, b)| p > b)
+            {
+                best = Some((a, p));
+            }
+        }
+        let a = best.map_or(0, |(a, _)| a);
+        Wheels {
+            right: a & 2 != 0,
+            left: a & 1 != 0,
+        }
+    }
+}
+
+/// What drives the animat on a robot.
+enum AnimatPolicy {
+    /// A scenario controller (fixed rules, or a rule file).
+    Rules(AnimatController),
+    /// A trained XCS population, greedily.
+    Xcs(Box<XcsGreedy>),
+}
+
 /// The animat's controller on a robot.
 struct AnimatControl {
     robot: AnimatRobot,
-    controller: AnimatController,
+    controller: AnimatPolicy,
     rng: Rng,
     /// The last decision: pose, sensors, treads.
     last: Option<(Pose, AnimatSensors, Wheels)>,
@@ -444,7 +510,10 @@ impl Control for AnimatControl {
         };
         let pose = self.robot.world_pose(o);
         let sensors: AnimatSensors = self.robot.sense(scan, pose);
-        let wheels: Wheels = self.controller.act(&sensors, &mut self.rng);
+        let wheels: Wheels = match &mut self.controller {
+            AnimatPolicy::Rules(c) => c.act(&sensors, &mut self.rng),
+            AnimatPolicy::Xcs(x) => x.act(&sensors),
+        };
         self.last = Some((pose, sensors, wheels));
         self.robot.twist(wheels)
     }
