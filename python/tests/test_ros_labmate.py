@@ -264,7 +264,7 @@ def test_a_stale_scan_stops_the_labmate_robot(tmp_path, fake):
     (["course-calvin", "--rules", "x.rules"], "the course vehicles take no --rules"),
     (["course-bob", "--set", "navigation.emergency_path=present"], "line detectors"),
     (["navigation-compare", "--controller", "lcs"], "learns during the run"),
-    (["mux6"], "XCS runs only the multiplexer and Woods"),
+    (["mux6"], "the multiplexer or Woods, which read no range sensor"),
     (["cartpole-dcs"], "only the Labmate's DCS model"),
     (["labmate-smoke"], "--model"),
     (["labmate-smoke", "--rules", "x.rules"], "not --rules"),
