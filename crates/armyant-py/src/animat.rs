@@ -20,7 +20,7 @@ use armyant_core::{Environment, Rng, SeedStreams};
 use armyant_envs::animat::{Animat, AnimatMap, AnimatParams, Wheels};
 use armyant_scenario::{EnvironmentConfig, Family};
 use numpy::{
-    PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1, PyReadwriteArray2,
+    PyArray1, PyArray3, PyReadonlyArray1, PyReadwriteArray1, PyReadwriteArray2,
     PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -223,7 +223,7 @@ impl AnimatCore {
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
         render::check_size(width, height)?;
         let img = render::animat(&self.env, &self.world, width, height);
-        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+        crate::render::to_py(py, img, width, height)
     }
 }
 

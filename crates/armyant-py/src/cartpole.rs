@@ -154,10 +154,9 @@ impl CartPoleCore {
         width: usize,
         height: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
-        use numpy::PyArrayMethods;
         crate::render::check_size(width, height)?;
         if !self.started {
-            return Err(PyRuntimeError::new_err("call reset() before render()"));
+            return Err(crate::render::not_started());
         }
         let s = match &self.pole {
             Pole::Discrete(e) => e.state(),
@@ -166,6 +165,6 @@ impl CartPoleCore {
         let p = &self.params;
         let img =
             crate::render::cartpole(s.x, s.theta, p.x_threshold, p.half_length, width, height);
-        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+        crate::render::to_py(py, img, width, height)
     }
 }

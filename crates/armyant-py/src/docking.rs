@@ -111,10 +111,9 @@ impl DockingCore {
         width: usize,
         height: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
-        use numpy::PyArrayMethods;
         crate::render::check_size(width, height)?;
         if !self.started {
-            return Err(PyRuntimeError::new_err("call reset() before render()"));
+            return Err(crate::render::not_started());
         }
         let p = self.env.params();
         let (x, y, heading) = self.env.pose();
@@ -153,6 +152,6 @@ impl DockingCore {
             goal: Some((0.0, 0.0, p.contact)),
             lines: &lines,
         });
-        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+        crate::render::to_py(py, img, width, height)
     }
 }

@@ -129,13 +129,12 @@ impl LabmateCore {
         width: usize,
         height: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray3<u8>>> {
-        use numpy::PyArrayMethods;
         crate::render::check_size(width, height)?;
         let pose = self
             .env
             .pose()
             .filter(|_| self.started)
-            .ok_or_else(|| PyRuntimeError::new_err("call reset() before render()"))?;
+            .ok_or_else(crate::render::not_started)?;
         let p = self.env.params();
         let ring = self.env.sonar_ring();
         let rays: Vec<_> = ring
@@ -160,6 +159,6 @@ impl LabmateCore {
             goal: None,
             lines: &[],
         });
-        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+        crate::render::to_py(py, img, width, height)
     }
 }

@@ -218,7 +218,7 @@ impl CaveCore {
             goal: Some((gx, gy, 0.5)),
             lines: &[],
         });
-        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+        crate::render::to_py(py, img, width, height)
     }
 }
 
@@ -491,6 +491,6 @@ impl CourseCore {
             goal: None,
             lines: &lines,
         });
-        numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+        crate::render::to_py(py, img, width, height)
     }
 }

@@ -154,6 +154,22 @@ pub fn animat(env: &Animat, world: &World, width: usize, height: usize) -> Vec<u
     cv.px
 }
 
+/// An RGB image `(height, width, 3)` for Python.
+pub fn to_py(
+    py: pyo3::Python<'_>,
+    img: Vec<u8>,
+    width: usize,
+    height: usize,
+) -> pyo3::PyResult<pyo3::Bound<'_, numpy::PyArray3<u8>>> {
+    use numpy::PyArrayMethods;
+    numpy::PyArray1::from_vec(py, img).reshape([height, width, 3])
+}
+
+/// The error of `render()` before the first `reset()`.
+pub fn not_started() -> pyo3::PyErr {
+    pyo3::exceptions::PyRuntimeError::new_err("call reset() before render()")
+}
+
 /// Refuses render sizes outside 8..=4096 pixels a side.
 pub fn check_size(width: usize, height: usize) -> pyo3::PyResult<()> {
     if !(8..=4096).contains(&width) || !(8..=4096).contains(&height) {

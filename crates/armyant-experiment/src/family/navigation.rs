@@ -165,7 +165,9 @@ pub struct NavigationRecord {
     pub lcs_training: Vec<bool>,
 }
 
-fn driver(v: Vehicle, emergency: EmergencyPathLayer) -> Driver {
+/// The network that drives vehicle `v`, with or without the emergency
+/// path layer.
+pub fn driver(v: Vehicle, emergency: EmergencyPathLayer) -> Driver {
     let emergency_path = emergency == EmergencyPathLayer::Present;
     match v {
         Vehicle::Calvin => Driver::Calvin {
@@ -191,7 +193,9 @@ pub fn vehicle_body(c: &NavigationConfig, v: Vehicle) -> Body {
     }
 }
 
-fn vehicle_params(c: &NavigationConfig, v: Vehicle, avoid: AvoidRules) -> VehicleParams {
+/// The network settings of vehicle `v` as the race runs it, with the
+/// avoidance settings `avoid` (the course sets lane width and wheelbase).
+pub fn vehicle_params(c: &NavigationConfig, v: Vehicle, avoid: AvoidRules) -> VehicleParams {
     VehicleParams {
         cruise_speed: c.cruise_speed_kmh / 3.6,
         wheelbase: vehicle_body(c, v).wheelbase,

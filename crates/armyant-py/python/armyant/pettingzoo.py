@@ -28,7 +28,43 @@ def _check_actions(env, actions):
         raise ValueError(f"no action for agents {missing}")
 
 
-class MultiAnimatParallelEnv(ParallelEnv):
+class _AnimatAgents(ParallelEnv):
+    """Agents ``animat_0 … animat_{n-1}`` of a ``[dlcs]`` scenario's map,
+    each observing the animat's four detector bits; ``_Core`` is the
+    native half, which resets all of them and reports each one's info."""
+
+    _Core = None
+
+    def __init__(self, scenario="dlcs-animat", overrides=None, render_mode=None):
+        if render_mode is not None:
+            raise ValueError(f"{type(self).__name__} does not render")
+        self._core = self._Core(str(scenario), to_sets(overrides))
+        self.possible_agents = [f"animat_{i}" for i in range(self._core.num_agents)]
+        self._index = {a: i for i, a in enumerate(self.possible_agents)}
+        self.agents = []
+        self.render_mode = None
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent):
+        return spaces.MultiBinary(4)
+
+    def reset(self, seed=None, options=None):
+        seed = _checks.seed(seed)
+        obs = self._core.reset(seed)
+        self.agents = list(self.possible_agents)
+        return (
+            {a: obs[i].copy() for i, a in enumerate(self.agents)},
+            {a: self._info(i) for i, a in enumerate(self.agents)},
+        )
+
+    def render(self):
+        return None
+
+    def close(self):
+        pass
+
+
+class MultiAnimatParallelEnv(_AnimatAgents):
     """The multi-agent animat (SPEC §5.2) of a ``[dlcs]`` scenario (default
     ``dlcs-animat``: two animats behind two long walls, one goal).
 
@@ -42,19 +78,7 @@ class MultiAnimatParallelEnv(ParallelEnv):
     """
 
     metadata = {"name": "armyant_multi_animat_v0", "render_modes": []}
-
-    def __init__(self, scenario="dlcs-animat", overrides=None, render_mode=None):
-        if render_mode is not None:
-            raise ValueError("MultiAnimatParallelEnv does not render")
-        self._core = MultiAnimatCore(str(scenario), to_sets(overrides))
-        self.possible_agents = [f"animat_{i}" for i in range(self._core.num_agents)]
-        self._index = {a: i for i, a in enumerate(self.possible_agents)}
-        self.agents = []
-        self.render_mode = None
-
-    @functools.lru_cache(maxsize=None)
-    def observation_space(self, agent):
-        return spaces.MultiBinary(4)
+    _Core = MultiAnimatCore
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent):
@@ -63,15 +87,6 @@ class MultiAnimatParallelEnv(ParallelEnv):
     def _info(self, i):
         steps, crashes, reached, (x, y, theta) = self._core.agent_info(i)
         return {"steps": steps, "crashes": crashes, "reached_goal": reached, "x": x, "y": y, "theta": theta}
-
-    def reset(self, seed=None, options=None):
-        seed = _checks.seed(seed)
-        obs = self._core.reset(seed)
-        self.agents = list(self.possible_agents)
-        return (
-            {a: obs[i].copy() for i, a in enumerate(self.agents)},
-            {a: self._info(i) for i, a in enumerate(self.agents)},
-        )
 
     def step(self, actions):
         _check_actions(self, actions)
@@ -88,14 +103,8 @@ class MultiAnimatParallelEnv(ParallelEnv):
         self.agents = [a for a in self.agents if not (term[a] or trunc[a])]
         return obs, rew, term, trunc, info
 
-    def render(self):
-        return None
 
-    def close(self):
-        pass
-
-
-class DlcsParallelEnv(ParallelEnv):
+class DlcsParallelEnv(_AnimatAgents):
     """The distributed LCS of a ``[dlcs]`` scenario (SPEC §3, the seed's
     Figure 2; default ``dlcs-animat``), with the DLCS message exchange
     inside ``step``: every live agent senses, runs its classifier system's
@@ -116,19 +125,7 @@ class DlcsParallelEnv(ParallelEnv):
     """
 
     metadata = {"name": "armyant_dlcs_v0", "render_modes": []}
-
-    def __init__(self, scenario="dlcs-animat", overrides=None, render_mode=None):
-        if render_mode is not None:
-            raise ValueError("DlcsParallelEnv does not render")
-        self._core = DlcsSwarmCore(str(scenario), to_sets(overrides))
-        self.possible_agents = [f"animat_{i}" for i in range(self._core.num_agents)]
-        self._index = {a: i for i, a in enumerate(self.possible_agents)}
-        self.agents = []
-        self.render_mode = None
-
-    @functools.lru_cache(maxsize=None)
-    def observation_space(self, agent):
-        return spaces.MultiBinary(4)
+    _Core = DlcsSwarmCore
 
     @functools.lru_cache(maxsize=None)
     def action_space(self, agent):
@@ -151,15 +148,6 @@ class DlcsParallelEnv(ParallelEnv):
             info["action"] = action
         return info
 
-    def reset(self, seed=None, options=None):
-        seed = _checks.seed(seed)
-        obs = self._core.reset(seed)
-        self.agents = list(self.possible_agents)
-        return (
-            {a: obs[i].copy() for i, a in enumerate(self.agents)},
-            {a: self._info(i) for i, a in enumerate(self.agents)},
-        )
-
     def step(self, actions):
         _check_actions(self, actions)
         for a in self.agents:
@@ -178,12 +166,6 @@ class DlcsParallelEnv(ParallelEnv):
     def rules(self, agent):
         """The agent's rule list in the ``.rules`` text format."""
         return self._core.rules(self._index[agent])
-
-    def render(self):
-        return None
-
-    def close(self):
-        pass
 
 
 def parallel_env(**kwargs):

@@ -25,7 +25,7 @@ use armyant_control::subsumption::vehicles::{
 use armyant_core::{Real, SeedStreams};
 use armyant_envs::course::{CONTROL_DT, CourseParams, cameras};
 use armyant_experiment::family::navigation::drive::{Driver, run_course};
-use armyant_experiment::family::navigation::{course_params, vehicle_body};
+use armyant_experiment::family::navigation::{self, course_params};
 use armyant_ros::course::{
     BUMPER_TOPICS, Cameras, CourseSim, binarise, pressed, ranges_of, sonar_topics, twist_of,
 };
@@ -148,25 +148,8 @@ fn parse_avoid(s: &str) -> Result<AvoidRules, CliError> {
 /// avoidance settings `avoid` (lane width and wheelbase from the course).
 fn vehicle_params(config: &NavigationConfig, s: &CourseSetup, avoid: AvoidRules) -> VehicleParams {
     VehicleParams {
-        cruise_speed: config.cruise_speed_kmh / 3.6,
-        wheelbase: vehicle_body(config, s.vehicle).wheelbase,
-        avoid,
         lane_width: s.params.lane_width,
-        ..VehicleParams::default()
-    }
-}
-
-fn driver(v: Vehicle, emergency_path: bool) -> Driver {
-    match v {
-        Vehicle::Calvin => Driver::Calvin {
-            emergency_path,
-            switching: true,
-        },
-        Vehicle::CalvinNoSwitch => Driver::Calvin {
-            emergency_path,
-            switching: false,
-        },
-        Vehicle::Bob => Driver::Bob { emergency_path },
+        ..navigation::vehicle_params(config, s.vehicle, avoid)
     }
 }
 
@@ -206,7 +189,7 @@ pub fn in_process(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result
     let out = run_course(
         &s.params,
         vp,
-        driver(s.vehicle, false),
+        navigation::driver(s.vehicle, EmergencyPathLayer::Absent),
         &s.streams,
         s.attempt,
     );
@@ -235,7 +218,7 @@ pub fn robot(a: &RobotArgs, config: &NavigationConfig, seed: u64) -> Result<(), 
     }
     let (s, vp) = robot_setup(a, config, seed)?;
     let (fwd, sides) = cameras(&s.params.body);
-    let (net, switch, cams) = match driver(s.vehicle, false) {
+    let (net, switch, cams) = match navigation::driver(s.vehicle, EmergencyPathLayer::Absent) {
         Driver::Bob { .. } => (vehicles::bob(fwd, vp, false), None, vec![fwd]),
         Driver::Calvin { switching, .. } => {
             let vp = VehicleParams {
