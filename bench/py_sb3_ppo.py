@@ -18,7 +18,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.env_checker import check_env
 
 import armyant
-from armyant.sb3 import make_sb3_vec_env
+from armyant.sb3 import evaluate_policy, make_sb3_vec_env
 
 torch.set_num_threads(1)
 steps = int(float(sys.argv[1])) if len(sys.argv) > 1 else 100_000
@@ -66,23 +66,9 @@ wall = time.perf_counter() - t0
 assert env_time[1] >= steps, (env_time[1], steps)  # the env did every step PPO asked for
 
 
-def evaluate(policy):
-    env = armyant.make("animat")
-    goals, payoff = 0, 0.0
-    for seed in range(50):
-        obs, _ = env.reset(seed=seed)
-        done = False
-        while not done:
-            obs, r, te, tr, info = env.step(policy(obs))
-            payoff += r
-            done = te or tr
-        goals += info["reached_goal"]
-    return goals / 50, payoff / 50
-
-
 rng = np.random.default_rng(0)
-ppo = evaluate(lambda o: int(model.predict(o, deterministic=True)[0]))
-rnd = evaluate(lambda o: int(rng.integers(4)))
+ppo = evaluate_policy(lambda o: int(model.predict(o, deterministic=True)[0]))
+rnd = evaluate_policy(lambda o: int(rng.integers(4)))
 print(f"PPO {env_time[1]} env-steps ({num_envs} worlds) in {wall:.1f} s wall; "
       f"environment {env_time[0]:.2f} s = {100 * env_time[0] / wall:.2f} % of it")
 print("policy | goal rate (50 seeds) | mean payoff")

@@ -134,3 +134,23 @@ def test_sb3_vec_env_check():
     assert obs.shape == (4, 4)
     obs, rewards, dones, infos = venv.step(np.zeros(4, dtype=np.int64))
     assert rewards.shape == (4,) and len(infos) == 4
+
+
+def test_evaluate_policy_scores_the_hand_coded_rules_and_a_policy_that_stands_still():
+    from armyant.sb3 import evaluate_policy
+
+    def rules(obs):
+        s3, s2, s1, s0 = (int(b) for b in obs)
+        if s3:
+            return 1
+        if s2:
+            return 2
+        if s1 and s0:
+            return 3
+        return 2 if s1 or not s0 else 1
+
+    goal_rate, payoff = evaluate_policy(rules, seeds=range(5))
+    assert goal_rate == 1.0 and payoff > 0
+    still_rate, still_payoff = evaluate_policy(lambda o: 0, seeds=range(3),
+                                               overrides={"environment.max_steps": 20})
+    assert still_rate == 0.0 and still_payoff < 0

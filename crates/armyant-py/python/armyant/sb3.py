@@ -100,3 +100,24 @@ def make_sb3_vec_env(num_envs, scenario="animat", overrides=None, seed=None):
             return [False] * len(self._get_indices(indices))
 
     return AnimatSB3VecEnv()
+
+
+def evaluate_policy(policy, scenario="animat", seeds=range(50), overrides=None):
+    """Goal rate and mean payoff of ``policy(obs) -> action`` over one
+    episode of the single-agent animat per seed in ``seeds`` (each starts
+    as repetition 0 of ``armyant run SCENARIO --seed s``): the fixed test
+    set the SB3 example and bench compare PPO and the random policy on."""
+    import armyant
+
+    env = armyant.make(scenario, overrides=overrides)
+    seeds = list(seeds)
+    goals, payoff = 0, 0.0
+    for seed in seeds:
+        obs, _ = env.reset(seed=seed)
+        done = False
+        while not done:
+            obs, r, te, tr, info = env.step(policy(obs))
+            payoff += r
+            done = te or tr
+        goals += info["reached_goal"]
+    return goals / len(seeds), payoff / len(seeds)

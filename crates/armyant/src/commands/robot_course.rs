@@ -26,12 +26,12 @@ use armyant_core::{Real, SeedStreams};
 use armyant_envs::course::{CONTROL_DT, CourseParams, cameras};
 use armyant_experiment::family::navigation::drive::{Driver, run_course};
 use armyant_experiment::family::navigation::{self, course_params};
+use armyant_ros::RosPublisher;
 use armyant_ros::course::{
     BUMPER_TOPICS, Cameras, CourseSim, binarise, pressed, ranges_of, sonar_topics, twist_of,
 };
 use armyant_ros::drive::{Control, DriveOptions, Reading};
 use armyant_ros::msg::{Image, Odometry, Range, RosMessage, Time, Twist};
-use armyant_ros::{NodeOptions, RosNode, RosPublisher};
 use armyant_scenario::Family;
 use armyant_scenario::family::navigation::{NavigationConfig, Task, Vehicle};
 use armyant_sim::sensor::GroundCamera;
@@ -406,14 +406,7 @@ pub fn sim_robot(a: &SimRobotArgs, config: &NavigationConfig, seed: u64) -> Resu
     let cams = s.cameras();
     let mut sim = CourseSim::new(&s.params, &s.streams, s.attempt, cams);
     let stop = stop_flag()?;
-    let mut node = RosNode::open(&NodeOptions {
-        connect: Vec::new(),
-        listen: a.listen.clone(),
-        style: a.ros.style(),
-        namespace: a.ros.namespace.clone(),
-        name: "armyant_sim_robot".into(),
-    })
-    .map_err(failed)?;
+    let mut node = super::sim_robot::sim_node(a)?;
     let bad_name = |e| CliError::BadInput(anyhow!("{e}"));
     let mut out = Outputs {
         odom: node

@@ -136,14 +136,7 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
             }
         };
     let stop = stop_flag()?;
-    let mut node = RosNode::open(&NodeOptions {
-        connect: Vec::new(),
-        listen: a.listen.clone(),
-        style: a.ros.style(),
-        namespace: a.ros.namespace.clone(),
-        name: "armyant_sim_robot".into(),
-    })
-    .map_err(failed)?;
+    let mut node = sim_node(&a)?;
     let bad_name = |e| CliError::BadInput(anyhow!("{e}"));
     let mut out = Outputs {
         scan: node
@@ -281,4 +274,16 @@ pub fn sim_robot(a: SimRobotArgs) -> Result<(), CliError> {
         })
     );
     Ok(())
+}
+
+/// The simulated robot's Zenoh node, listening where `a` says.
+pub(crate) fn sim_node(a: &SimRobotArgs) -> Result<RosNode, CliError> {
+    RosNode::open(&NodeOptions {
+        connect: Vec::new(),
+        listen: a.listen.clone(),
+        style: a.ros.style(),
+        namespace: a.ros.namespace.clone(),
+        name: "armyant_sim_robot".into(),
+    })
+    .map_err(failed)
 }
