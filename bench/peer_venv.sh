@@ -16,3 +16,17 @@ ensure_peer_venv() {
     "$repo/.venv/bin/pip" install -q "$@"
   fi
 }
+
+# The release build of the `armyant` Python package in REPO/.venv-bench
+# (gitignored), for the Python-side benches (bench/py_*_ratio.sh):
+#
+#   ensure_bench_wheel REPO
+ensure_bench_wheel() {
+  local repo="$1"
+  if [ ! -x "$repo/.venv-bench/bin/python" ]; then
+    python3 -m venv "$repo/.venv-bench"
+  fi
+  "$repo/.venv-bench/bin/pip" install -q maturin "gymnasium>=1.0" numpy
+  (cd "$repo" && PATH="$repo/.venv-bench/bin:$PATH" .venv-bench/bin/pip install -q --no-build-isolation \
+    --force-reinstall --no-deps ./crates/armyant-py)
+}

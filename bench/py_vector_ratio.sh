@@ -7,9 +7,6 @@
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$repo"
-if [ ! -x .venv-bench/bin/python ]; then
-  python3 -m venv .venv-bench
-fi
-.venv-bench/bin/pip install -q maturin "gymnasium>=1.0" numpy
-PATH="$repo/.venv-bench/bin:$PATH" .venv-bench/bin/pip install -q --no-build-isolation --force-reinstall --no-deps ./crates/armyant-py
+. "$repo/bench/peer_venv.sh"
+ensure_bench_wheel "$repo"
 OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 .venv-bench/bin/python bench/py_vector_env.py "${1:-2e6}"
