@@ -80,6 +80,28 @@ fn wait_for(rx: &mpsc::Receiver<String>, secs: u64, want: impl Fn(&str) -> bool)
     }
 }
 
+/// `world FILE --listen EP EXTRA…`.
+fn world_args(file: &Path, ep: &str, extra: &[&str]) -> Vec<std::ffi::OsString> {
+    let mut a: Vec<std::ffi::OsString> =
+        vec!["world".into(), file.into(), "--listen".into(), ep.into()];
+    a.extend(extra.iter().map(Into::into));
+    a
+}
+
+/// `agent FILE --id ID --connect EP EXTRA…`.
+fn agent_args(file: &Path, id: &str, ep: &str, extra: &[&str]) -> Vec<std::ffi::OsString> {
+    let mut a: Vec<std::ffi::OsString> = vec![
+        "agent".into(),
+        file.into(),
+        "--id".into(),
+        id.into(),
+        "--connect".into(),
+        ep.into(),
+    ];
+    a.extend(extra.iter().map(Into::into));
+    a
+}
+
 fn agent(file: &Path, id: u32, port: u16) -> Child {
     agent_at(file, id, &format!("tcp/127.0.0.1:{port}"))
 }
@@ -87,16 +109,7 @@ fn agent(file: &Path, id: u32, port: u16) -> Child {
 fn agent_at(file: &Path, id: u32, endpoint: &str) -> Child {
     let id = id.to_string();
     spawn_armyant(
-        &[
-            OsStr::new("agent"),
-            file.as_os_str(),
-            "--id".as_ref(),
-            id.as_ref(),
-            "--connect".as_ref(),
-            endpoint.as_ref(),
-            "--idle-timeout-ms".as_ref(),
-            "20000".as_ref(),
-        ],
+        &agent_args(file, &id, endpoint, &["--idle-timeout-ms", "20000"]),
         KeyEnv::Inherit,
         Stdio::null(),
         Stdio::inherit(),
@@ -108,15 +121,8 @@ fn world(file: &Path, port: u16, extra: &[&str]) -> Child {
 }
 
 fn world_at(file: &Path, endpoint: &str, extra: &[&str]) -> Child {
-    let mut args = vec![
-        OsStr::new("world"),
-        file.as_os_str(),
-        "--listen".as_ref(),
-        endpoint.as_ref(),
-        "--join-timeout-ms".as_ref(),
-        "20000".as_ref(),
-    ];
-    args.extend(extra.iter().map(OsStr::new));
+    let mut args = world_args(file, endpoint, &["--join-timeout-ms", "20000"]);
+    args.extend(extra.iter().map(Into::into));
     spawn_armyant(&args, KeyEnv::Inherit, Stdio::piped(), Stdio::inherit())
 }
 
@@ -421,7 +427,7 @@ fn keyless(dir: &Path, agents: u32, max_steps: u32) -> std::path::PathBuf {
 }
 
 /// `armyant ARGS` with `ARMYANT_SWARM_KEY` set to `key` (or removed).
-fn cmd(args: &[&OsStr], key: Option<&str>) -> Command {
+fn cmd<S: AsRef<OsStr>>(args: &[S], key: Option<&str>) -> Command {
     armyant_command(args, key.map_or(KeyEnv::Unset, KeyEnv::Set))
 }
 
@@ -432,20 +438,8 @@ fn a_swarm_across_hosts_without_a_key_refuses_to_start() {
     let port = free_port().to_string();
     let ep = format!("tcp/127.0.0.1:{port}");
     for args in [
-        vec![
-            OsStr::new("world"),
-            file.as_os_str(),
-            "--listen".as_ref(),
-            ep.as_ref(),
-        ],
-        vec![
-            OsStr::new("agent"),
-            file.as_os_str(),
-            "--id".as_ref(),
-            "0".as_ref(),
-            "--connect".as_ref(),
-            ep.as_ref(),
-        ],
+        world_args(&file, &ep, &[]),
+        agent_args(&file, "0", &ep, &[]),
     ] {
         let o = cmd(&args, None).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
@@ -460,14 +454,7 @@ fn an_agent_with_another_key_cannot_join_the_world() {
     let file = keyless(dir.path(), 1, 10);
     let ep = format!("tcp/127.0.0.1:{}", free_port());
     let world = cmd(
-        &[
-            OsStr::new("world"),
-            file.as_os_str(),
-            "--listen".as_ref(),
-            ep.as_ref(),
-            "--join-timeout-ms".as_ref(),
-            "4000".as_ref(),
-        ],
+        &world_args(&file, &ep, &["--join-timeout-ms", "4000"]),
         Some("the world's secret"),
     )
     .stdout(Stdio::piped())
@@ -477,16 +464,7 @@ fn an_agent_with_another_key_cannot_join_the_world() {
     let mut procs = Procs(vec![world]);
     procs.0.push(
         cmd(
-            &[
-                OsStr::new("agent"),
-                file.as_os_str(),
-                "--id".as_ref(),
-                "0".as_ref(),
-                "--connect".as_ref(),
-                ep.as_ref(),
-                "--idle-timeout-ms".as_ref(),
-                "6000".as_ref(),
-            ],
+            &agent_args(&file, "0", &ep, &["--idle-timeout-ms", "6000"]),
             Some("a guess"),
         )
         .stdout(Stdio::null())
@@ -509,14 +487,7 @@ fn idle_tcp_connections_at_the_start_do_not_stop_the_world() {
     let ep = format!("tcp/127.0.0.1:{port}");
     let mut procs = Procs(vec![
         cmd(
-            &[
-                OsStr::new("world"),
-                file.as_os_str(),
-                "--listen".as_ref(),
-                ep.as_ref(),
-                "--join-timeout-ms".as_ref(),
-                "40000".as_ref(),
-            ],
+            &world_args(&file, &ep, &["--join-timeout-ms", "40000"]),
             Some(KEY),
         )
         .stdout(Stdio::piped())
@@ -536,20 +507,10 @@ fn idle_tcp_connections_at_the_start_do_not_stop_the_world() {
     assert_eq!(idle.len(), 150);
     for id in 0..2 {
         procs.0.push(
-            cmd(
-                &[
-                    OsStr::new("agent"),
-                    file.as_os_str(),
-                    "--id".as_ref(),
-                    id.to_string().as_ref(),
-                    "--connect".as_ref(),
-                    ep.as_ref(),
-                ],
-                Some(KEY),
-            )
-            .stdout(Stdio::null())
-            .spawn()
-            .unwrap(),
+            cmd(&agent_args(&file, &id.to_string(), &ep, &[]), Some(KEY))
+                .stdout(Stdio::null())
+                .spawn()
+                .unwrap(),
         );
     }
     let last = wait_for(&rx, 90, |l| l.starts_with('{'));
@@ -590,15 +551,7 @@ fn a_killed_world_stops_the_agents_it_spawned_at_once() {
     let ep = format!("tcp/127.0.0.1:{}", free_port());
     let mut procs = Procs(vec![
         cmd(
-            &[
-                OsStr::new("world"),
-                file.as_os_str(),
-                "--listen".as_ref(),
-                ep.as_ref(),
-                "--spawn".as_ref(),
-                "--min-tick-ms".as_ref(),
-                "20".as_ref(),
-            ],
+            &world_args(&file, &ep, &["--spawn", "--min-tick-ms", "20"]),
             None,
         )
         .stdout(Stdio::piped())
@@ -664,17 +617,7 @@ fn an_interrupted_run_processes_leaves_no_temp_copy_and_no_children() {
 fn agent_key_stdin(file: &Path, ep: &str, key: &str) -> Child {
     use std::io::Write as _;
     let mut c = cmd(
-        &[
-            OsStr::new("agent"),
-            file.as_os_str(),
-            "--id".as_ref(),
-            "0".as_ref(),
-            "--connect".as_ref(),
-            ep.as_ref(),
-            "--idle-timeout-ms".as_ref(),
-            "6000".as_ref(),
-            "--key-stdin".as_ref(),
-        ],
+        &agent_args(file, "0", ep, &["--idle-timeout-ms", "6000", "--key-stdin"]),
         None,
     )
     .stdin(Stdio::piped())
@@ -692,14 +635,7 @@ fn agent_key_stdin(file: &Path, ep: &str, key: &str) -> Child {
 /// its one agent.
 fn keyed_world(file: &Path, ep: &str, join_ms: &str) -> Child {
     cmd(
-        &[
-            OsStr::new("world"),
-            file.as_os_str(),
-            "--listen".as_ref(),
-            ep.as_ref(),
-            "--join-timeout-ms".as_ref(),
-            join_ms.as_ref(),
-        ],
+        &world_args(file, ep, &["--join-timeout-ms", join_ms]),
         Some(KEY),
     )
     .stdout(Stdio::piped())
